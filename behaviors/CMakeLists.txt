@@ -1,0 +1,17 @@
+# robosched::behaviors: resources, conditions, Mealy-machine behaviors, frames and their files.
+robosched_add_library(behaviors
+  src/behavior.cpp
+  src/behavior_io.cpp
+  src/condition.cpp
+  src/frame.cpp
+  src/object_io.cpp
+  src/pose.cpp
+  src/resource.cpp
+  src/trajectory.cpp
+  src/yaml_error.cpp
+  src/yaml_fields.cpp
+)
+target_link_libraries(robosched_behaviors PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt)
+
+# Single-shot learning (segmentation, frames, generalization) lives in its own list.
+include(${CMAKE_CURRENT_SOURCE_DIR}/learning.cmake)

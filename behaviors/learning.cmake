@@ -1,0 +1,2 @@
+# Sources of single-shot learning, added to robosched_behaviors.
+target_sources(robosched_behaviors PRIVATE)

@@ -1,0 +1,16 @@
+# Warning and sanitizer flags shared by every robosched target.
+add_library(robosched_options INTERFACE)
+target_compile_options(robosched_options INTERFACE -Wall -Wextra -Werror -Wpedantic)
+if(ROBOSCHED_SANITIZE)
+  target_compile_options(robosched_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                     -fno-sanitize-recover=all)
+  target_link_options(robosched_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# robosched_add_library(NAME SOURCES ...) declares robosched::NAME with public headers in include/.
+function(robosched_add_library name)
+  add_library(robosched_${name} ${ARGN})
+  add_library(robosched::${name} ALIAS robosched_${name})
+  target_include_directories(robosched_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(robosched_${name} PRIVATE robosched_options)
+endfunction()

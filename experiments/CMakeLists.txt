@@ -1,0 +1,14 @@
+# robosched::experiments (the table, sweeps) and the robosched command line.
+robosched_add_library(experiments
+  src/paper_table.cpp
+)
+target_include_directories(robosched_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(robosched_experiments PUBLIC robosched::sim)
+
+add_executable(robosched
+  src/core_commands.cpp
+  src/learn_stub.cpp
+  src/main.cpp
+)
+target_compile_definitions(robosched PRIVATE ROBOSCHED_EXPERIMENTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(robosched PRIVATE robosched::experiments CLI11::CLI11 robosched_options)

@@ -1,0 +1,107 @@
+#pragma once
+/// @file kernel.hpp
+/// The scheduler kernel: the process table, resource ownership and process status. Only the
+/// kernel changes them; the simulator and executors ask, the kernel decides.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robosched/behaviors/behavior.hpp"
+#include "robosched/scheduler/status.hpp"
+
+namespace robosched {
+
+/// A behavior as the kernel runs it: the machine plus its scheduling parameters.
+struct BehaviorEntry {
+  const Behavior* behavior = nullptr;  ///< Not owned; outlives the kernel.
+  int priority = 0;                    ///< Lower number = higher priority.
+  int instance_limit = -1;             ///< Live processes at once; -1 = unlimited.
+};
+
+/// A process: an instance of a behavior with its own logical state. Copyable value.
+struct Process {
+  ProcessId id = kNoProcess;
+  std::size_t behavior = 0;  ///< Index into the kernel's behaviors.
+  int instance = 0;          ///< 1-based count of processes of this behavior.
+  std::string name;          ///< "<behavior>#<instance>".
+  std::size_t state = 0;
+  ProcessStatus status = ProcessStatus::kBlocked;
+  /// The transition whose action has begun and is not complete (running or interrupted).
+  std::optional<std::size_t> current_transition;
+  std::map<std::string, ResourceIndex> bindings;  ///< Condition ref -> resource.
+};
+
+/// The process table and resource ownership. Not copyable (behaviors are referenced).
+class Kernel {
+ public:
+  Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resources);
+  Kernel(const Kernel&) = delete;
+  Kernel& operator=(const Kernel&) = delete;
+
+  // ---- resources -------------------------------------------------------------------------
+  /// An observer reports a new resource; returns its index.
+  ResourceIndex AddResource(Resource r);
+  const std::vector<Resource>& resources() const { return resources_; }
+  ProcessId owner(ResourceIndex r) const { return owners_[r]; }
+  /// Index of a resource by id, or nullopt.
+  std::optional<ResourceIndex> Find(const std::string& id) const;
+  /// Updates where an object is (after it was moved by the robot).
+  void SetResourcePose(ResourceIndex r, const Pose& pose);
+
+  // ---- processes -------------------------------------------------------------------------
+  const std::vector<BehaviorEntry>& behaviors() const { return behaviors_; }
+  const std::vector<Process>& processes() const { return processes_; }
+  const Process& process(ProcessId id) const { return processes_.at(static_cast<std::size_t>(id)); }
+  const Behavior& behavior_of(ProcessId id) const { return *behaviors_[process(id).behavior].behavior; }
+  /// Creates every process whose start conditions free resources can satisfy now, behaviors in
+  /// declared order, each up to its instance limit. The non-preemptive resources matched are
+  /// bound to (locked by) the new process at once. Returns the new ids in creation order.
+  std::vector<ProcessId> SpawnProcesses();
+
+  /// The transition the process would run next and how its conditions stand: the interrupted
+  /// transition if one is in progress, else the first outgoing transition that can run
+  /// (Eq. 1), else the first that is ready (Eq. 2), else the first (blocked).
+  struct NextTransition {
+    std::size_t transition = 0;
+    ConditionCheck check;
+  };
+  NextTransition Next(ProcessId id) const;
+  /// Status from Next(): kReady if Eq. (2) holds, kBlocked otherwise (for a live process).
+  ProcessStatus EvaluateStatus(ProcessId id) const;
+  /// Sets a live process's list (ready/blocked) or makes it the active process.
+  void SetStatus(ProcessId id, ProcessStatus status);
+
+  /// Acquires what the next transition needs (Eq. 1 must hold) and marks it begun. Preemptive
+  /// resources held by others must have been withdrawn first. Returns the transition index.
+  std::size_t BeginTransition(ProcessId id);
+  /// Completes the current transition; on a final state the process terminates, releases all
+  /// it holds and the applied-behavior count of its objects is incremented. Returns true when
+  /// the process terminated.
+  bool CompleteTransition(ProcessId id);
+  /// Withdraws the preemptive resources (arm, gripper) of a process.
+  void WithdrawPreemptive(ProcessId id);
+  /// Resources a process holds, in index order.
+  std::vector<ResourceIndex> Held(ProcessId id) const;
+  /// The resource a condition ref of the process is bound to, if any.
+  std::optional<ResourceIndex> Bound(ProcessId id, const std::string& ref) const;
+
+  /// Live processes of a behavior.
+  int LiveInstances(std::size_t behavior) const;
+  /// True when every process is terminated.
+  bool AllTerminated() const;
+  /// One line per blocked condition of a process: what it waits for and who holds it.
+  std::vector<std::string> DescribeWait(ProcessId id) const;
+
+ private:
+  ResourceView View() const { return {resources_, owners_}; }
+  std::vector<BehaviorEntry> behaviors_;
+  std::vector<Resource> resources_;
+  std::vector<ProcessId> owners_;
+  std::vector<Process> processes_;
+  std::vector<int> instances_created_;
+  mutable StatusWorkspace ws_;
+};
+
+}  // namespace robosched

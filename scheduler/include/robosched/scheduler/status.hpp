@@ -1,0 +1,64 @@
+#pragma once
+/// @file status.hpp
+/// Process status from Equations (1) and (2) of the paper, with grouped identical conditions
+/// and a bipartite assignment when groups can match the same resource.
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "robosched/behaviors/condition.hpp"
+
+namespace robosched {
+
+/// Index of a process in the process table.
+using ProcessId = int;
+/// Index of a resource in the resource table.
+using ResourceIndex = std::size_t;
+/// No owner / no process.
+inline constexpr ProcessId kNoProcess = -1;
+/// Marks a condition left without a resource in an assignment.
+inline constexpr ResourceIndex kUnassigned = static_cast<ResourceIndex>(-1);
+
+/// The four process lists of Sec. 2.2.
+enum class ProcessStatus { kReady, kBlocked, kActive, kTerminated };
+const char* ToString(ProcessStatus s);
+
+/// What a process may use: the resource table and who holds each resource.
+struct ResourceView {
+  std::span<const Resource> resources;
+  std::span<const ProcessId> owners;  ///< kNoProcess where free.
+};
+
+/// The result of checking one transition's conditions for one process.
+struct ConditionCheck {
+  bool can_run = false;  ///< Equation (1): held + free resources satisfy every condition.
+  bool ready = false;    ///< Equation (2): also counting preemptive resources held by others.
+  /// Per condition, the resource chosen (held first, then free, then withdrawable);
+  /// kUnassigned where nothing is available. From Eq. (1) if it holds, else from Eq. (2).
+  std::vector<ResourceIndex> assignment;
+  /// Conditions that could not be satisfied even by Eq. (2), for reports.
+  std::vector<std::size_t> unmatched;
+  bool used_matching = false;  ///< True when groups overlapped and bipartite matching decided.
+};
+
+/// Scratch buffers reused across evaluations (keeps the hot path allocation-free).
+struct StatusWorkspace {
+  std::vector<std::vector<ResourceIndex>> candidates;
+  std::vector<int> match_of_resource;
+  std::vector<int> visit_mark;
+  std::vector<int> group_of_condition;
+  std::vector<int> claimed_by_group;
+  int visit_epoch = 0;
+};
+
+/// Checks `conditions` for process `self` (which holds the resources whose owner is `self`).
+/// `bindings` restrict conditions with a bound ref to that resource. With `spawning` set, the
+/// check is for creating a process: non-preemptive resources must be free.
+ConditionCheck CheckConditions(std::span<const Condition> conditions,
+                               const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
+                               const ResourceView& view, StatusWorkspace& ws);
+
+}  // namespace robosched

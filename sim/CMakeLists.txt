@@ -1,0 +1,8 @@
+# robosched::sim: event engine, simulated robot and world, scenario files.
+robosched_add_library(sim
+  src/motion_model.cpp
+  src/scenario.cpp
+  src/sim_time.cpp
+  src/simulator.cpp
+)
+target_link_libraries(robosched_sim PUBLIC robosched::scheduler robosched::behaviors)

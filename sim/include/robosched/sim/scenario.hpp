@@ -1,0 +1,63 @@
+#pragma once
+/// @file scenario.hpp
+/// A workcell scenario: robot, deploy areas, objects (with arrival times), behaviors and the
+/// scheduler settings. The file schema is documented in docs/scenario-format.md.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robosched/behaviors/behavior.hpp"
+#include "robosched/sim/motion_model.hpp"
+
+namespace robosched {
+
+/// A deploy area: a row of slots along its local x axis where held objects are set down.
+struct DeployArea {
+  std::string id;
+  Pose pose;              ///< Pose of slot 0 (object pose when deposited there).
+  int slots = 1;
+  double pitch_m = 0.1;   ///< Distance between neighbouring slots along local x.
+  /// World pose of an object deposited in slot i.
+  Pose SlotPose(int i) const;
+};
+
+/// An object with the time an observer reports it.
+struct ScenarioObject {
+  Resource resource;
+  double arrival_s = 0.0;
+};
+
+/// A behavior with its scheduling parameters.
+struct ScenarioBehavior {
+  std::shared_ptr<const Behavior> behavior;
+  int priority = 0;          ///< Lower number = higher priority.
+  int instance_limit = -1;   ///< -1 = unlimited.
+  std::string source;        ///< File it came from (for messages).
+};
+
+/// Where a newly created process queues when its arrival coincides with an RR slice expiry.
+enum class RrArrivalOrder { kBeforePreempted, kAfterPreempted };
+
+/// Everything the simulator needs to run one episode. Copyable value.
+struct Scenario {
+  std::string name;
+  std::string source;  ///< File path (for messages).
+  Pose home;           ///< TCP home pose; the arm resource's pose.
+  RobotLimits limits;
+  std::vector<DeployArea> deploy_areas;
+  std::vector<ScenarioObject> objects;
+  std::vector<ScenarioBehavior> behaviors;
+  std::string scheduler = "fcfs";
+  double quantum_s = 0.0;
+  RrArrivalOrder rr_arrival_order = RrArrivalOrder::kBeforePreempted;
+  double max_time_s = 1e7;  ///< Simulated-time limit; reaching it ends the run with a report.
+};
+
+/// Loads a scenario file; behavior files are resolved relative to it. Throws InputError.
+Scenario LoadScenario(const std::string& path);
+/// Parses scenario text; `source` names it in errors and relative paths resolve from `base_dir`.
+Scenario ParseScenario(const std::string& text, const std::string& source, const std::string& base_dir);
+
+}  // namespace robosched

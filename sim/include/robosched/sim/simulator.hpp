@@ -1,0 +1,101 @@
+#pragma once
+/// @file simulator.hpp
+/// The discrete-event simulator: runs a scenario's behaviors as processes under a scheduling
+/// policy on a simulated robot and reports the schedule and the paper's metrics.
+///
+/// Phase order inside one instant (events at the same time): object arrivals, then robot
+/// completions (a context switch or an action finishing), then time-slice expiries, then one
+/// dispatch: processes are created, statuses refreshed and the policy decides. Within a phase,
+/// events run in the order they were scheduled.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robosched/scheduler/policy.hpp"
+#include "robosched/sim/motion_model.hpp"
+#include "robosched/sim/scenario.hpp"
+#include "robosched/sim/sim_time.hpp"
+
+namespace robosched {
+
+/// One line of the event trace.
+struct TraceEvent {
+  SimTime time;
+  std::string process;   ///< Process name, or empty for world events.
+  std::string behavior;  ///< Behavior name, or empty.
+  std::string event;     ///< created, active, transition_start, transition_done, preempted,
+                         ///< slice_expired, blocked, ready, deploy, regrasp, restore, switch,
+                         ///< terminated, arrival, stuck
+  std::string detail;
+};
+
+/// Per-process metrics (seconds).
+struct ProcessMetrics {
+  std::string process;
+  std::string behavior;
+  SimTime ready;         ///< Created (first ready).
+  SimTime first_active;  ///< First dispatched.
+  SimTime terminated;
+  SimTime ready_total;   ///< All time ready but not active (textbook waiting time).
+  SimTime active_total;  ///< All time active (including its restore moves).
+  SimTime blocked_total;
+  int preemptions = 0;
+  bool finished = false;
+  SimTime flow() const { return terminated - ready; }        ///< Turnaround.
+  SimTime wait() const { return first_active - ready; }      ///< Paper's t_wait.
+};
+
+/// One change of the active process and what it cost the robot.
+struct ContextSwitch {
+  SimTime time;
+  std::string from, to;
+  SimTime deploy;   ///< Moving the held object to a deploy slot and releasing it.
+  SimTime regrasp;  ///< Moving to the new process's deployed object and grasping it.
+  SimTime restore;  ///< Moving to the new process's saved pose (or its first pose).
+};
+
+/// Why the run ended.
+enum class RunOutcome { kCompleted, kStuck, kTimeLimit };
+
+/// The result of one episode.
+struct RunResult {
+  std::string scheduler;
+  RunOutcome outcome = RunOutcome::kCompleted;
+  std::vector<ProcessMetrics> processes;  ///< In creation order.
+  std::vector<ContextSwitch> switches;
+  std::vector<TraceEvent> trace;          ///< Empty unless SimOptions::record_trace.
+  std::vector<std::string> report;        ///< Stuck/time-limit report: who waits for what.
+  SimTime total;          ///< First process ready -> last terminated.
+  SimTime end_time;       ///< Simulated time when the run ended.
+  SimTime task_motion;    ///< Robot time spent in task actions.
+  SimTime switch_motion;  ///< Robot time spent in context-switch work.
+  std::size_t events = 0; ///< Events processed.
+
+  int context_switches() const { return static_cast<int>(switches.size()); }
+  double mean_flow_s() const;
+  double mean_wait_s() const;
+  double mean_ready_total_s() const;
+};
+
+/// Checks run after every event when enabled (randomized invariant tests).
+struct InvariantViolation : std::logic_error {
+  using std::logic_error::logic_error;
+};
+
+/// Options of one run.
+struct SimOptions {
+  bool record_trace = false;
+  bool check_invariants = false;  ///< Throw InvariantViolation when an invariant breaks.
+  const MotionModel* motion = nullptr;  ///< nullptr: straight-line model from the scenario.
+};
+
+/// Runs one episode of `scenario` under `policy`. Deterministic: the same inputs give the
+/// same result, bit for bit.
+RunResult Simulate(const Scenario& scenario, const SchedulingPolicy& policy, const SimOptions& options = {});
+
+/// Renders the trace as CSV with header time_s,process,behavior,event,detail.
+std::string TraceToCsv(const std::vector<TraceEvent>& trace);
+
+}  // namespace robosched

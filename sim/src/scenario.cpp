@@ -1,0 +1,196 @@
+#include "robosched/sim/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <set>
+
+#include "robosched/behaviors/behavior_io.hpp"
+#include "robosched/behaviors/object_io.hpp"
+#include "robosched/behaviors/yaml_fields.hpp"
+#include "robosched/scheduler/policy.hpp"
+
+namespace robosched {
+
+Pose DeployArea::SlotPose(int i) const {
+  Pose p = pose;
+  p.position = pose.Apply(Eigen::Vector3d(pitch_m * i, 0.0, 0.0));
+  return p;
+}
+
+namespace {
+
+void ReadJobs(const std::string& src, const YAML::Node& jobs, Scenario& s) {
+  yaml::ExpectSequence(src, jobs, "jobs");
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const std::string f = fmt::format("jobs[{}]", i);
+    const YAML::Node j = jobs[i];
+    yaml::ExpectMap(src, j, f, {"id", "arrival_s", "burst_s", "priority"});
+    const std::string id = yaml::String(src, yaml::Required(src, j, "id", f + ".id"), f + ".id");
+    if (!ids.insert(id).second) yaml::Fail(src, j["id"], f + ".id", fmt::format("job id '{}' used twice", id));
+    const double arrival = j["arrival_s"] ? yaml::NonNegative(src, j["arrival_s"], f + ".arrival_s") : 0.0;
+    const double burst = yaml::NonNegative(src, yaml::Required(src, j, "burst_s", f + ".burst_s"), f + ".burst_s");
+    const int priority = j["priority"] ? yaml::Integer(src, j["priority"], f + ".priority") : 0;
+    // A job is a behavior with one abstract action that needs its job token and the arm.
+    BehaviorBuilder b(id);
+    const std::size_t s0 = b.AddState("waiting");
+    const std::size_t s1 = b.AddState("done", true);
+    b.SetInitial(s0);
+    Transition t;
+    t.from = s0;
+    t.to = s1;
+    Condition token;
+    token.ref = "job";
+    token.type = "job";
+    token.features.push_back({"id", FeatureRequirement::Op::kEquals, id, 0, 0, {}});
+    token.applied.push_back({id, 0, 0});
+    Condition arm;
+    arm.ref = "arm";
+    arm.type = "arm";
+    t.conditions = {token, arm};
+    t.action.fixed_duration_s = burst;
+    b.AddTransition(t);
+    ScenarioBehavior sb;
+    sb.behavior = std::make_shared<const Behavior>(std::move(b).Build());
+    sb.priority = priority;
+    sb.source = src;
+    s.behaviors.push_back(sb);
+    ScenarioObject obj;
+    obj.resource.id = id;
+    obj.resource.type = "job";
+    obj.resource.features["id"] = id;
+    obj.arrival_s = arrival;
+    s.objects.push_back(obj);
+  }
+}
+
+}  // namespace
+
+Scenario ParseScenario(const std::string& text, const std::string& src, const std::string& base_dir) {
+  const YAML::Node root = yaml::LoadText(text, src);
+  yaml::ExpectMap(src, root, "",
+                  {"name", "robot", "deploy_areas", "objects", "behaviors", "jobs", "scheduler", "quantum_s",
+                   "rr_arrival_order", "max_time_s"});
+  Scenario s;
+  s.source = src;
+  s.name = root["name"] ? yaml::String(src, root["name"], "name") : std::filesystem::path(src).stem().string();
+  const bool has_jobs = static_cast<bool>(root["jobs"]);
+  // Abstract jobs default to zero switch cost: a classic CPU-scheduling simulator.
+  s.limits = RobotLimits{0.0, 0.0, 0.0, 0.0};
+  if (!has_jobs) s.limits = RobotLimits{};
+  if (const YAML::Node r = root["robot"]) {
+    yaml::ExpectMap(src, r, "robot",
+                    {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s", "release_s"});
+    if (r["home"]) s.home = yaml::ReadPose(src, r["home"], "robot.home");
+    if (r["linear_speed_m_per_s"]) {
+      s.limits.linear_speed_m_per_s = yaml::Positive(src, r["linear_speed_m_per_s"], "robot.linear_speed_m_per_s");
+    }
+    if (r["angular_speed_rad_per_s"]) {
+      s.limits.angular_speed_rad_per_s =
+          yaml::Positive(src, r["angular_speed_rad_per_s"], "robot.angular_speed_rad_per_s");
+    }
+    if (r["grasp_s"]) s.limits.grasp_s = yaml::NonNegative(src, r["grasp_s"], "robot.grasp_s");
+    if (r["release_s"]) s.limits.release_s = yaml::NonNegative(src, r["release_s"], "robot.release_s");
+  }
+  if (const YAML::Node d = root["deploy_areas"]) {
+    yaml::ExpectSequence(src, d, "deploy_areas");
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const std::string f = fmt::format("deploy_areas[{}]", i);
+      yaml::ExpectMap(src, d[i], f, {"id", "pose", "slots", "pitch_m"});
+      DeployArea a;
+      a.id = yaml::String(src, yaml::Required(src, d[i], "id", f + ".id"), f + ".id");
+      a.pose = yaml::ReadPose(src, yaml::Required(src, d[i], "pose", f + ".pose"), f + ".pose");
+      if (d[i]["slots"]) {
+        a.slots = yaml::Integer(src, d[i]["slots"], f + ".slots");
+        if (a.slots < 1) yaml::Fail(src, d[i]["slots"], f + ".slots", "expected at least 1 slot");
+      }
+      if (d[i]["pitch_m"]) a.pitch_m = yaml::NonNegative(src, d[i]["pitch_m"], f + ".pitch_m");
+      s.deploy_areas.push_back(a);
+    }
+  }
+  std::set<std::string> ids = {"arm", "gripper"};
+  if (const YAML::Node objs = root["objects"]) {
+    yaml::ExpectSequence(src, objs, "objects");
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+      const std::string f = fmt::format("objects[{}]", i);
+      ScenarioObject o;
+      o.resource = ParseObject(objs[i], src, f, {"arrival_s"});
+      if (objs[i]["arrival_s"]) o.arrival_s = yaml::NonNegative(src, objs[i]["arrival_s"], f + ".arrival_s");
+      if (!ids.insert(o.resource.id).second) {
+        yaml::Fail(src, objs[i]["id"], f + ".id", fmt::format("resource id '{}' used twice", o.resource.id));
+      }
+      s.objects.push_back(o);
+    }
+  }
+  if (const YAML::Node bs = root["behaviors"]) {
+    yaml::ExpectSequence(src, bs, "behaviors");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < bs.size(); ++i) {
+      const std::string f = fmt::format("behaviors[{}]", i);
+      yaml::ExpectMap(src, bs[i], f, {"file", "priority", "instance_limit"});
+      ScenarioBehavior sb;
+      const std::string file = yaml::String(src, yaml::Required(src, bs[i], "file", f + ".file"), f + ".file");
+      const std::filesystem::path path = std::filesystem::path(base_dir) / file;
+      if (!std::filesystem::exists(path)) {
+        yaml::Fail(src, bs[i]["file"], f + ".file", fmt::format("behavior file '{}' not found", path.string()));
+      }
+      sb.behavior = std::make_shared<const Behavior>(LoadBehavior(path.string()));
+      sb.source = path.string();
+      if (bs[i]["priority"]) sb.priority = yaml::Integer(src, bs[i]["priority"], f + ".priority");
+      if (bs[i]["instance_limit"]) {
+        sb.instance_limit = yaml::Integer(src, bs[i]["instance_limit"], f + ".instance_limit");
+        if (sb.instance_limit < 1) {
+          yaml::Fail(src, bs[i]["instance_limit"], f + ".instance_limit", "expected at least 1");
+        }
+      }
+      if (!names.insert(sb.behavior->name()).second) {
+        yaml::Fail(src, bs[i], f, fmt::format("behavior '{}' listed twice", sb.behavior->name()));
+      }
+      s.behaviors.push_back(sb);
+    }
+  }
+  if (has_jobs) {
+    if (root["behaviors"]) yaml::Fail(src, root["jobs"], "jobs", "use either jobs or behaviors, not both");
+    ReadJobs(src, root["jobs"], s);
+  }
+  if (s.behaviors.empty()) yaml::Fail(src, root, "behaviors", "a scenario needs behaviors or jobs");
+  if (root["scheduler"]) {
+    s.scheduler = yaml::String(src, root["scheduler"], "scheduler");
+    bool known = false;
+    for (const char* n : kPolicyNames) known = known || s.scheduler == n;
+    if (!known) {
+      yaml::Fail(src, root["scheduler"], "scheduler",
+                 fmt::format("unknown scheduler '{}'; expected ps, ps-np, sjf, srtf, rr or fcfs", s.scheduler));
+    }
+  }
+  if (root["quantum_s"]) s.quantum_s = yaml::Positive(src, root["quantum_s"], "quantum_s");
+  if (s.scheduler == "rr" && !(s.quantum_s > 0.0)) {
+    yaml::Fail(src, root["scheduler"], "quantum_s", "scheduler rr needs quantum_s > 0");
+  }
+  if (root["rr_arrival_order"]) {
+    const std::string o = yaml::String(src, root["rr_arrival_order"], "rr_arrival_order");
+    if (o == "before_preempted") {
+      s.rr_arrival_order = RrArrivalOrder::kBeforePreempted;
+    } else if (o == "after_preempted") {
+      s.rr_arrival_order = RrArrivalOrder::kAfterPreempted;
+    } else {
+      yaml::Fail(src, root["rr_arrival_order"], "rr_arrival_order",
+                 fmt::format("expected before_preempted or after_preempted, got '{}'", o));
+    }
+  }
+  if (root["max_time_s"]) s.max_time_s = yaml::Positive(src, root["max_time_s"], "max_time_s");
+  return s;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "(file)", "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseScenario(ss.str(), path, std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace robosched

@@ -1,0 +1,755 @@
+#include "robosched/sim/simulator.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+
+#include "robosched/scheduler/kernel.hpp"
+#include "robosched/sim/event_queue.hpp"
+
+namespace robosched {
+
+double RunResult::mean_flow_s() const {
+  if (processes.empty()) return 0.0;
+  double s = 0.0;
+  for (const auto& p : processes) s += p.flow().seconds();
+  return s / static_cast<double>(processes.size());
+}
+
+double RunResult::mean_wait_s() const {
+  if (processes.empty()) return 0.0;
+  double s = 0.0;
+  for (const auto& p : processes) s += p.wait().seconds();
+  return s / static_cast<double>(processes.size());
+}
+
+double RunResult::mean_ready_total_s() const {
+  if (processes.empty()) return 0.0;
+  double s = 0.0;
+  for (const auto& p : processes) s += p.ready_total.seconds();
+  return s / static_cast<double>(processes.size());
+}
+
+std::string TraceToCsv(const std::vector<TraceEvent>& trace) {
+  std::string out = "time_s,process,behavior,event,detail\n";
+  for (const auto& e : trace) {
+    std::string detail = e.detail;
+    if (detail.find_first_of(",\"") != std::string::npos) {
+      std::string q = "\"";
+      for (char c : detail) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+      detail = q + "\"";
+    }
+    out += fmt::format("{},{},{},{},{}\n", FormatSeconds(e.time), e.process, e.behavior, e.event, detail);
+  }
+  return out;
+}
+
+namespace {
+
+void Demand(bool ok, const char* what) {
+  if (!ok) {
+    fmt::print(stderr, "robosched: broken invariant: {}\n", what);
+    std::abort();
+  }
+}
+
+/// A task action realised in world coordinates and timed by the motion model.
+struct TimedPath {
+  bool abstract = false;
+  std::vector<Pose> poses;
+  std::vector<std::int64_t> arrive;  ///< ns from the action start when sample k is reached
+  std::vector<std::int64_t> depart;  ///< ns when the robot leaves sample k (after tool dwell)
+  struct Tool {
+    std::int64_t at = 0;  ///< Effect time (end of the dwell).
+    ToolCommand::Kind kind = ToolCommand::Kind::kOpen;
+    std::optional<ResourceIndex> object;
+  };
+  std::vector<Tool> tools;
+  std::int64_t duration = 0;
+
+  Pose PoseAt(std::int64_t t) const {
+    if (poses.empty()) return {};
+    if (t <= arrive.front()) return poses.front();
+    // Last sample whose arrival is <= t.
+    auto it = std::upper_bound(arrive.begin(), arrive.end(), t);
+    const std::size_t k = static_cast<std::size_t>(it - arrive.begin()) - 1;
+    if (k + 1 >= poses.size() || t <= depart[k]) return poses[k];
+    const double span = static_cast<double>(arrive[k + 1] - depart[k]);
+    const double s = span > 0 ? static_cast<double>(t - depart[k]) / span : 1.0;
+    return Interpolate(poses[k], poses[k + 1], s);
+  }
+};
+
+enum class Place { kAbsent, kScene, kGripper, kDeployed };
+
+struct ProcCtx {
+  std::optional<TimedPath> path;
+  std::int64_t progress = 0;  ///< ns into the current action.
+  std::size_t next_tool = 0;
+  std::optional<Pose> saved_pose;
+  struct Deployed {
+    ResourceIndex object = 0;
+    std::size_t area = 0;
+    int slot = 0;
+    Pose offset;  ///< Object pose relative to the TCP while grasped.
+  };
+  std::optional<Deployed> deployed;
+  std::map<std::string, Pose> frame_poses;  ///< Pose of each bound ref when it was first bound.
+  std::vector<std::int64_t> nominal;        ///< Nominal duration of each transition (ns).
+  std::uint64_t stamp = 0;
+  bool restamped = false;
+  ProcessStatus last_status = ProcessStatus::kReady;
+  SimTime since;
+  ProcessMetrics m;
+};
+
+enum class Mode { kIdle, kSwitching, kRunning };
+
+enum class EventKind { kArrival = 0, kRobotDone = 1, kSliceExpiry = 2 };
+struct SimEvent {
+  EventKind kind = EventKind::kArrival;
+  std::size_t object = 0;        ///< kArrival: index into scenario objects.
+  std::uint64_t generation = 0;  ///< kRobotDone / kSliceExpiry: stale if it differs.
+};
+
+class Engine {
+ public:
+  Engine(const Scenario& sc, const SchedulingPolicy& policy, const SimOptions& opt)
+      : sc_(sc), policy_(policy), opt_(opt), default_motion_(sc.limits),
+        motion_(opt.motion ? opt.motion : &default_motion_), kernel_(MakeEntries(sc), RobotResources(sc)) {
+    result_.scheduler = policy.name();
+    for (const auto& a : sc.deploy_areas) slots_.emplace_back(static_cast<std::size_t>(a.slots), std::nullopt);
+    tcp_ = sc.home;
+  }
+
+  RunResult Run() {
+    for (std::size_t i = 0; i < sc_.objects.size(); ++i) {
+      queue_.Push(SimTime::Seconds(sc_.objects[i].arrival_s), SimEvent{EventKind::kArrival, i, 0});
+    }
+    const SimTime limit = SimTime::Seconds(sc_.max_time_s);
+    constexpr std::size_t kMaxEvents = 50'000'000;
+    std::vector<EventQueue<SimEvent>::Entry> batch;
+    while (!queue_.empty()) {
+      if (queue_.Top().time > limit || result_.events > kMaxEvents) {
+        result_.outcome = RunOutcome::kTimeLimit;
+        break;
+      }
+      now_ = queue_.Top().time;
+      batch.clear();
+      while (!queue_.empty() && queue_.Top().time == now_) batch.push_back(queue_.Pop());
+      std::stable_sort(batch.begin(), batch.end(), [](const auto& a, const auto& b) {
+        return static_cast<int>(a.payload.kind) < static_cast<int>(b.payload.kind);
+      });
+      for (const auto& e : batch) {
+        ++result_.events;
+        Handle(e.payload);
+      }
+      Dispatch();
+      if (opt_.check_invariants) CheckInvariants();
+    }
+    Finish();
+    return std::move(result_);
+  }
+
+ private:
+  static std::vector<BehaviorEntry> MakeEntries(const Scenario& sc) {
+    std::vector<BehaviorEntry> out;
+    for (const auto& b : sc.behaviors) out.push_back({b.behavior.get(), b.priority, b.instance_limit});
+    return out;
+  }
+  static std::vector<Resource> RobotResources(const Scenario& sc) {
+    Resource arm;
+    arm.id = "arm";
+    arm.type = "arm";
+    arm.kind = ResourceKind::kRobotComponent;
+    arm.preemptive = true;
+    arm.pose = sc.home;
+    Resource gripper = arm;
+    gripper.id = "gripper";
+    gripper.type = "gripper";
+    return {arm, gripper};
+  }
+
+  void Trace(ProcessId p, const char* event, std::string detail = {}) {
+    if (!opt_.record_trace) return;
+    TraceEvent e;
+    e.time = now_;
+    if (p != kNoProcess) {
+      e.process = kernel_.process(p).name;
+      e.behavior = kernel_.behavior_of(p).name();
+    }
+    e.event = event;
+    e.detail = std::move(detail);
+    result_.trace.push_back(std::move(e));
+  }
+
+  ProcCtx& Ctx(ProcessId p) { return ctx_.at(static_cast<std::size_t>(p)); }
+
+  // ---- status bookkeeping -----------------------------------------------------------------
+  void SetStatus(ProcessId p, ProcessStatus s) {
+    ProcCtx& c = Ctx(p);
+    const SimTime spent = now_ - c.since;
+    switch (c.last_status) {
+      case ProcessStatus::kReady:
+        c.m.ready_total += spent;
+        break;
+      case ProcessStatus::kActive:
+        c.m.active_total += spent;
+        break;
+      case ProcessStatus::kBlocked:
+        c.m.blocked_total += spent;
+        break;
+      case ProcessStatus::kTerminated:
+        break;
+    }
+    c.since = now_;
+    if (s != c.last_status && s != ProcessStatus::kActive && s != ProcessStatus::kTerminated) {
+      Trace(p, s == ProcessStatus::kReady ? "ready" : "blocked");
+    }
+    if (s == ProcessStatus::kReady && c.last_status != ProcessStatus::kReady && !c.restamped) Stamp(p);
+    c.last_status = s;
+    if (s != ProcessStatus::kTerminated) kernel_.SetStatus(p, s);
+  }
+  void Stamp(ProcessId p) { Ctx(p).stamp = next_stamp_++; }
+
+  // ---- geometry -----------------------------------------------------------------------------
+  Pose RefPose(ProcessId p, const std::string& ref) {
+    ProcCtx& c = Ctx(p);
+    auto it = c.frame_poses.find(ref);
+    if (it != c.frame_poses.end()) return it->second;
+    if (auto r = kernel_.Bound(p, ref)) {
+      const Pose pose = kernel_.resources()[*r].pose;
+      if (!kernel_.resources()[*r].preemptive) c.frame_poses[ref] = pose;
+      return pose;
+    }
+    return Pose::Identity();
+  }
+
+  /// Frame of an action given a resolver from condition refs to poses.
+  template <typename Resolve>
+  static Frame BuildFrame(const FrameSpec& fs, Resolve resolve) {
+    switch (fs.kind) {
+      case FrameSpec::Kind::kWorld:
+        return Frame{};
+      case FrameSpec::Kind::kObject:
+        return Frame::FromPose(resolve(fs.from));
+      case FrameSpec::Kind::kTransfer:
+        return TransferFrame(resolve(fs.from).position, fs.from_hull_m, resolve(fs.to).position, fs.to_hull_m);
+    }
+    return Frame{};
+  }
+
+  template <typename Resolve>
+  TimedPath MakePath(const Transition& t, Resolve resolve, const std::map<std::string, ResourceIndex>* refs) {
+    TimedPath path;
+    const Action& a = t.action;
+    if (a.IsAbstract()) {
+      path.abstract = true;
+      path.duration = SimTime::Seconds(*a.fixed_duration_s).ns();
+      return path;
+    }
+    const Frame frame = BuildFrame(a.frame, resolve);
+    const auto& samples = a.segment.samples;
+    path.poses.reserve(samples.size());
+    for (const auto& s : samples) path.poses.push_back(frame.ToWorld(s.pose));
+    std::int64_t t_ns = 0;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      if (k > 0) {
+        t_ns += motion_->StepDuration(path.poses[k - 1], path.poses[k], samples[k].t_s - samples[k - 1].t_s).ns();
+      }
+      path.arrive.push_back(t_ns);
+      for (const auto& tc : a.tools) {
+        if (tc.sample != k) continue;
+        t_ns += SimTime::Seconds(tc.kind == ToolCommand::Kind::kClose ? sc_.limits.grasp_s : sc_.limits.release_s).ns();
+        TimedPath::Tool tool{t_ns, tc.kind, std::nullopt};
+        if (refs && !tc.object.empty()) {
+          auto it = refs->find(tc.object);
+          if (it != refs->end()) tool.object = it->second;
+        }
+        path.tools.push_back(tool);
+      }
+      path.depart.push_back(t_ns);
+    }
+    path.duration = t_ns;
+    return path;
+  }
+
+  /// Nominal durations of every transition of a new process (SJF/SRTF job length), with
+  /// unbound refs resolved to the first matching resource.
+  std::vector<std::int64_t> Nominal(ProcessId p) {
+    const Behavior& beh = kernel_.behavior_of(p);
+    std::vector<std::int64_t> out;
+    for (const auto& t : beh.transitions()) {
+      auto resolve = [&](const std::string& ref) -> Pose {
+        if (kernel_.Bound(p, ref) || Ctx(p).frame_poses.count(ref)) return RefPose(p, ref);
+        for (const auto& c : t.conditions) {
+          if (c.ref != ref) continue;
+          if (c.type == "arm") return sc_.home;
+          for (const auto& r : kernel_.resources()) {
+            if (Match(c, r)) return r.pose;
+          }
+        }
+        return Pose::Identity();
+      };
+      out.push_back(MakePath(t, resolve, nullptr).duration);
+    }
+    return out;
+  }
+
+  /// Remaining nominal time: the rest of the current action plus the first-outgoing chain.
+  std::int64_t Remaining(ProcessId p) {
+    const Process& proc = kernel_.process(p);
+    const Behavior& beh = kernel_.behavior_of(p);
+    ProcCtx& c = Ctx(p);
+    std::int64_t rem = 0;
+    std::size_t state = proc.state;
+    if (proc.current_transition && c.path) {
+      std::int64_t progress = c.progress;
+      if (p == active_ && mode_ == Mode::kRunning) progress += (now_ - action_start_).ns();
+      rem += c.path->duration - progress;
+      state = beh.transitions()[*proc.current_transition].to;
+    }
+    for (std::size_t guard = 0; guard < beh.transitions().size() && !beh.IsFinal(state); ++guard) {
+      const auto out = beh.Outgoing(state);
+      if (out.empty()) break;
+      rem += c.nominal[out.front()];
+      state = beh.transitions()[out.front()].to;
+    }
+    return rem;
+  }
+
+  // ---- event handlers ----------------------------------------------------------------------
+  void Handle(const SimEvent& e) {
+    switch (e.kind) {
+      case EventKind::kArrival: {
+        const ScenarioObject& o = sc_.objects[e.object];
+        const ResourceIndex r = kernel_.AddResource(o.resource);
+        if (place_.size() <= r) place_.resize(r + 1, Place::kAbsent);
+        place_[r] = Place::kScene;
+        if (opt_.record_trace) {
+          TraceEvent t;
+          t.time = now_;
+          t.event = "arrival";
+          t.detail = o.resource.id;
+          result_.trace.push_back(t);
+        }
+        break;
+      }
+      case EventKind::kRobotDone:
+        if (e.generation != robot_gen_) break;
+        if (mode_ == Mode::kSwitching) {
+          StartAction();
+        } else if (mode_ == Mode::kRunning) {
+          FinishAction();
+        }
+        break;
+      case EventKind::kSliceExpiry:
+        if (e.generation != slice_gen_ || active_ == kNoProcess) break;
+        slice_expired_ = true;
+        Trace(active_, "slice_expired");
+        break;
+    }
+  }
+
+  void ApplyTools(ProcessId p, std::int64_t upto) {
+    ProcCtx& c = Ctx(p);
+    if (!c.path) return;
+    while (c.next_tool < c.path->tools.size() && c.path->tools[c.next_tool].at <= upto) {
+      const auto& tool = c.path->tools[c.next_tool++];
+      const Pose tcp = c.path->PoseAt(tool.at);
+      if (tool.kind == ToolCommand::Kind::kClose) {
+        if (tool.object && !held_) {
+          held_ = *tool.object;
+          held_by_ = p;
+          grasp_offset_ = tcp.Inverse() * kernel_.resources()[*tool.object].pose;
+          place_[*tool.object] = Place::kGripper;
+          Trace(p, "grasp", kernel_.resources()[*tool.object].id);
+        }
+      } else if (held_) {
+        const ResourceIndex obj = *held_;
+        kernel_.SetResourcePose(obj, tcp * grasp_offset_);
+        place_[obj] = Place::kScene;
+        held_.reset();
+        held_by_ = kNoProcess;
+        Trace(p, "release", kernel_.resources()[obj].id);
+      }
+    }
+  }
+
+  void StartAction() {
+    Demand(active_ != kNoProcess, "an action starts without an active process");
+    ProcCtx& c = Ctx(active_);
+    Demand(c.path.has_value(), "an action starts without a path");
+    mode_ = Mode::kRunning;
+    action_start_ = now_;
+    Trace(active_, c.progress > 0 ? "resume" : "transition_start",
+          fmt::format("transition {} at {} s of {} s", *kernel_.process(active_).current_transition,
+                      FormatSeconds(SimTime::Nanoseconds(c.progress)), FormatSeconds(SimTime::Nanoseconds(c.path->duration))));
+    queue_.Push(now_ + SimTime::Nanoseconds(c.path->duration - c.progress),
+                SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
+    if (auto q = policy_.quantum_ns(); q && !slice_running_) {
+      slice_running_ = true;
+      queue_.Push(now_ + SimTime::Nanoseconds(*q), SimEvent{EventKind::kSliceExpiry, 0, ++slice_gen_});
+    }
+  }
+
+  void FinishAction() {
+    const ProcessId p = active_;
+    ProcCtx& c = Ctx(p);
+    ApplyTools(p, c.path->duration);
+    if (!c.path->abstract) tcp_ = c.path->poses.back();
+    result_.task_motion += now_ - action_start_;
+    c.path.reset();
+    c.progress = 0;
+    c.next_tool = 0;
+    c.saved_pose.reset();
+    mode_ = Mode::kIdle;
+    const std::size_t t = *kernel_.process(p).current_transition;
+    if (kernel_.CompleteTransition(p)) {
+      SetStatus(p, ProcessStatus::kTerminated);
+      c.m.terminated = now_;
+      c.m.finished = true;
+      Trace(p, "terminated");
+      active_ = kNoProcess;
+      slice_running_ = false;
+      ++slice_gen_;
+      if (held_ && held_by_ == p) {  // a behavior ended holding an object: it stays in the gripper
+        Trace(p, "warning", "terminated holding an object");
+      }
+    } else {
+      Trace(p, "transition_done", fmt::format("transition {}", t));
+    }
+  }
+
+  // ---- dispatch -----------------------------------------------------------------------------
+  void Dispatch() {
+    const bool after = sc_.rr_arrival_order == RrArrivalOrder::kAfterPreempted;
+    if (slice_expired_ && after) Restamp();
+    for (ProcessId p : kernel_.SpawnProcesses()) {
+      ctx_.emplace_back();
+      ProcCtx& c = Ctx(p);
+      c.since = now_;
+      c.m.process = kernel_.process(p).name;
+      c.m.behavior = kernel_.behavior_of(p).name();
+      c.m.ready = now_;
+      c.m.first_active = SimTime::Nanoseconds(-1);
+      for (const auto& [ref, r] : kernel_.process(p).bindings) c.frame_poses[ref] = kernel_.resources()[r].pose;
+      c.nominal = Nominal(p);
+      Stamp(p);
+      if (first_ready_ < SimTime::Zero()) first_ready_ = now_;
+      std::vector<std::string> objs;
+      for (const auto& [ref, r] : kernel_.process(p).bindings) objs.push_back(ref + "=" + kernel_.resources()[r].id);
+      Trace(p, "created", fmt::format("{}", fmt::join(objs, " ")));
+    }
+    if (slice_expired_ && !after) Restamp();
+    if (mode_ == Mode::kSwitching) return;
+
+    // Refresh the lists of the processes that are not active.
+    std::vector<Candidate> cands;
+    for (const auto& proc : kernel_.processes()) {
+      if (proc.status == ProcessStatus::kTerminated || proc.id == active_) continue;
+      const ProcessStatus s = kernel_.EvaluateStatus(proc.id);
+      if (s != Ctx(proc.id).last_status) SetStatus(proc.id, s);
+      if (s == ProcessStatus::kReady) cands.push_back(MakeCandidate(proc.id));
+    }
+    bool active_can_continue = false;
+    if (active_ != kNoProcess) {
+      active_can_continue = mode_ == Mode::kRunning || kernel_.Next(active_).check.can_run;
+      if (active_can_continue) cands.push_back(MakeCandidate(active_));
+    }
+    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.id < b.id; });
+    SchedulingInput in{cands, active_can_continue ? active_ : kNoProcess, slice_expired_};
+    ProcessId chosen = policy_.Select(in);
+    const bool expired = slice_expired_;
+    slice_expired_ = false;
+    for (auto& c : ctx_) c.restamped = false;
+
+    if (chosen != kNoProcess && chosen == active_) {
+      if (expired) {  // alone in the queue: a fresh slice, no switch
+        slice_running_ = false;
+        ++slice_gen_;
+        if (mode_ == Mode::kRunning) {
+          slice_running_ = true;
+          queue_.Push(now_ + SimTime::Nanoseconds(*policy_.quantum_ns()),
+                      SimEvent{EventKind::kSliceExpiry, 0, ++slice_gen_});
+        }
+      }
+      if (mode_ == Mode::kIdle) BeginNext(chosen);
+      return;
+    }
+    if (chosen != kNoProcess && held_ && held_by_ != chosen && FreeSlot() == std::nullopt) {
+      // Nowhere to set the held object down: the holder keeps the robot.
+      if (active_ != kNoProcess && active_can_continue) {
+        Trace(active_, "no_deploy_slot", "preemption refused");
+        if (mode_ == Mode::kIdle) BeginNext(active_);
+        return;
+      }
+    }
+    if (active_ != kNoProcess) Suspend(active_, active_can_continue);
+    if (chosen == kNoProcess) return;
+    SwitchTo(chosen);
+  }
+
+  void Restamp() {
+    if (active_ == kNoProcess) return;
+    Stamp(active_);
+    Ctx(active_).restamped = true;
+  }
+
+  Candidate MakeCandidate(ProcessId p) {
+    Candidate c;
+    c.id = p;
+    c.priority = kernel_.behaviors()[kernel_.process(p).behavior].priority;
+    c.remaining_ns = Remaining(p);
+    c.queue_stamp = Ctx(p).stamp;
+    return c;
+  }
+
+  /// The active process continues with its next transition (robot idle, no switch).
+  void BeginNext(ProcessId p) {
+    PreparePath(p);
+    const Pose start = Ctx(p).path->abstract ? tcp_ : Ctx(p).path->poses.front();
+    const SimTime connect = motion_->MoveDuration(tcp_, start);
+    tcp_ = start;
+    if (connect > SimTime::Zero()) {
+      // A gap between consecutive segments is bridged as task motion.
+      result_.task_motion += connect;
+      mode_ = Mode::kSwitching;
+      queue_.Push(now_ + connect, SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
+      return;
+    }
+    StartAction();
+  }
+
+  /// Acquires the next transition's resources and realises its path in the world.
+  void PreparePath(ProcessId p) {
+    ProcCtx& c = Ctx(p);
+    if (kernel_.process(p).current_transition && c.path) return;  // interrupted: resume it
+    const std::size_t t = kernel_.BeginTransition(p);
+    const auto& tr = kernel_.behavior_of(p).transitions()[t];
+    const auto& bindings = kernel_.process(p).bindings;
+    auto resolve = [&](const std::string& ref) { return RefPose(p, ref); };
+    c.path = MakePath(tr, resolve, &bindings);
+    c.progress = 0;
+    c.next_tool = 0;
+  }
+
+  void Suspend(ProcessId p, bool could_continue) {
+    ProcCtx& c = Ctx(p);
+    if (mode_ == Mode::kRunning) {
+      c.progress += (now_ - action_start_).ns();
+      ApplyTools(p, c.progress);
+      if (!c.path->abstract) tcp_ = c.path->PoseAt(c.progress);
+      result_.task_motion += now_ - action_start_;
+      ++robot_gen_;  // cancels the pending completion
+      mode_ = Mode::kIdle;
+    }
+    if (could_continue) {
+      ++c.m.preemptions;
+      Trace(p, "preempted", fmt::format("at {} s of the action", FormatSeconds(SimTime::Nanoseconds(c.progress))));
+    }
+    c.saved_pose = tcp_;
+    kernel_.WithdrawPreemptive(p);
+    slice_running_ = false;
+    ++slice_gen_;
+    active_ = kNoProcess;
+    const ProcessStatus s = kernel_.EvaluateStatus(p);
+    SetStatus(p, s);
+  }
+
+  std::optional<std::pair<std::size_t, int>> FreeSlot() const {
+    for (std::size_t a = 0; a < slots_.size(); ++a) {
+      for (std::size_t s = 0; s < slots_[a].size(); ++s) {
+        if (!slots_[a][s]) return std::make_pair(a, static_cast<int>(s));
+      }
+    }
+    return std::nullopt;
+  }
+
+  void SwitchTo(ProcessId q) {
+    ContextSwitch sw;
+    sw.time = now_;
+    sw.from = last_dispatched_ == kNoProcess ? "" : kernel_.process(last_dispatched_).name;
+    sw.to = kernel_.process(q).name;
+    Pose tcp = tcp_;
+    // 1. Deposit an object held for another process in a free deploy slot.
+    if (held_ && held_by_ != q) {
+      const auto slot = FreeSlot();
+      Demand(slot.has_value(), "no free deploy slot");
+      const ProcessId owner = held_by_;
+      const DeployArea& area = sc_.deploy_areas[slot->first];
+      const Pose obj_pose = area.SlotPose(slot->second);
+      const Pose drop = obj_pose * grasp_offset_.Inverse();
+      sw.deploy = motion_->MoveDuration(tcp, drop) + SimTime::Seconds(sc_.limits.release_s);
+      tcp = drop;
+      kernel_.SetResourcePose(*held_, obj_pose);
+      place_[*held_] = Place::kDeployed;
+      slots_[slot->first][static_cast<std::size_t>(slot->second)] = *held_;
+      Ctx(owner).deployed = ProcCtx::Deployed{*held_, slot->first, slot->second, grasp_offset_};
+      Trace(owner, "deploy", fmt::format("{} -> {}[{}] ({} s)", kernel_.resources()[*held_].id, area.id,
+                                         slot->second, FormatSeconds(sw.deploy)));
+      held_.reset();
+      held_by_ = kNoProcess;
+    }
+    SetStatus(q, ProcessStatus::kActive);
+    active_ = q;
+    ProcCtx& c = Ctx(q);
+    if (c.m.first_active < SimTime::Zero()) c.m.first_active = now_;
+    Trace(q, "active");
+    // 2. Regrasp its deployed object.
+    if (c.deployed) {
+      const auto& d = *c.deployed;
+      const Pose obj_pose = kernel_.resources()[d.object].pose;
+      const Pose grasp = obj_pose * d.offset.Inverse();
+      sw.regrasp = motion_->MoveDuration(tcp, grasp) + SimTime::Seconds(sc_.limits.grasp_s);
+      tcp = grasp;
+      held_ = d.object;
+      held_by_ = q;
+      grasp_offset_ = d.offset;
+      place_[d.object] = Place::kGripper;
+      slots_[d.area][static_cast<std::size_t>(d.slot)].reset();
+      Trace(q, "regrasp", fmt::format("{} from {}[{}] ({} s)", kernel_.resources()[d.object].id,
+                                      sc_.deploy_areas[d.area].id, d.slot, FormatSeconds(sw.regrasp)));
+      c.deployed.reset();
+    }
+    // 3. Restore the saved pose, or move to the first pose of the next action.
+    PreparePath(q);
+    Pose target = tcp;
+    if (c.saved_pose) {
+      target = *c.saved_pose;
+    } else if (!c.path->abstract) {
+      target = c.path->poses.front();
+    }
+    sw.restore = motion_->MoveDuration(tcp, target);
+    tcp_ = target;
+    if (sw.restore > SimTime::Zero()) Trace(q, "restore", fmt::format("{} s", FormatSeconds(sw.restore)));
+    c.saved_pose.reset();
+    const SimTime total = sw.deploy + sw.regrasp + sw.restore;
+    result_.switch_motion += total;
+    if (last_dispatched_ != kNoProcess && last_dispatched_ != q) {
+      Trace(q, "switch", fmt::format("from {} ({} s)", sw.from, FormatSeconds(total)));
+      result_.switches.push_back(sw);
+    }
+    last_dispatched_ = q;
+    slice_running_ = false;
+    ++slice_gen_;
+    if (total > SimTime::Zero()) {
+      mode_ = Mode::kSwitching;
+      queue_.Push(now_ + total, SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
+    } else {
+      StartAction();
+    }
+  }
+
+  // ---- invariants and the end ---------------------------------------------------------------
+  void CheckInvariants() {
+    const auto& res = kernel_.resources();
+    int in_gripper = 0;
+    for (ResourceIndex r = 0; r < res.size(); ++r) {
+      const ProcessId o = kernel_.owner(r);
+      if (o != kNoProcess && kernel_.process(o).status == ProcessStatus::kTerminated) {
+        throw InvariantViolation(fmt::format("{} held by terminated {}", res[r].id, kernel_.process(o).name));
+      }
+      if (res[r].preemptive) {
+        if (o != kNoProcess && o != active_) {
+          throw InvariantViolation(fmt::format("{} held by non-active {}", res[r].id, kernel_.process(o).name));
+        }
+        continue;
+      }
+      if (r >= place_.size() || place_[r] == Place::kAbsent) throw InvariantViolation(res[r].id + " has no place");
+      if (place_[r] == Place::kGripper) {
+        ++in_gripper;
+        if (!held_ || *held_ != r) throw InvariantViolation(res[r].id + " in gripper but robot holds other");
+      }
+      int slots_holding = 0;
+      for (const auto& area : slots_) {
+        for (const auto& s : area) slots_holding += (s && *s == r) ? 1 : 0;
+      }
+      if ((place_[r] == Place::kDeployed) != (slots_holding == 1) || slots_holding > 1) {
+        throw InvariantViolation(res[r].id + " deploy-slot bookkeeping is inconsistent");
+      }
+    }
+    if (in_gripper > 1) throw InvariantViolation("more than one object in the gripper");
+    int actives = 0;
+    for (const auto& p : kernel_.processes()) actives += p.status == ProcessStatus::kActive ? 1 : 0;
+    if (actives > 1) throw InvariantViolation("more than one active process");
+    if (active_ != kNoProcess && mode_ == Mode::kRunning) {
+      const Process& p = kernel_.process(active_);
+      const auto& conds = kernel_.behavior_of(active_).transitions()[*p.current_transition].conditions;
+      for (const auto& c : conds) {
+        auto r = kernel_.Bound(active_, c.ref);
+        if (!r || kernel_.owner(*r) != active_) {
+          throw InvariantViolation(fmt::format("{} runs without holding {}", p.name, Describe(c)));
+        }
+      }
+    }
+  }
+
+  void Finish() {
+    result_.end_time = now_;
+    SimTime last = SimTime::Zero();
+    bool all_done = true;
+    for (const auto& proc : kernel_.processes()) {
+      ProcCtx& c = Ctx(proc.id);
+      if (proc.status != ProcessStatus::kTerminated) {
+        all_done = false;
+        SetStatus(proc.id, c.last_status);  // close the open interval
+      } else {
+        last = std::max(last, c.m.terminated);
+      }
+      if (c.m.first_active < SimTime::Zero()) c.m.first_active = c.m.finished ? c.m.ready : now_;
+      if (!c.m.finished) c.m.terminated = now_;
+      result_.processes.push_back(c.m);
+    }
+    result_.total = first_ready_ < SimTime::Zero() ? SimTime::Zero() : last - first_ready_;
+    if (!all_done && result_.outcome == RunOutcome::kCompleted) result_.outcome = RunOutcome::kStuck;
+    if (result_.outcome != RunOutcome::kCompleted) {
+      result_.report.push_back(result_.outcome == RunOutcome::kStuck
+                                   ? fmt::format("stuck at {} s: no process can ever run again", FormatSeconds(now_))
+                                   : fmt::format("time limit reached at {} s", FormatSeconds(now_)));
+      for (const auto& proc : kernel_.processes()) {
+        if (proc.status == ProcessStatus::kTerminated) continue;
+        for (auto& line : kernel_.DescribeWait(proc.id)) result_.report.push_back(line);
+      }
+      for (const auto& line : result_.report) Trace(kNoProcess, "stuck", line);
+    }
+  }
+
+  const Scenario& sc_;
+  const SchedulingPolicy& policy_;
+  const SimOptions& opt_;
+  StraightLineMotionModel default_motion_;
+  const MotionModel* motion_;
+  Kernel kernel_;
+  EventQueue<SimEvent> queue_;
+  std::vector<ProcCtx> ctx_;
+  std::vector<Place> place_ = {Place::kScene, Place::kScene};
+  std::vector<std::vector<std::optional<ResourceIndex>>> slots_;
+  RunResult result_;
+  SimTime now_;
+  SimTime first_ready_ = SimTime::Nanoseconds(-1);
+  SimTime action_start_;
+  Mode mode_ = Mode::kIdle;
+  ProcessId active_ = kNoProcess;
+  ProcessId last_dispatched_ = kNoProcess;
+  std::optional<ResourceIndex> held_;
+  ProcessId held_by_ = kNoProcess;
+  Pose grasp_offset_;
+  Pose tcp_;
+  std::uint64_t robot_gen_ = 0;
+  std::uint64_t slice_gen_ = 0;
+  std::uint64_t next_stamp_ = 0;
+  bool slice_running_ = false;
+  bool slice_expired_ = false;
+};
+
+}  // namespace
+
+RunResult Simulate(const Scenario& scenario, const SchedulingPolicy& policy, const SimOptions& options) {
+  Engine engine(scenario, policy, options);
+  return engine.Run();
+}
+
+}  // namespace robosched

@@ -1,0 +1,1 @@
+# Tests of the core (behaviors model, scheduler, simulator, CLI).
