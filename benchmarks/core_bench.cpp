@@ -43,7 +43,8 @@ void BM_StatusEvaluation(benchmark::State& state) {
   for (int p = 0; p < processes; ++p) {
     Condition cube;
     cube.type = "cube";
-    cube.features.push_back({"color", FeatureRequirement::Op::kEquals, std::string(colours[p % 4]), 0, 0, {}});
+    cube.features.push_back(
+        {"color", FeatureRequirement::Op::kEquals, std::string(colours[p % 4]), 0, 0, {}});
     Condition a;
     a.type = "arm";
     Condition g;
@@ -56,13 +57,14 @@ void BM_StatusEvaluation(benchmark::State& state) {
   for (auto _ : state) {
     int ready = 0;
     for (int p = 0; p < processes; ++p) {
-      ready += CheckConditions(conds[static_cast<std::size_t>(p)], bindings, p, view, ws).ready ? 1 : 0;
+      ready +=
+          CheckConditions(conds[static_cast<std::size_t>(p)], bindings, p, view, ws).ready ? 1 : 0;
     }
     benchmark::DoNotOptimize(ready);
   }
   state.SetItemsProcessed(state.iterations() * processes);
-  state.counters["evaluations_per_s"] =
-      benchmark::Counter(static_cast<double>(processes), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["evaluations_per_s"] = benchmark::Counter(
+      static_cast<double>(processes), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_StatusEvaluation)->Args({10, 20})->Args({100, 200})->Args({1000, 1000});
 
@@ -73,7 +75,8 @@ void BM_EventEngine(benchmark::State& state) {
   EventQueue<std::uint32_t> q;
   q.Reserve(pending + 1);
   std::mt19937_64 rng(42);
-  for (std::size_t i = 0; i < pending; ++i) q.Push(SimTime::Nanoseconds(static_cast<std::int64_t>(rng() % 1000000)), 0);
+  for (std::size_t i = 0; i < pending; ++i)
+    q.Push(SimTime::Nanoseconds(static_cast<std::int64_t>(rng() % 1000000)), 0);
   std::uint64_t x = 88172645463325252ULL;
   for (auto _ : state) {
     auto e = q.Pop();
@@ -107,7 +110,7 @@ void BM_PaperTable(benchmark::State& state) {
   const Scenario s1 = Load("paper_setting1.yaml");
   const Scenario s2 = Load("paper_setting2.yaml");
   const std::pair<const char*, double> rows[] = {{"ps", 0},  {"sjf", 0}, {"rr", 20}, {"rr", 40},
-                                                  {"rr", 60}, {"rr", 80}, {"rr", 160}};
+                                                 {"rr", 60}, {"rr", 80}, {"rr", 160}};
   for (auto _ : state) {
     for (const Scenario* s : {&s1, &s2}) {
       for (const auto& [name, q] : rows) {

@@ -49,7 +49,8 @@ std::string Behavior::Validate() const {
     if (t.from >= states_.size() || t.to >= states_.size()) {
       return fmt::format("transition {} names a state out of range", i);
     }
-    if (IsFinal(t.from)) return fmt::format("transition {} leaves final state '{}'", i, states_[t.from]);
+    if (IsFinal(t.from))
+      return fmt::format("transition {} leaves final state '{}'", i, states_[t.from]);
     std::set<std::string> refs;
     for (const auto& c : t.conditions) {
       if (c.type.empty()) return fmt::format("transition {} has a condition without type", i);
@@ -70,7 +71,8 @@ std::string Behavior::Validate() const {
       }
     }
     if (a.frame.kind == FrameSpec::Kind::kObject && !has_ref(a.frame.from)) {
-      return fmt::format("transition {}: frame object '{}' is not a condition ref", i, a.frame.from);
+      return fmt::format("transition {}: frame object '{}' is not a condition ref", i,
+                         a.frame.from);
     }
     if (a.frame.kind == FrameSpec::Kind::kTransfer &&
         (!has_ref(a.frame.from) || !has_ref(a.frame.to))) {
@@ -82,7 +84,8 @@ std::string Behavior::Validate() const {
         return fmt::format("transition {}: tool command at sample {} past the end", i, tc.sample);
       }
       if (tc.kind == ToolCommand::Kind::kClose && !tc.object.empty() && !has_ref(tc.object)) {
-        return fmt::format("transition {}: grasped object '{}' is not a condition ref", i, tc.object);
+        return fmt::format("transition {}: grasped object '{}' is not a condition ref", i,
+                           tc.object);
       }
     }
   }
@@ -104,7 +107,8 @@ void BehaviorBuilder::AddTransition(Transition t) { b_.transitions_.push_back(st
 
 Behavior BehaviorBuilder::Build() && {
   const std::string problem = b_.Validate();
-  if (!problem.empty()) throw std::invalid_argument(fmt::format("behavior '{}': {}", b_.name_, problem));
+  if (!problem.empty())
+    throw std::invalid_argument(fmt::format("behavior '{}': {}", b_.name_, problem));
   return std::move(b_);
 }
 

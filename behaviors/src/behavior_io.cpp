@@ -82,9 +82,10 @@ Action ReadAction(const std::string& src, const YAML::Node& n, const std::string
     return a;
   }
   const YAML::Node frame = yaml::Required(src, n, "frame", field + ".frame");
-  yaml::ExpectMap(src, frame, field + ".frame", {"kind", "object", "from", "to", "from_hull_m", "to_hull_m"});
-  const std::string kind = yaml::String(src, yaml::Required(src, frame, "kind", field + ".frame.kind"),
-                                        field + ".frame.kind");
+  yaml::ExpectMap(src, frame, field + ".frame",
+                  {"kind", "object", "from", "to", "from_hull_m", "to_hull_m"});
+  const std::string kind = yaml::String(
+      src, yaml::Required(src, frame, "kind", field + ".frame.kind"), field + ".frame.kind");
   if (kind == "world") {
     a.frame.kind = FrameSpec::Kind::kWorld;
   } else if (kind == "object") {
@@ -97,9 +98,9 @@ Action ReadAction(const std::string& src, const YAML::Node& n, const std::string
                                 field + ".frame.from");
     a.frame.to = yaml::String(src, yaml::Required(src, frame, "to", field + ".frame.to"),
                               field + ".frame.to");
-    a.frame.from_hull_m = frame["from_hull_m"]
-                              ? yaml::NonNegative(src, frame["from_hull_m"], field + ".frame.from_hull_m")
-                              : 0.0;
+    a.frame.from_hull_m = frame["from_hull_m"] ? yaml::NonNegative(src, frame["from_hull_m"],
+                                                                   field + ".frame.from_hull_m")
+                                               : 0.0;
     a.frame.to_hull_m = frame["to_hull_m"]
                             ? yaml::NonNegative(src, frame["to_hull_m"], field + ".frame.to_hull_m")
                             : 0.0;
@@ -107,8 +108,10 @@ Action ReadAction(const std::string& src, const YAML::Node& n, const std::string
     yaml::Fail(src, frame["kind"], field + ".frame.kind",
                fmt::format("expected world, object or transfer, got '{}'", kind));
   }
-  a.segment = ReadSamples(src, yaml::Required(src, n, "samples", field + ".samples"), field + ".samples");
-  if (a.segment.empty()) yaml::Fail(src, n["samples"], field + ".samples", "expected at least one sample");
+  a.segment =
+      ReadSamples(src, yaml::Required(src, n, "samples", field + ".samples"), field + ".samples");
+  if (a.segment.empty())
+    yaml::Fail(src, n["samples"], field + ".samples", "expected at least one sample");
   if (n["tools"]) {
     yaml::ExpectSequence(src, n["tools"], field + ".tools");
     for (std::size_t i = 0; i < n["tools"].size(); ++i) {
@@ -116,20 +119,22 @@ Action ReadAction(const std::string& src, const YAML::Node& n, const std::string
       const std::string tf = fmt::format("{}.tools[{}]", field, i);
       yaml::ExpectMap(src, t, tf, {"sample", "command", "object"});
       ToolCommand tc;
-      const int s = yaml::Integer(src, yaml::Required(src, t, "sample", tf + ".sample"), tf + ".sample");
+      const int s =
+          yaml::Integer(src, yaml::Required(src, t, "sample", tf + ".sample"), tf + ".sample");
       if (s < 0 || static_cast<std::size_t>(s) >= a.segment.size()) {
         yaml::Fail(src, t["sample"], tf + ".sample",
                    fmt::format("expected a sample index in [0, {}]", a.segment.size() - 1));
       }
       tc.sample = static_cast<std::size_t>(s);
-      const std::string cmd = yaml::String(src, yaml::Required(src, t, "command", tf + ".command"),
-                                           tf + ".command");
+      const std::string cmd =
+          yaml::String(src, yaml::Required(src, t, "command", tf + ".command"), tf + ".command");
       if (cmd == "open") {
         tc.kind = ToolCommand::Kind::kOpen;
       } else if (cmd == "close") {
         tc.kind = ToolCommand::Kind::kClose;
       } else {
-        yaml::Fail(src, t["command"], tf + ".command", fmt::format("expected open or close, got '{}'", cmd));
+        yaml::Fail(src, t["command"], tf + ".command",
+                   fmt::format("expected open or close, got '{}'", cmd));
       }
       if (t["object"]) tc.object = yaml::String(src, t["object"], tf + ".object");
       a.tools.push_back(tc);
@@ -194,24 +199,31 @@ Condition ParseCondition(const YAML::Node& n, const std::string& src) {
     if (n["ref"]) c.ref = yaml::String(src, n["ref"], field + ".ref");
     c.type = yaml::String(src, yaml::Required(src, n, "type", field + ".type"), field + ".type");
     if (n["features"]) {
-      if (!n["features"].IsMap()) yaml::Fail(src, n["features"], field + ".features", "expected a map");
+      if (!n["features"].IsMap())
+        yaml::Fail(src, n["features"], field + ".features", "expected a map");
       for (const auto& kv : n["features"]) {
         const std::string name = kv.first.Scalar();
-        c.features.push_back(ReadFeatureRequirement(src, name, kv.second, field + ".features." + name));
+        c.features.push_back(
+            ReadFeatureRequirement(src, name, kv.second, field + ".features." + name));
       }
     }
     if (n["applied"]) {
-      if (!n["applied"].IsMap()) yaml::Fail(src, n["applied"], field + ".applied", "expected a map");
+      if (!n["applied"].IsMap())
+        yaml::Fail(src, n["applied"], field + ".applied", "expected a map");
       for (const auto& kv : n["applied"]) {
         const std::string name = kv.first.Scalar();
         const std::string af = field + ".applied." + name;
         yaml::ExpectMap(src, kv.second, af, {"at_least", "at_most"});
         AppliedRequirement a;
         a.behavior = name;
-        if (kv.second["at_least"]) a.at_least = yaml::Integer(src, kv.second["at_least"], af + ".at_least");
-        if (kv.second["at_most"]) a.at_most = yaml::Integer(src, kv.second["at_most"], af + ".at_most");
-        if (a.at_least < 0 || (a.at_most && *a.at_most < 0)) yaml::Fail(src, kv.second, af, "counts must be >= 0");
-        if (a.at_most && *a.at_most < a.at_least) yaml::Fail(src, kv.second, af, "at_most is below at_least");
+        if (kv.second["at_least"])
+          a.at_least = yaml::Integer(src, kv.second["at_least"], af + ".at_least");
+        if (kv.second["at_most"])
+          a.at_most = yaml::Integer(src, kv.second["at_most"], af + ".at_most");
+        if (a.at_least < 0 || (a.at_most && *a.at_most < 0))
+          yaml::Fail(src, kv.second, af, "counts must be >= 0");
+        if (a.at_most && *a.at_most < a.at_least)
+          yaml::Fail(src, kv.second, af, "at_most is below at_least");
         c.applied.push_back(a);
       }
     }
@@ -221,7 +233,8 @@ Condition ParseCondition(const YAML::Node& n, const std::string& src) {
 
 Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
   yaml::ExpectMap(src, root, "", {"behavior", "states", "initial", "final", "transitions"});
-  const std::string name = yaml::String(src, yaml::Required(src, root, "behavior", "behavior"), "behavior");
+  const std::string name =
+      yaml::String(src, yaml::Required(src, root, "behavior", "behavior"), "behavior");
   BehaviorBuilder builder(name);
   const YAML::Node states = yaml::Required(src, root, "states", "states");
   yaml::ExpectSequence(src, states, "states");
@@ -229,7 +242,9 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
   for (std::size_t i = 0; i < states.size(); ++i) {
     const std::string s = yaml::String(src, states[i], fmt::format("states[{}]", i));
     for (const auto& prev : state_names) {
-      if (prev == s) yaml::Fail(src, states[i], fmt::format("states[{}]", i), fmt::format("state '{}' declared twice", s));
+      if (prev == s)
+        yaml::Fail(src, states[i], fmt::format("states[{}]", i),
+                   fmt::format("state '{}' declared twice", s));
     }
     state_names.push_back(s);
   }
@@ -247,11 +262,14 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
     finals[state_index(fin, "final")] = true;
   } else {
     yaml::ExpectSequence(src, fin, "final");
-    for (std::size_t i = 0; i < fin.size(); ++i) finals[state_index(fin[i], fmt::format("final[{}]", i))] = true;
+    for (std::size_t i = 0; i < fin.size(); ++i)
+      finals[state_index(fin[i], fmt::format("final[{}]", i))] = true;
   }
   for (std::size_t i = 0; i < state_names.size(); ++i) builder.AddState(state_names[i], finals[i]);
-  const std::size_t initial = state_index(yaml::Required(src, root, "initial", "initial"), "initial");
-  if (finals[initial]) yaml::Fail(src, root["initial"], "initial", "the initial state must not be final");
+  const std::size_t initial =
+      state_index(yaml::Required(src, root, "initial", "initial"), "initial");
+  if (finals[initial])
+    yaml::Fail(src, root["initial"], "initial", "the initial state must not be final");
   builder.SetInitial(initial);
   const YAML::Node ts = yaml::Required(src, root, "transitions", "transitions");
   yaml::ExpectSequence(src, ts, "transitions");
@@ -262,7 +280,8 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
     Transition tr;
     tr.from = state_index(yaml::Required(src, t, "from", tf + ".from"), tf + ".from");
     tr.to = state_index(yaml::Required(src, t, "to", tf + ".to"), tf + ".to");
-    if (finals[tr.from]) yaml::Fail(src, t["from"], tf + ".from", "a final state has no outgoing transition");
+    if (finals[tr.from])
+      yaml::Fail(src, t["from"], tf + ".from", "a final state has no outgoing transition");
     const YAML::Node conds = yaml::Required(src, t, "conditions", tf + ".conditions");
     yaml::ExpectSequence(src, conds, tf + ".conditions");
     for (std::size_t k = 0; k < conds.size(); ++k) {
@@ -271,13 +290,16 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
       } catch (const InputError& e) {
         // Re-anchor the field path under the transition.
         std::string f = e.field();
-        if (f.rfind("condition", 0) == 0) f = fmt::format("{}.conditions[{}]{}", tf, k, f.substr(9));
-        throw InputError(e.file(), e.line(), f, std::string(e.what()).substr(std::string(e.what()).find("': ") + 3));
+        if (f.rfind("condition", 0) == 0)
+          f = fmt::format("{}.conditions[{}]{}", tf, k, f.substr(9));
+        throw InputError(e.file(), e.line(), f,
+                         std::string(e.what()).substr(std::string(e.what()).find("': ") + 3));
       }
       for (std::size_t j = 0; j + 1 < tr.conditions.size(); ++j) {
         if (!tr.conditions.back().ref.empty() && tr.conditions[j].ref == tr.conditions.back().ref) {
-          yaml::Fail(src, conds[k], fmt::format("{}.conditions[{}].ref", tf, k),
-                     fmt::format("ref '{}' used twice in one transition", tr.conditions.back().ref));
+          yaml::Fail(
+              src, conds[k], fmt::format("{}.conditions[{}].ref", tf, k),
+              fmt::format("ref '{}' used twice in one transition", tr.conditions.back().ref));
         }
       }
     }
@@ -292,11 +314,13 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
     if (!tr.action.IsAbstract() && fs.kind != FrameSpec::Kind::kWorld) {
       if (!has_ref(fs.from)) {
         yaml::Fail(src, t["action"]["frame"], tf + ".action.frame",
-                   fmt::format("frame object '{}' is not the ref of a condition of this transition", fs.from));
+                   fmt::format("frame object '{}' is not the ref of a condition of this transition",
+                               fs.from));
       }
       if (fs.kind == FrameSpec::Kind::kTransfer && !has_ref(fs.to)) {
         yaml::Fail(src, t["action"]["frame"], tf + ".action.frame.to",
-                   fmt::format("frame object '{}' is not the ref of a condition of this transition", fs.to));
+                   fmt::format("frame object '{}' is not the ref of a condition of this transition",
+                               fs.to));
       }
     }
     for (std::size_t k = 0; k < tr.action.tools.size(); ++k) {
@@ -319,7 +343,9 @@ Behavior ParseBehavior(const std::string& yaml_text, const std::string& source) 
   return ParseBehaviorNode(yaml::LoadText(yaml_text, source), source);
 }
 
-Behavior LoadBehavior(const std::string& path) { return ParseBehaviorNode(yaml::LoadFile(path), path); }
+Behavior LoadBehavior(const std::string& path) {
+  return ParseBehaviorNode(yaml::LoadFile(path), path);
+}
 
 std::string SaveBehavior(const Behavior& b) {
   YAML::Emitter out;
@@ -351,14 +377,14 @@ std::string SaveBehavior(const Behavior& b) {
           out << YAML::Key << "kind" << YAML::Value << "world";
           break;
         case FrameSpec::Kind::kObject:
-          out << YAML::Key << "kind" << YAML::Value << "object" << YAML::Key << "object" << YAML::Value
-              << a.frame.from;
+          out << YAML::Key << "kind" << YAML::Value << "object" << YAML::Key << "object"
+              << YAML::Value << a.frame.from;
           break;
         case FrameSpec::Kind::kTransfer:
-          out << YAML::Key << "kind" << YAML::Value << "transfer" << YAML::Key << "from" << YAML::Value
-              << a.frame.from << YAML::Key << "to" << YAML::Value << a.frame.to << YAML::Key
-              << "from_hull_m" << YAML::Value << fmt::format("{}", a.frame.from_hull_m) << YAML::Key
-              << "to_hull_m" << YAML::Value << fmt::format("{}", a.frame.to_hull_m);
+          out << YAML::Key << "kind" << YAML::Value << "transfer" << YAML::Key << "from"
+              << YAML::Value << a.frame.from << YAML::Key << "to" << YAML::Value << a.frame.to
+              << YAML::Key << "from_hull_m" << YAML::Value << fmt::format("{}", a.frame.from_hull_m)
+              << YAML::Key << "to_hull_m" << YAML::Value << fmt::format("{}", a.frame.to_hull_m);
           break;
       }
       out << YAML::EndMap;

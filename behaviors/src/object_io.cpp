@@ -38,10 +38,12 @@ Resource ParseObject(const YAML::Node& n, const std::string& src, const std::str
   }
   r.pose = yaml::ReadPose(src, yaml::Required(src, n, "pose", field + ".pose"), field + ".pose");
   if (n["features"]) {
-    if (!n["features"].IsMap()) yaml::Fail(src, n["features"], field + ".features", "expected a map");
+    if (!n["features"].IsMap())
+      yaml::Fail(src, n["features"], field + ".features", "expected a map");
     for (const auto& kv : n["features"]) {
       if (!kv.second.IsScalar()) {
-        yaml::Fail(src, kv.second, field + ".features." + kv.first.Scalar(), "expected a scalar value");
+        yaml::Fail(src, kv.second, field + ".features." + kv.first.Scalar(),
+                   "expected a scalar value");
       }
       const std::string& s = kv.second.Scalar();
       std::istringstream in(s);
@@ -58,7 +60,8 @@ Resource ParseObject(const YAML::Node& n, const std::string& src, const std::str
   return r;
 }
 
-std::vector<Resource> ParseObjects(const YAML::Node& n, const std::string& src, const std::string& field) {
+std::vector<Resource> ParseObjects(const YAML::Node& n, const std::string& src,
+                                   const std::string& field) {
   yaml::ExpectSequence(src, n, field);
   std::vector<Resource> out;
   std::set<std::string> ids;
@@ -66,7 +69,8 @@ std::vector<Resource> ParseObjects(const YAML::Node& n, const std::string& src, 
     const std::string f = fmt::format("{}[{}]", field, i);
     out.push_back(ParseObject(n[i], src, f));
     if (!ids.insert(out.back().id).second) {
-      yaml::Fail(src, n[i]["id"], f + ".id", fmt::format("object id '{}' used twice", out.back().id));
+      yaml::Fail(src, n[i]["id"], f + ".id",
+                 fmt::format("object id '{}' used twice", out.back().id));
     }
   }
   return out;

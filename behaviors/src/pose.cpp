@@ -26,7 +26,9 @@ Pose Pose::Inverse() const {
   return out;
 }
 
-double TranslationDistance(const Pose& a, const Pose& b) { return (a.position - b.position).norm(); }
+double TranslationDistance(const Pose& a, const Pose& b) {
+  return (a.position - b.position).norm();
+}
 
 double RotationDistance(const Pose& a, const Pose& b) {
   const double d = std::abs(a.orientation.dot(b.orientation));

@@ -63,12 +63,14 @@ double Number(const std::string& source, const YAML::Node& node, const std::stri
       for (char& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       return l;
     }();
-    if (lower == ".nan" || lower == "nan" || lower == ".inf" || lower == "-.inf" || lower == "inf") {
+    if (lower == ".nan" || lower == "nan" || lower == ".inf" || lower == "-.inf" ||
+        lower == "inf") {
       Fail(source, node, field, fmt::format("expected a finite number, got '{}'", s));
     }
     Fail(source, node, field, fmt::format("expected a number, got '{}'", s));
   }
-  if (!std::isfinite(v)) Fail(source, node, field, fmt::format("expected a finite number, got '{}'", s));
+  if (!std::isfinite(v))
+    Fail(source, node, field, fmt::format("expected a finite number, got '{}'", s));
   return v;
 }
 
@@ -106,7 +108,8 @@ std::vector<double> Numbers(const std::string& source, const YAML::Node& node,
     Fail(source, node, field, fmt::format("expected a list of {} numbers", n));
   }
   std::vector<double> out;
-  for (std::size_t i = 0; i < n; ++i) out.push_back(Number(source, node[i], fmt::format("{}[{}]", field, i)));
+  for (std::size_t i = 0; i < n; ++i)
+    out.push_back(Number(source, node[i], fmt::format("{}[{}]", field, i)));
   return out;
 }
 
@@ -119,7 +122,8 @@ Pose ReadPose(const std::string& source, const YAML::Node& node, const std::stri
   if (node["orientation"]) {
     const auto q = Numbers(source, node["orientation"], field + ".orientation (w, x, y, z)", 4);
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    if (norm < 1e-12) Fail(source, node["orientation"], field + ".orientation", "quaternion of norm 0");
+    if (norm < 1e-12)
+      Fail(source, node["orientation"], field + ".orientation", "quaternion of norm 0");
     pose.orientation = Eigen::Quaterniond(q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm);
   }
   return pose;

@@ -50,30 +50,40 @@ void WriteFile(const std::string& path, const std::string& text) {
 std::string PrintRun(const RunResult& r, const std::string& format) {
   std::string out;
   if (format == "csv") {
-    out = "process,behavior,ready_s,first_active_s,terminated_s,flow_s,wait_s,ready_total_s,active_s,preemptions\n";
+    out =
+        "process,behavior,ready_s,first_active_s,terminated_s,flow_s,wait_s,ready_total_s,active_s,"
+        "preemptions\n";
     for (const auto& p : r.processes) {
-      out += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", p.process, p.behavior, FormatSeconds(p.ready),
-                         FormatSeconds(p.first_active), p.finished ? FormatSeconds(p.terminated) : "",
-                         p.finished ? FormatSeconds(p.flow()) : "", FormatSeconds(p.wait()),
-                         FormatSeconds(p.ready_total), FormatSeconds(p.active_total), p.preemptions);
+      out += fmt::format(
+          "{},{},{},{},{},{},{},{},{},{}\n", p.process, p.behavior, FormatSeconds(p.ready),
+          FormatSeconds(p.first_active), p.finished ? FormatSeconds(p.terminated) : "",
+          p.finished ? FormatSeconds(p.flow()) : "", FormatSeconds(p.wait()),
+          FormatSeconds(p.ready_total), FormatSeconds(p.active_total), p.preemptions);
     }
     return out;
   }
   if (format == "json") {
-    out = fmt::format("{{\"scheduler\": {}, \"outcome\": \"{}\", \"total_s\": {}, \"context_switches\": {}, ",
-                      Json(r.scheduler), OutcomeName(r.outcome), FormatSeconds(r.total), r.context_switches());
-    out += fmt::format("\"mean_flow_s\": {:.9f}, \"mean_wait_s\": {:.9f}, \"task_motion_s\": {}, \"switch_motion_s\": {}, ",
-                       r.mean_flow_s(), r.mean_wait_s(), FormatSeconds(r.task_motion), FormatSeconds(r.switch_motion));
+    out = fmt::format(
+        "{{\"scheduler\": {}, \"outcome\": \"{}\", \"total_s\": {}, \"context_switches\": {}, ",
+        Json(r.scheduler), OutcomeName(r.outcome), FormatSeconds(r.total), r.context_switches());
+    out += fmt::format(
+        "\"mean_flow_s\": {:.9f}, \"mean_wait_s\": {:.9f}, \"task_motion_s\": {}, "
+        "\"switch_motion_s\": {}, ",
+        r.mean_flow_s(), r.mean_wait_s(), FormatSeconds(r.task_motion),
+        FormatSeconds(r.switch_motion));
     out += "\"processes\": [";
     for (std::size_t i = 0; i < r.processes.size(); ++i) {
       const auto& p = r.processes[i];
       out += fmt::format(
-          "{}{{\"process\": {}, \"behavior\": {}, \"ready_s\": {}, \"first_active_s\": {}, \"terminated_s\": {}, "
-          "\"flow_s\": {}, \"wait_s\": {}, \"ready_total_s\": {}, \"active_s\": {}, \"preemptions\": {}, "
+          "{}{{\"process\": {}, \"behavior\": {}, \"ready_s\": {}, \"first_active_s\": {}, "
+          "\"terminated_s\": {}, "
+          "\"flow_s\": {}, \"wait_s\": {}, \"ready_total_s\": {}, \"active_s\": {}, "
+          "\"preemptions\": {}, "
           "\"finished\": {}}}",
-          i ? ", " : "", Json(p.process), Json(p.behavior), FormatSeconds(p.ready), FormatSeconds(p.first_active),
-          FormatSeconds(p.terminated), FormatSeconds(p.flow()), FormatSeconds(p.wait()), FormatSeconds(p.ready_total),
-          FormatSeconds(p.active_total), p.preemptions, p.finished ? "true" : "false");
+          i ? ", " : "", Json(p.process), Json(p.behavior), FormatSeconds(p.ready),
+          FormatSeconds(p.first_active), FormatSeconds(p.terminated), FormatSeconds(p.flow()),
+          FormatSeconds(p.wait()), FormatSeconds(p.ready_total), FormatSeconds(p.active_total),
+          p.preemptions, p.finished ? "true" : "false");
     }
     out += "], \"report\": [";
     for (std::size_t i = 0; i < r.report.size(); ++i) out += (i ? ", " : "") + Json(r.report[i]);
@@ -81,20 +91,23 @@ std::string PrintRun(const RunResult& r, const std::string& format) {
     return out;
   }
   out += fmt::format("scheduler {}  outcome {}\n", r.scheduler, OutcomeName(r.outcome));
-  out += fmt::format("{:<16} {:<12} {:>10} {:>10} {:>11} {:>10} {:>10} {:>10} {:>10} {:>5}\n", "process", "behavior",
-                     "ready_s", "active1_s", "terminated", "flow_s", "wait_s", "ready_tot", "active_s", "pre");
+  out += fmt::format("{:<16} {:<12} {:>10} {:>10} {:>11} {:>10} {:>10} {:>10} {:>10} {:>5}\n",
+                     "process", "behavior", "ready_s", "active1_s", "terminated", "flow_s",
+                     "wait_s", "ready_tot", "active_s", "pre");
   for (const auto& p : r.processes) {
-    out += fmt::format("{:<16} {:<12} {:>10.3f} {:>10.3f} {:>11} {:>10} {:>10.3f} {:>10.3f} {:>10.3f} {:>5}\n",
-                       p.process, p.behavior, p.ready.seconds(), p.first_active.seconds(),
-                       p.finished ? fmt::format("{:.3f}", p.terminated.seconds()) : "-",
-                       p.finished ? fmt::format("{:.3f}", p.flow().seconds()) : "-", p.wait().seconds(),
-                       p.ready_total.seconds(), p.active_total.seconds(), p.preemptions);
+    out += fmt::format(
+        "{:<16} {:<12} {:>10.3f} {:>10.3f} {:>11} {:>10} {:>10.3f} {:>10.3f} {:>10.3f} {:>5}\n",
+        p.process, p.behavior, p.ready.seconds(), p.first_active.seconds(),
+        p.finished ? fmt::format("{:.3f}", p.terminated.seconds()) : "-",
+        p.finished ? fmt::format("{:.3f}", p.flow().seconds()) : "-", p.wait().seconds(),
+        p.ready_total.seconds(), p.active_total.seconds(), p.preemptions);
   }
   out += fmt::format(
-      "total {:.3f} s, {} context switches, mean flow {:.3f} s, mean wait {:.3f} s, mean ready {:.3f} s\n"
+      "total {:.3f} s, {} context switches, mean flow {:.3f} s, mean wait {:.3f} s, mean ready "
+      "{:.3f} s\n"
       "robot time: task motion {:.3f} s, context-switch motion {:.3f} s\n",
-      r.total.seconds(), r.context_switches(), r.mean_flow_s(), r.mean_wait_s(), r.mean_ready_total_s(),
-      r.task_motion.seconds(), r.switch_motion.seconds());
+      r.total.seconds(), r.context_switches(), r.mean_flow_s(), r.mean_wait_s(),
+      r.mean_ready_total_s(), r.task_motion.seconds(), r.switch_motion.seconds());
   return out;
 }
 
@@ -104,7 +117,8 @@ std::string ExperimentsDir() {
 }
 
 int RunPlot(const std::string& script, const std::vector<std::string>& args) {
-  std::string cmd = fmt::format("/usr/bin/python3 '{}'", (std::filesystem::path(ExperimentsDir()) / script).string());
+  std::string cmd = fmt::format("/usr/bin/python3 '{}'",
+                                (std::filesystem::path(ExperimentsDir()) / script).string());
   for (const auto& a : args) cmd += fmt::format(" '{}'", a);
   return std::system(cmd.c_str());
 }
@@ -113,7 +127,8 @@ int RunPlot(const std::string& script, const std::vector<std::string>& args) {
 
 void RegisterCoreCommands(CLI::App& app) {
   // ---- run ----------------------------------------------------------------------------------
-  auto* run = app.add_subcommand("run", "Simulate one scenario and print per-process metrics and run totals.");
+  auto* run = app.add_subcommand(
+      "run", "Simulate one scenario and print per-process metrics and run totals.");
   struct RunArgs {
     std::string scenario, scheduler, trace, gantt, format = "text";
     double quantum = 0.0;
@@ -122,18 +137,22 @@ void RegisterCoreCommands(CLI::App& app) {
   run->add_option("scenario", ra->scenario, "Scenario file (YAML; see docs/scenario-format.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("--scheduler", ra->scheduler, "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
+  run->add_option("--scheduler", ra->scheduler,
+                  "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
       ->check(CLI::IsMember({"ps", "ps-np", "sjf", "srtf", "rr", "fcfs"}));
   run->add_option("--quantum", ra->quantum, "Round-robin time slice, seconds (> 0)");
-  run->add_option("--trace", ra->trace, "Write the event trace as CSV (time_s,process,behavior,event,detail)");
-  run->add_option("--gantt", ra->gantt, "Draw a Gantt chart PNG of the schedule (needs python3-matplotlib)");
+  run->add_option("--trace", ra->trace,
+                  "Write the event trace as CSV (time_s,process,behavior,event,detail)");
+  run->add_option("--gantt", ra->gantt,
+                  "Draw a Gantt chart PNG of the schedule (needs python3-matplotlib)");
   run->add_option("--format", ra->format, "Output: text, csv (one row per process) or json")
       ->check(CLI::IsMember({"text", "csv", "json"}));
   run->callback([ra] {
     Scenario sc = LoadScenario(ra->scenario);
     if (!ra->scheduler.empty()) sc.scheduler = ra->scheduler;
     if (ra->quantum != 0.0) sc.quantum_s = ra->quantum;
-    if (ra->quantum < 0.0) throw CLI::ValidationError("--quantum", "the time slice must be > 0 seconds");
+    if (ra->quantum < 0.0)
+      throw CLI::ValidationError("--quantum", "the time slice must be > 0 seconds");
     const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
     SimOptions opt;
     opt.record_trace = !ra->trace.empty() || !ra->gantt.empty();
@@ -146,8 +165,11 @@ void RegisterCoreCommands(CLI::App& app) {
         trace_path = ra->gantt + ".trace.csv";
         WriteFile(trace_path, TraceToCsv(r.trace));
       }
-      if (RunPlot("gantt.py", {trace_path, ra->gantt, fmt::format("{} on {}", r.scheduler, sc.name)}) != 0) {
-        fmt::print(stderr, "robosched: warning: the Gantt chart could not be drawn (is python3-matplotlib installed?)\n");
+      if (RunPlot("gantt.py",
+                  {trace_path, ra->gantt, fmt::format("{} on {}", r.scheduler, sc.name)}) != 0) {
+        fmt::print(stderr,
+                   "robosched: warning: the Gantt chart could not be drawn (is python3-matplotlib "
+                   "installed?)\n");
       }
       if (ra->trace.empty()) std::filesystem::remove(trace_path);
     }
@@ -158,21 +180,26 @@ void RegisterCoreCommands(CLI::App& app) {
   });
 
   // ---- table --------------------------------------------------------------------------------
-  auto* table = app.add_subcommand(
-      "table", "Run the paper's Section 4 experiment (Settings 1 and 2; PS, SJF, RR(20..160)) beside its numbers.");
+  auto* table = app.add_subcommand("table",
+                                   "Run the paper's Section 4 experiment (Settings 1 and 2; PS, "
+                                   "SJF, RR(20..160)) beside its numbers.");
   struct TableArgs {
     std::string format = "text", dir;
   };
   auto ta = std::make_shared<TableArgs>();
-  table->add_option("--format", ta->format, "Output: text or csv")->check(CLI::IsMember({"text", "csv"}));
-  table->add_option("--scenarios", ta->dir, "Folder with paper_setting1.yaml and paper_setting2.yaml")
+  table->add_option("--format", ta->format, "Output: text or csv")
+      ->check(CLI::IsMember({"text", "csv"}));
+  table
+      ->add_option("--scenarios", ta->dir,
+                   "Folder with paper_setting1.yaml and paper_setting2.yaml")
       ->check(CLI::ExistingDirectory);
   table->callback([ta] {
     const std::string dir = ta->dir.empty() ? ExperimentsDir() + "/scenarios" : ta->dir;
     const Scenario s1 = LoadScenario(dir + "/paper_setting1.yaml");
     const Scenario s2 = LoadScenario(dir + "/paper_setting2.yaml");
     const auto rows = experiments::RunPaperTable(s1, s2);
-    fmt::print("{}", ta->format == "csv" ? experiments::TableCsv(rows) : experiments::TableText(rows));
+    fmt::print("{}",
+               ta->format == "csv" ? experiments::TableCsv(rows) : experiments::TableText(rows));
   });
 }
 

@@ -10,16 +10,26 @@ struct PaperCell {
 };
 // Groth & Henrich, Sec. 4: setting, then PS, SJF, RR(20), RR(40), RR(60), RR(80), RR(160).
 const PaperCell kPaper[2][7] = {
-    {{238.2, 152.0, 1429.0, 5}, {211.8, 109.3, 1271.0, 5}, {360.7, 44.4, 2164.2, 32}, {304.3, 82.2, 1825.9, 15},
-     {284.4, 122.1, 1706.5, 11}, {268.0, 160.9, 1608.2, 9}, {261.4, 179.9, 1568.4, 5}},
-    {{239.8, 87.3, 1438.7, 7}, {198.8, 91.1, 1192.7, 5}, {319.3, 17.7, 1916.0, 29}, {257.6, 24.4, 1545.8, 16},
-     {235.8, 57.8, 1415.1, 12}, {223.6, 89.5, 1341.4, 10}, {178.8, 106.2, 1072.9, 5}},
+    {{238.2, 152.0, 1429.0, 5},
+     {211.8, 109.3, 1271.0, 5},
+     {360.7, 44.4, 2164.2, 32},
+     {304.3, 82.2, 1825.9, 15},
+     {284.4, 122.1, 1706.5, 11},
+     {268.0, 160.9, 1608.2, 9},
+     {261.4, 179.9, 1568.4, 5}},
+    {{239.8, 87.3, 1438.7, 7},
+     {198.8, 91.1, 1192.7, 5},
+     {319.3, 17.7, 1916.0, 29},
+     {257.6, 24.4, 1545.8, 16},
+     {235.8, 57.8, 1415.1, 12},
+     {223.6, 89.5, 1341.4, 10},
+     {178.8, 106.2, 1072.9, 5}},
 };
 }  // namespace
 
 const std::vector<TableScheduler>& TableSchedulers() {
   static const std::vector<TableScheduler> kRows = {
-      {"PS", "ps", 0}, {"SJF", "sjf", 0}, {"RR(20)", "rr", 20}, {"RR(40)", "rr", 40},
+      {"PS", "ps", 0},      {"SJF", "sjf", 0},    {"RR(20)", "rr", 20},  {"RR(40)", "rr", 40},
       {"RR(60)", "rr", 60}, {"RR(80)", "rr", 80}, {"RR(160)", "rr", 160}};
   return kRows;
 }
@@ -36,7 +46,8 @@ std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& se
       row.setting = s + 1;
       row.scheduler = ts.label;
       row.flow_s = r.mean_flow_s();
-      row.per_process_s = r.processes.empty() ? 0.0 : r.total.seconds() / static_cast<double>(r.processes.size());
+      row.per_process_s =
+          r.processes.empty() ? 0.0 : r.total.seconds() / static_cast<double>(r.processes.size());
       row.wait_s = r.mean_wait_s();
       row.total_s = r.total.seconds();
       row.switches = r.context_switches();
@@ -54,28 +65,35 @@ std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& se
 
 std::string TableCsv(const std::vector<TableRow>& rows) {
   std::string out =
-      "setting,scheduler,flow_s,per_process_s,wait_s,total_s,switches,paper_flow_s,paper_wait_s,paper_total_s,"
+      "setting,scheduler,flow_s,per_process_s,wait_s,total_s,switches,paper_flow_s,paper_wait_s,"
+      "paper_total_s,"
       "paper_switches\n";
   for (const auto& r : rows) {
-    out += fmt::format("{},{},{:.1f},{:.1f},{:.1f},{:.1f},{},{:.1f},{:.1f},{:.1f},{}\n", r.setting, r.scheduler,
-                       r.flow_s, r.per_process_s, r.wait_s, r.total_s, r.switches, r.paper_flow_s, r.paper_wait_s,
-                       r.paper_total_s, r.paper_switches);
+    out += fmt::format("{},{},{:.1f},{:.1f},{:.1f},{:.1f},{},{:.1f},{:.1f},{:.1f},{}\n", r.setting,
+                       r.scheduler, r.flow_s, r.per_process_s, r.wait_s, r.total_s, r.switches,
+                       r.paper_flow_s, r.paper_wait_s, r.paper_total_s, r.paper_switches);
   }
   return out;
 }
 
 std::string TableText(const std::vector<TableRow>& rows) {
   std::string out;
-  out += "Groth & Henrich, Sec. 4: three pick-and-place behaviors, six processes. Times in seconds.\n";
-  out += "per-process = total / processes (the paper's t_flow column); flow = true mean turnaround.\n\n";
-  out += fmt::format("{:>2} {:<8} | {:>9} {:>8} {:>8} {:>8} {:>4} | {:>8} {:>8} {:>8} {:>4}\n", "E", "sched",
-                     "per-proc", "flow", "wait", "total", "n_sw", "paper", "wait", "total", "n_sw");
+  out +=
+      "Groth & Henrich, Sec. 4: three pick-and-place behaviors, six processes. Times in seconds.\n";
+  out +=
+      "per-process = total / processes (the paper's t_flow column); flow = true mean "
+      "turnaround.\n\n";
+  out += fmt::format("{:>2} {:<8} | {:>9} {:>8} {:>8} {:>8} {:>4} | {:>8} {:>8} {:>8} {:>4}\n", "E",
+                     "sched", "per-proc", "flow", "wait", "total", "n_sw", "paper", "wait", "total",
+                     "n_sw");
   out += std::string(96, '-') + "\n";
   for (const auto& r : rows) {
-    out += fmt::format("{:>2} {:<8} | {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>4} | {:>8.1f} {:>8.1f} {:>8.1f} {:>4}{}\n",
-                       r.setting, r.scheduler, r.per_process_s, r.flow_s, r.wait_s, r.total_s, r.switches,
-                       r.paper_flow_s, r.paper_wait_s, r.paper_total_s, r.paper_switches,
-                       r.outcome == RunOutcome::kCompleted ? "" : "  (did not finish)");
+    out += fmt::format(
+        "{:>2} {:<8} | {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>4} | {:>8.1f} {:>8.1f} {:>8.1f} "
+        "{:>4}{}\n",
+        r.setting, r.scheduler, r.per_process_s, r.flow_s, r.wait_s, r.total_s, r.switches,
+        r.paper_flow_s, r.paper_wait_s, r.paper_total_s, r.paper_switches,
+        r.outcome == RunOutcome::kCompleted ? "" : "  (did not finish)");
   }
   return out;
 }

@@ -12,8 +12,8 @@ namespace robosched::experiments {
 /// One row of the table: our result beside the paper's.
 struct TableRow {
   int setting = 1;
-  std::string scheduler;  ///< "PS", "SJF", "RR(20)", ...
-  double flow_s = 0;      ///< Our mean flow time (turnaround).
+  std::string scheduler;     ///< "PS", "SJF", "RR(20)", ...
+  double flow_s = 0;         ///< Our mean flow time (turnaround).
   double per_process_s = 0;  ///< Our total time / number of processes (the paper's column).
   double wait_s = 0;
   double total_s = 0;

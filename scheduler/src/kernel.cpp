@@ -83,7 +83,8 @@ Kernel::NextTransition Kernel::Next(ProcessId id) const {
   NextTransition out;
   if (p.current_transition) {
     out.transition = *p.current_transition;
-    out.check = CheckConditions(beh.transitions()[out.transition].conditions, p.bindings, id, View(), ws_);
+    out.check =
+        CheckConditions(beh.transitions()[out.transition].conditions, p.bindings, id, View(), ws_);
     return out;
   }
   const auto outgoing = beh.Outgoing(p.state);
@@ -91,7 +92,8 @@ Kernel::NextTransition Kernel::Next(ProcessId id) const {
   std::optional<NextTransition> first_ready;
   std::optional<NextTransition> first;
   for (std::size_t t : outgoing) {
-    NextTransition nt{t, CheckConditions(beh.transitions()[t].conditions, p.bindings, id, View(), ws_)};
+    NextTransition nt{
+        t, CheckConditions(beh.transitions()[t].conditions, p.bindings, id, View(), ws_)};
     if (nt.check.can_run) return nt;
     if (nt.check.ready && !first_ready) first_ready = nt;
     if (!first) first = nt;
@@ -194,20 +196,22 @@ std::vector<std::string> Kernel::DescribeWait(ProcessId id) const {
       if (!Match(cond, resources_[r])) continue;
       any = true;
       if (owners_[r] != kNoProcess && owners_[r] != id) {
-        holders.push_back(fmt::format("{} (held by {})", resources_[r].id, process(owners_[r]).name));
+        holders.push_back(
+            fmt::format("{} (held by {})", resources_[r].id, process(owners_[r]).name));
       }
     }
     if (!any) {
       out.push_back(fmt::format("{} waits in state '{}' for {}: no resource matches", p.name,
                                 beh.states()[p.state], Describe(cond)));
     } else {
-      out.push_back(fmt::format("{} waits in state '{}' for {}: candidates {}", p.name, beh.states()[p.state],
-                                Describe(cond), fmt::join(holders, ", ")));
+      out.push_back(fmt::format("{} waits in state '{}' for {}: candidates {}", p.name,
+                                beh.states()[p.state], Describe(cond), fmt::join(holders, ", ")));
     }
   }
   if (out.empty()) {
-    out.push_back(fmt::format("{} in state '{}' cannot be assigned the resources of its next transition",
-                              p.name, beh.states()[p.state]));
+    out.push_back(
+        fmt::format("{} in state '{}' cannot be assigned the resources of its next transition",
+                    p.name, beh.states()[p.state]));
   }
   return out;
 }

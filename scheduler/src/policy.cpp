@@ -77,7 +77,8 @@ class FcfsPolicy final : public SchedulingPolicy {
 
 class RoundRobinPolicy final : public SchedulingPolicy {
  public:
-  RoundRobinPolicy(std::int64_t quantum_ns, double quantum_s) : quantum_ns_(quantum_ns), quantum_s_(quantum_s) {}
+  RoundRobinPolicy(std::int64_t quantum_ns, double quantum_s)
+      : quantum_ns_(quantum_ns), quantum_s_(quantum_s) {}
   bool preemptive() const override { return true; }
   std::optional<std::int64_t> quantum_ns() const override { return quantum_ns_; }
   std::string name() const override { return fmt::format("RR({})", quantum_s_); }
@@ -88,7 +89,8 @@ class RoundRobinPolicy final : public SchedulingPolicy {
     // Head of the FIFO queue; the caller re-stamps an expired process to the tail first.
     const Candidate* best = nullptr;
     for (const Candidate& c : in.runnable) {
-      if (best == nullptr || std::tie(c.queue_stamp, c.id) < std::tie(best->queue_stamp, best->id)) best = &c;
+      if (best == nullptr || std::tie(c.queue_stamp, c.id) < std::tie(best->queue_stamp, best->id))
+        best = &c;
     }
     return best == nullptr ? kNoProcess : best->id;
   }
@@ -120,7 +122,8 @@ std::unique_ptr<SchedulingPolicy> MakePolicy(const std::string& name, double qua
   if (name == "fcfs") return std::make_unique<FcfsPolicy>();
   if (name == "rr") {
     if (!std::isfinite(quantum_s) || !(quantum_s > 0.0)) {
-      throw std::invalid_argument(fmt::format("round robin needs a quantum > 0 seconds, got {}", quantum_s));
+      throw std::invalid_argument(
+          fmt::format("round robin needs a quantum > 0 seconds, got {}", quantum_s));
     }
     return std::make_unique<RoundRobinPolicy>(std::llround(quantum_s * 1e9), quantum_s);
   }

@@ -30,8 +30,8 @@ Avail Availability(const ResourceView& v, ResourceIndex r, ProcessId self) {
 }
 
 // Kuhn's augmenting path from condition c; resources limited to availability <= max_avail.
-bool Augment(std::size_t c, const ResourceView& v, ProcessId self, Avail max_avail, StatusWorkspace& ws,
-             std::vector<ResourceIndex>& assign) {
+bool Augment(std::size_t c, const ResourceView& v, ProcessId self, Avail max_avail,
+             StatusWorkspace& ws, std::vector<ResourceIndex>& assign) {
   for (ResourceIndex r : ws.candidates[c]) {
     if (Availability(v, r, self) > max_avail) continue;
     if (ws.visit_mark[r] == ws.visit_epoch) continue;
@@ -108,7 +108,8 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
     if (!bound_c) {
       for (std::size_t d = c + 1; d < n; ++d) {
         const bool bound_d = !conditions[d].ref.empty() && bindings.count(conditions[d].ref);
-        if (!bound_d && ws.group_of_condition[d] < 0 && conditions[c].SameRequirements(conditions[d])) {
+        if (!bound_d && ws.group_of_condition[d] < 0 &&
+            conditions[c].SameRequirements(conditions[d])) {
           ws.group_of_condition[d] = groups;
         }
       }

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <set>
+#include <sstream>
 
 #include "robosched/behaviors/behavior_io.hpp"
 #include "robosched/behaviors/object_io.hpp"
@@ -30,9 +30,12 @@ void ReadJobs(const std::string& src, const YAML::Node& jobs, Scenario& s) {
     const YAML::Node j = jobs[i];
     yaml::ExpectMap(src, j, f, {"id", "arrival_s", "burst_s", "priority"});
     const std::string id = yaml::String(src, yaml::Required(src, j, "id", f + ".id"), f + ".id");
-    if (!ids.insert(id).second) yaml::Fail(src, j["id"], f + ".id", fmt::format("job id '{}' used twice", id));
-    const double arrival = j["arrival_s"] ? yaml::NonNegative(src, j["arrival_s"], f + ".arrival_s") : 0.0;
-    const double burst = yaml::NonNegative(src, yaml::Required(src, j, "burst_s", f + ".burst_s"), f + ".burst_s");
+    if (!ids.insert(id).second)
+      yaml::Fail(src, j["id"], f + ".id", fmt::format("job id '{}' used twice", id));
+    const double arrival =
+        j["arrival_s"] ? yaml::NonNegative(src, j["arrival_s"], f + ".arrival_s") : 0.0;
+    const double burst =
+        yaml::NonNegative(src, yaml::Required(src, j, "burst_s", f + ".burst_s"), f + ".burst_s");
     const int priority = j["priority"] ? yaml::Integer(src, j["priority"], f + ".priority") : 0;
     // A job is a behavior with one abstract action that needs its job token and the arm.
     BehaviorBuilder b(id);
@@ -69,31 +72,36 @@ void ReadJobs(const std::string& src, const YAML::Node& jobs, Scenario& s) {
 
 }  // namespace
 
-Scenario ParseScenario(const std::string& text, const std::string& src, const std::string& base_dir) {
+Scenario ParseScenario(const std::string& text, const std::string& src,
+                       const std::string& base_dir) {
   const YAML::Node root = yaml::LoadText(text, src);
   yaml::ExpectMap(src, root, "",
-                  {"name", "robot", "deploy_areas", "objects", "behaviors", "jobs", "scheduler", "quantum_s",
-                   "rr_arrival_order", "max_time_s"});
+                  {"name", "robot", "deploy_areas", "objects", "behaviors", "jobs", "scheduler",
+                   "quantum_s", "rr_arrival_order", "max_time_s"});
   Scenario s;
   s.source = src;
-  s.name = root["name"] ? yaml::String(src, root["name"], "name") : std::filesystem::path(src).stem().string();
+  s.name = root["name"] ? yaml::String(src, root["name"], "name")
+                        : std::filesystem::path(src).stem().string();
   const bool has_jobs = static_cast<bool>(root["jobs"]);
   // Abstract jobs default to zero switch cost: a classic CPU-scheduling simulator.
   s.limits = RobotLimits{0.0, 0.0, 0.0, 0.0};
   if (!has_jobs) s.limits = RobotLimits{};
   if (const YAML::Node r = root["robot"]) {
-    yaml::ExpectMap(src, r, "robot",
-                    {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s", "release_s"});
+    yaml::ExpectMap(
+        src, r, "robot",
+        {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s", "release_s"});
     if (r["home"]) s.home = yaml::ReadPose(src, r["home"], "robot.home");
     if (r["linear_speed_m_per_s"]) {
-      s.limits.linear_speed_m_per_s = yaml::Positive(src, r["linear_speed_m_per_s"], "robot.linear_speed_m_per_s");
+      s.limits.linear_speed_m_per_s =
+          yaml::Positive(src, r["linear_speed_m_per_s"], "robot.linear_speed_m_per_s");
     }
     if (r["angular_speed_rad_per_s"]) {
       s.limits.angular_speed_rad_per_s =
           yaml::Positive(src, r["angular_speed_rad_per_s"], "robot.angular_speed_rad_per_s");
     }
     if (r["grasp_s"]) s.limits.grasp_s = yaml::NonNegative(src, r["grasp_s"], "robot.grasp_s");
-    if (r["release_s"]) s.limits.release_s = yaml::NonNegative(src, r["release_s"], "robot.release_s");
+    if (r["release_s"])
+      s.limits.release_s = yaml::NonNegative(src, r["release_s"], "robot.release_s");
   }
   if (const YAML::Node d = root["deploy_areas"]) {
     yaml::ExpectSequence(src, d, "deploy_areas");
@@ -118,9 +126,11 @@ Scenario ParseScenario(const std::string& text, const std::string& src, const st
       const std::string f = fmt::format("objects[{}]", i);
       ScenarioObject o;
       o.resource = ParseObject(objs[i], src, f, {"arrival_s"});
-      if (objs[i]["arrival_s"]) o.arrival_s = yaml::NonNegative(src, objs[i]["arrival_s"], f + ".arrival_s");
+      if (objs[i]["arrival_s"])
+        o.arrival_s = yaml::NonNegative(src, objs[i]["arrival_s"], f + ".arrival_s");
       if (!ids.insert(o.resource.id).second) {
-        yaml::Fail(src, objs[i]["id"], f + ".id", fmt::format("resource id '{}' used twice", o.resource.id));
+        yaml::Fail(src, objs[i]["id"], f + ".id",
+                   fmt::format("resource id '{}' used twice", o.resource.id));
       }
       s.objects.push_back(o);
     }
@@ -132,10 +142,12 @@ Scenario ParseScenario(const std::string& text, const std::string& src, const st
       const std::string f = fmt::format("behaviors[{}]", i);
       yaml::ExpectMap(src, bs[i], f, {"file", "priority", "instance_limit"});
       ScenarioBehavior sb;
-      const std::string file = yaml::String(src, yaml::Required(src, bs[i], "file", f + ".file"), f + ".file");
+      const std::string file =
+          yaml::String(src, yaml::Required(src, bs[i], "file", f + ".file"), f + ".file");
       const std::filesystem::path path = std::filesystem::path(base_dir) / file;
       if (!std::filesystem::exists(path)) {
-        yaml::Fail(src, bs[i]["file"], f + ".file", fmt::format("behavior file '{}' not found", path.string()));
+        yaml::Fail(src, bs[i]["file"], f + ".file",
+                   fmt::format("behavior file '{}' not found", path.string()));
       }
       sb.behavior = std::make_shared<const Behavior>(LoadBehavior(path.string()));
       sb.source = path.string();
@@ -153,7 +165,8 @@ Scenario ParseScenario(const std::string& text, const std::string& src, const st
     }
   }
   if (has_jobs) {
-    if (root["behaviors"]) yaml::Fail(src, root["jobs"], "jobs", "use either jobs or behaviors, not both");
+    if (root["behaviors"])
+      yaml::Fail(src, root["jobs"], "jobs", "use either jobs or behaviors, not both");
     ReadJobs(src, root["jobs"], s);
   }
   if (s.behaviors.empty()) yaml::Fail(src, root, "behaviors", "a scenario needs behaviors or jobs");
@@ -163,7 +176,8 @@ Scenario ParseScenario(const std::string& text, const std::string& src, const st
     for (const char* n : kPolicyNames) known = known || s.scheduler == n;
     if (!known) {
       yaml::Fail(src, root["scheduler"], "scheduler",
-                 fmt::format("unknown scheduler '{}'; expected ps, ps-np, sjf, srtf, rr or fcfs", s.scheduler));
+                 fmt::format("unknown scheduler '{}'; expected ps, ps-np, sjf, srtf, rr or fcfs",
+                             s.scheduler));
     }
   }
   if (root["quantum_s"]) s.quantum_s = yaml::Positive(src, root["quantum_s"], "quantum_s");

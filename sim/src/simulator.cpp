@@ -41,7 +41,8 @@ std::string TraceToCsv(const std::vector<TraceEvent>& trace) {
       for (char c : detail) q += c == '"' ? std::string("\"\"") : std::string(1, c);
       detail = q + "\"";
     }
-    out += fmt::format("{},{},{},{},{}\n", FormatSeconds(e.time), e.process, e.behavior, e.event, detail);
+    out += fmt::format("{},{},{},{},{}\n", FormatSeconds(e.time), e.process, e.behavior, e.event,
+                       detail);
   }
   return out;
 }
@@ -117,10 +118,15 @@ struct SimEvent {
 class Engine {
  public:
   Engine(const Scenario& sc, const SchedulingPolicy& policy, const SimOptions& opt)
-      : sc_(sc), policy_(policy), opt_(opt), default_motion_(sc.limits),
-        motion_(opt.motion ? opt.motion : &default_motion_), kernel_(MakeEntries(sc), RobotResources(sc)) {
+      : sc_(sc),
+        policy_(policy),
+        opt_(opt),
+        default_motion_(sc.limits),
+        motion_(opt.motion ? opt.motion : &default_motion_),
+        kernel_(MakeEntries(sc), RobotResources(sc)) {
     result_.scheduler = policy.name();
-    for (const auto& a : sc.deploy_areas) slots_.emplace_back(static_cast<std::size_t>(a.slots), std::nullopt);
+    for (const auto& a : sc.deploy_areas)
+      slots_.emplace_back(static_cast<std::size_t>(a.slots), std::nullopt);
     tcp_ = sc.home;
   }
 
@@ -156,7 +162,8 @@ class Engine {
  private:
   static std::vector<BehaviorEntry> MakeEntries(const Scenario& sc) {
     std::vector<BehaviorEntry> out;
-    for (const auto& b : sc.behaviors) out.push_back({b.behavior.get(), b.priority, b.instance_limit});
+    for (const auto& b : sc.behaviors)
+      out.push_back({b.behavior.get(), b.priority, b.instance_limit});
     return out;
   }
   static std::vector<Resource> RobotResources(const Scenario& sc) {
@@ -208,7 +215,8 @@ class Engine {
     if (s != c.last_status && s != ProcessStatus::kActive && s != ProcessStatus::kTerminated) {
       Trace(p, s == ProcessStatus::kReady ? "ready" : "blocked");
     }
-    if (s == ProcessStatus::kReady && c.last_status != ProcessStatus::kReady && !c.restamped) Stamp(p);
+    if (s == ProcessStatus::kReady && c.last_status != ProcessStatus::kReady && !c.restamped)
+      Stamp(p);
     c.last_status = s;
     if (s != ProcessStatus::kTerminated) kernel_.SetStatus(p, s);
   }
@@ -236,13 +244,15 @@ class Engine {
       case FrameSpec::Kind::kObject:
         return Frame::FromPose(resolve(fs.from));
       case FrameSpec::Kind::kTransfer:
-        return TransferFrame(resolve(fs.from).position, fs.from_hull_m, resolve(fs.to).position, fs.to_hull_m);
+        return TransferFrame(resolve(fs.from).position, fs.from_hull_m, resolve(fs.to).position,
+                             fs.to_hull_m);
     }
     return Frame{};
   }
 
   template <typename Resolve>
-  TimedPath MakePath(const Transition& t, Resolve resolve, const std::map<std::string, ResourceIndex>* refs) {
+  TimedPath MakePath(const Transition& t, Resolve resolve,
+                     const std::map<std::string, ResourceIndex>* refs) {
     TimedPath path;
     const Action& a = t.action;
     if (a.IsAbstract()) {
@@ -257,12 +267,17 @@ class Engine {
     std::int64_t t_ns = 0;
     for (std::size_t k = 0; k < samples.size(); ++k) {
       if (k > 0) {
-        t_ns += motion_->StepDuration(path.poses[k - 1], path.poses[k], samples[k].t_s - samples[k - 1].t_s).ns();
+        t_ns += motion_
+                    ->StepDuration(path.poses[k - 1], path.poses[k],
+                                   samples[k].t_s - samples[k - 1].t_s)
+                    .ns();
       }
       path.arrive.push_back(t_ns);
       for (const auto& tc : a.tools) {
         if (tc.sample != k) continue;
-        t_ns += SimTime::Seconds(tc.kind == ToolCommand::Kind::kClose ? sc_.limits.grasp_s : sc_.limits.release_s).ns();
+        t_ns += SimTime::Seconds(tc.kind == ToolCommand::Kind::kClose ? sc_.limits.grasp_s
+                                                                      : sc_.limits.release_s)
+                    .ns();
         TimedPath::Tool tool{t_ns, tc.kind, std::nullopt};
         if (refs && !tc.object.empty()) {
           auto it = refs->find(tc.object);
@@ -386,12 +401,14 @@ class Engine {
     action_start_ = now_;
     Trace(active_, c.progress > 0 ? "resume" : "transition_start",
           fmt::format("transition {} at {} s of {} s", *kernel_.process(active_).current_transition,
-                      FormatSeconds(SimTime::Nanoseconds(c.progress)), FormatSeconds(SimTime::Nanoseconds(c.path->duration))));
+                      FormatSeconds(SimTime::Nanoseconds(c.progress)),
+                      FormatSeconds(SimTime::Nanoseconds(c.path->duration))));
     queue_.Push(now_ + SimTime::Nanoseconds(c.path->duration - c.progress),
                 SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
     if (auto q = policy_.quantum_ns(); q && !slice_running_) {
       slice_running_ = true;
-      queue_.Push(now_ + SimTime::Nanoseconds(*q), SimEvent{EventKind::kSliceExpiry, 0, ++slice_gen_});
+      queue_.Push(now_ + SimTime::Nanoseconds(*q),
+                  SimEvent{EventKind::kSliceExpiry, 0, ++slice_gen_});
     }
   }
 
@@ -435,12 +452,14 @@ class Engine {
       c.m.behavior = kernel_.behavior_of(p).name();
       c.m.ready = now_;
       c.m.first_active = SimTime::Nanoseconds(-1);
-      for (const auto& [ref, r] : kernel_.process(p).bindings) c.frame_poses[ref] = kernel_.resources()[r].pose;
+      for (const auto& [ref, r] : kernel_.process(p).bindings)
+        c.frame_poses[ref] = kernel_.resources()[r].pose;
       c.nominal = Nominal(p);
       Stamp(p);
       if (first_ready_ < SimTime::Zero()) first_ready_ = now_;
       std::vector<std::string> objs;
-      for (const auto& [ref, r] : kernel_.process(p).bindings) objs.push_back(ref + "=" + kernel_.resources()[r].id);
+      for (const auto& [ref, r] : kernel_.process(p).bindings)
+        objs.push_back(ref + "=" + kernel_.resources()[r].id);
       Trace(p, "created", fmt::format("{}", fmt::join(objs, " ")));
     }
     if (slice_expired_ && !after) Restamp();
@@ -459,7 +478,8 @@ class Engine {
       active_can_continue = mode_ == Mode::kRunning || kernel_.Next(active_).check.can_run;
       if (active_can_continue) cands.push_back(MakeCandidate(active_));
     }
-    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.id < b.id; });
+    std::sort(cands.begin(), cands.end(),
+              [](const Candidate& a, const Candidate& b) { return a.id < b.id; });
     SchedulingInput in{cands, active_can_continue ? active_ : kNoProcess, slice_expired_};
     ProcessId chosen = policy_.Select(in);
     const bool expired = slice_expired_;
@@ -548,7 +568,8 @@ class Engine {
     }
     if (could_continue) {
       ++c.m.preemptions;
-      Trace(p, "preempted", fmt::format("at {} s of the action", FormatSeconds(SimTime::Nanoseconds(c.progress))));
+      Trace(p, "preempted",
+            fmt::format("at {} s of the action", FormatSeconds(SimTime::Nanoseconds(c.progress))));
     }
     c.saved_pose = tcp_;
     kernel_.WithdrawPreemptive(p);
@@ -588,8 +609,9 @@ class Engine {
       place_[*held_] = Place::kDeployed;
       slots_[slot->first][static_cast<std::size_t>(slot->second)] = *held_;
       Ctx(owner).deployed = ProcCtx::Deployed{*held_, slot->first, slot->second, grasp_offset_};
-      Trace(owner, "deploy", fmt::format("{} -> {}[{}] ({} s)", kernel_.resources()[*held_].id, area.id,
-                                         slot->second, FormatSeconds(sw.deploy)));
+      Trace(owner, "deploy",
+            fmt::format("{} -> {}[{}] ({} s)", kernel_.resources()[*held_].id, area.id,
+                        slot->second, FormatSeconds(sw.deploy)));
       held_.reset();
       held_by_ = kNoProcess;
     }
@@ -610,8 +632,9 @@ class Engine {
       grasp_offset_ = d.offset;
       place_[d.object] = Place::kGripper;
       slots_[d.area][static_cast<std::size_t>(d.slot)].reset();
-      Trace(q, "regrasp", fmt::format("{} from {}[{}] ({} s)", kernel_.resources()[d.object].id,
-                                      sc_.deploy_areas[d.area].id, d.slot, FormatSeconds(sw.regrasp)));
+      Trace(q, "regrasp",
+            fmt::format("{} from {}[{}] ({} s)", kernel_.resources()[d.object].id,
+                        sc_.deploy_areas[d.area].id, d.slot, FormatSeconds(sw.regrasp)));
       c.deployed.reset();
     }
     // 3. Restore the saved pose, or move to the first pose of the next action.
@@ -624,7 +647,8 @@ class Engine {
     }
     sw.restore = motion_->MoveDuration(tcp, target);
     tcp_ = target;
-    if (sw.restore > SimTime::Zero()) Trace(q, "restore", fmt::format("{} s", FormatSeconds(sw.restore)));
+    if (sw.restore > SimTime::Zero())
+      Trace(q, "restore", fmt::format("{} s", FormatSeconds(sw.restore)));
     c.saved_pose.reset();
     const SimTime total = sw.deploy + sw.regrasp + sw.restore;
     result_.switch_motion += total;
@@ -650,18 +674,22 @@ class Engine {
     for (ResourceIndex r = 0; r < res.size(); ++r) {
       const ProcessId o = kernel_.owner(r);
       if (o != kNoProcess && kernel_.process(o).status == ProcessStatus::kTerminated) {
-        throw InvariantViolation(fmt::format("{} held by terminated {}", res[r].id, kernel_.process(o).name));
+        throw InvariantViolation(
+            fmt::format("{} held by terminated {}", res[r].id, kernel_.process(o).name));
       }
       if (res[r].preemptive) {
         if (o != kNoProcess && o != active_) {
-          throw InvariantViolation(fmt::format("{} held by non-active {}", res[r].id, kernel_.process(o).name));
+          throw InvariantViolation(
+              fmt::format("{} held by non-active {}", res[r].id, kernel_.process(o).name));
         }
         continue;
       }
-      if (r >= place_.size() || place_[r] == Place::kAbsent) throw InvariantViolation(res[r].id + " has no place");
+      if (r >= place_.size() || place_[r] == Place::kAbsent)
+        throw InvariantViolation(res[r].id + " has no place");
       if (place_[r] == Place::kGripper) {
         ++in_gripper;
-        if (!held_ || *held_ != r) throw InvariantViolation(res[r].id + " in gripper but robot holds other");
+        if (!held_ || *held_ != r)
+          throw InvariantViolation(res[r].id + " in gripper but robot holds other");
       }
       int slots_holding = 0;
       for (const auto& area : slots_) {
@@ -677,7 +705,8 @@ class Engine {
     if (actives > 1) throw InvariantViolation("more than one active process");
     if (active_ != kNoProcess && mode_ == Mode::kRunning) {
       const Process& p = kernel_.process(active_);
-      const auto& conds = kernel_.behavior_of(active_).transitions()[*p.current_transition].conditions;
+      const auto& conds =
+          kernel_.behavior_of(active_).transitions()[*p.current_transition].conditions;
       for (const auto& c : conds) {
         auto r = kernel_.Bound(active_, c.ref);
         if (!r || kernel_.owner(*r) != active_) {
@@ -704,11 +733,13 @@ class Engine {
       result_.processes.push_back(c.m);
     }
     result_.total = first_ready_ < SimTime::Zero() ? SimTime::Zero() : last - first_ready_;
-    if (!all_done && result_.outcome == RunOutcome::kCompleted) result_.outcome = RunOutcome::kStuck;
+    if (!all_done && result_.outcome == RunOutcome::kCompleted)
+      result_.outcome = RunOutcome::kStuck;
     if (result_.outcome != RunOutcome::kCompleted) {
-      result_.report.push_back(result_.outcome == RunOutcome::kStuck
-                                   ? fmt::format("stuck at {} s: no process can ever run again", FormatSeconds(now_))
-                                   : fmt::format("time limit reached at {} s", FormatSeconds(now_)));
+      result_.report.push_back(
+          result_.outcome == RunOutcome::kStuck
+              ? fmt::format("stuck at {} s: no process can ever run again", FormatSeconds(now_))
+              : fmt::format("time limit reached at {} s", FormatSeconds(now_)));
       for (const auto& proc : kernel_.processes()) {
         if (proc.status == ProcessStatus::kTerminated) continue;
         for (auto& line : kernel_.DescribeWait(proc.id)) result_.report.push_back(line);
@@ -747,7 +778,8 @@ class Engine {
 
 }  // namespace
 
-RunResult Simulate(const Scenario& scenario, const SchedulingPolicy& policy, const SimOptions& options) {
+RunResult Simulate(const Scenario& scenario, const SchedulingPolicy& policy,
+                   const SimOptions& options) {
   Engine engine(scenario, policy, options);
   return engine.Run();
 }

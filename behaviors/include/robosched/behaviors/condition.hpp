@@ -15,8 +15,8 @@ struct FeatureRequirement {
   enum class Op { kEquals, kRange, kOneOf };
   std::string name;
   Op op = Op::kEquals;
-  FeatureValue value;               ///< kEquals
-  double min = 0.0, max = 0.0;      ///< kRange, inclusive bounds on a numeric feature
+  FeatureValue value;                ///< kEquals
+  double min = 0.0, max = 0.0;       ///< kRange, inclusive bounds on a numeric feature
   std::vector<FeatureValue> one_of;  ///< kOneOf
 
   bool operator==(const FeatureRequirement&) const = default;

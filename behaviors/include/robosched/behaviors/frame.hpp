@@ -37,8 +37,8 @@ Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3
 struct FrameSpec {
   enum class Kind { kWorld, kObject, kTransfer };
   Kind kind = Kind::kWorld;
-  std::string from;      ///< kObject: the object; kTransfer: the preceding object.
-  std::string to;        ///< kTransfer: the subsequent object.
+  std::string from;          ///< kObject: the object; kTransfer: the preceding object.
+  std::string to;            ///< kTransfer: the subsequent object.
   double from_hull_m = 0.0;  ///< kTransfer: hull radius d_max of the preceding frame.
   double to_hull_m = 0.0;    ///< kTransfer: hull radius d_max of the subsequent frame.
 };

@@ -28,7 +28,7 @@ struct Resource {
   std::string type;  ///< Resource type a condition names ("cube", "arm", "gripper", ...).
   ResourceKind kind = ResourceKind::kSceneObject;
   bool preemptive = false;
-  Pose pose;                                    ///< World pose (objects) or home TCP pose (arm).
+  Pose pose;  ///< World pose (objects) or home TCP pose (arm).
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< Bounding box extents, metres.
   std::map<std::string, FeatureValue> features;  ///< Free-form features (ordered for determinism).
   std::map<std::string, int> applied;            ///< How often each behavior was applied to it.

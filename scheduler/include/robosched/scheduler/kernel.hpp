@@ -54,7 +54,9 @@ class Kernel {
   const std::vector<BehaviorEntry>& behaviors() const { return behaviors_; }
   const std::vector<Process>& processes() const { return processes_; }
   const Process& process(ProcessId id) const { return processes_.at(static_cast<std::size_t>(id)); }
-  const Behavior& behavior_of(ProcessId id) const { return *behaviors_[process(id).behavior].behavior; }
+  const Behavior& behavior_of(ProcessId id) const {
+    return *behaviors_[process(id).behavior].behavior;
+  }
   /// Creates every process whose start conditions free resources can satisfy now, behaviors in
   /// declared order, each up to its instance limit. The non-preemptive resources matched are
   /// bound to (locked by) the new process at once. Returns the new ids in creation order.

@@ -16,9 +16,9 @@ namespace robosched {
 /// A deploy area: a row of slots along its local x axis where held objects are set down.
 struct DeployArea {
   std::string id;
-  Pose pose;              ///< Pose of slot 0 (object pose when deposited there).
+  Pose pose;  ///< Pose of slot 0 (object pose when deposited there).
   int slots = 1;
-  double pitch_m = 0.1;   ///< Distance between neighbouring slots along local x.
+  double pitch_m = 0.1;  ///< Distance between neighbouring slots along local x.
   /// World pose of an object deposited in slot i.
   Pose SlotPose(int i) const;
 };
@@ -32,9 +32,9 @@ struct ScenarioObject {
 /// A behavior with its scheduling parameters.
 struct ScenarioBehavior {
   std::shared_ptr<const Behavior> behavior;
-  int priority = 0;          ///< Lower number = higher priority.
-  int instance_limit = -1;   ///< -1 = unlimited.
-  std::string source;        ///< File it came from (for messages).
+  int priority = 0;         ///< Lower number = higher priority.
+  int instance_limit = -1;  ///< -1 = unlimited.
+  std::string source;       ///< File it came from (for messages).
 };
 
 /// Where a newly created process queues when its arrival coincides with an RR slice expiry.
@@ -58,6 +58,7 @@ struct Scenario {
 /// Loads a scenario file; behavior files are resolved relative to it. Throws InputError.
 Scenario LoadScenario(const std::string& path);
 /// Parses scenario text; `source` names it in errors and relative paths resolve from `base_dir`.
-Scenario ParseScenario(const std::string& text, const std::string& source, const std::string& base_dir);
+Scenario ParseScenario(const std::string& text, const std::string& source,
+                       const std::string& base_dir);
 
 }  // namespace robosched

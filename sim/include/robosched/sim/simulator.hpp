@@ -43,8 +43,8 @@ struct ProcessMetrics {
   SimTime blocked_total;
   int preemptions = 0;
   bool finished = false;
-  SimTime flow() const { return terminated - ready; }        ///< Turnaround.
-  SimTime wait() const { return first_active - ready; }      ///< Paper's t_wait.
+  SimTime flow() const { return terminated - ready; }    ///< Turnaround.
+  SimTime wait() const { return first_active - ready; }  ///< Paper's t_wait.
 };
 
 /// One change of the active process and what it cost the robot.
@@ -65,13 +65,13 @@ struct RunResult {
   RunOutcome outcome = RunOutcome::kCompleted;
   std::vector<ProcessMetrics> processes;  ///< In creation order.
   std::vector<ContextSwitch> switches;
-  std::vector<TraceEvent> trace;          ///< Empty unless SimOptions::record_trace.
-  std::vector<std::string> report;        ///< Stuck/time-limit report: who waits for what.
-  SimTime total;          ///< First process ready -> last terminated.
-  SimTime end_time;       ///< Simulated time when the run ended.
-  SimTime task_motion;    ///< Robot time spent in task actions.
-  SimTime switch_motion;  ///< Robot time spent in context-switch work.
-  std::size_t events = 0; ///< Events processed.
+  std::vector<TraceEvent> trace;    ///< Empty unless SimOptions::record_trace.
+  std::vector<std::string> report;  ///< Stuck/time-limit report: who waits for what.
+  SimTime total;                    ///< First process ready -> last terminated.
+  SimTime end_time;                 ///< Simulated time when the run ended.
+  SimTime task_motion;              ///< Robot time spent in task actions.
+  SimTime switch_motion;            ///< Robot time spent in context-switch work.
+  std::size_t events = 0;           ///< Events processed.
 
   int context_switches() const { return static_cast<int>(switches.size()); }
   double mean_flow_s() const;
@@ -87,13 +87,14 @@ struct InvariantViolation : std::logic_error {
 /// Options of one run.
 struct SimOptions {
   bool record_trace = false;
-  bool check_invariants = false;  ///< Throw InvariantViolation when an invariant breaks.
+  bool check_invariants = false;        ///< Throw InvariantViolation when an invariant breaks.
   const MotionModel* motion = nullptr;  ///< nullptr: straight-line model from the scenario.
 };
 
 /// Runs one episode of `scenario` under `policy`. Deterministic: the same inputs give the
 /// same result, bit for bit.
-RunResult Simulate(const Scenario& scenario, const SchedulingPolicy& policy, const SimOptions& options = {});
+RunResult Simulate(const Scenario& scenario, const SchedulingPolicy& policy,
+                   const SimOptions& options = {});
 
 /// Renders the trace as CSV with header time_s,process,behavior,event,detail.
 std::string TraceToCsv(const std::vector<TraceEvent>& trace);
