@@ -7,7 +7,7 @@ target_link_libraries(robosched_experiments PUBLIC robosched::sim)
 
 add_executable(robosched
   src/core_commands.cpp
-  src/learn_stub.cpp
+  src/learn_commands.cpp
   src/main.cpp
 )
 target_compile_definitions(robosched PRIVATE ROBOSCHED_EXPERIMENTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -1,5 +1,6 @@
 # The paper's Section 4, Setting 1: resources for two processes of every behavior at t = 0.
 # Units: metres, seconds, radians; orientations are quaternions (w, x, y, z).
+# Behaviors are learned from experiments/demos on every run.
 # Reading of the table (docs/paper-reading.md): each behavior runs one process at a time
 # (instance_limit: 1); its second process is created when the first terminates.
 name: paper_setting1
@@ -15,16 +16,16 @@ deploy_areas:
     slots: 4
     pitch_m: 0.08
 behaviors:
-  - {file: ../behaviors/pick_red.yaml, priority: 3, instance_limit: 1}
-  - {file: ../behaviors/pick_green.yaml, priority: 2, instance_limit: 1}
-  - {file: ../behaviors/pick_blue.yaml, priority: 1, instance_limit: 1}
+  - {demo: ../demos/pick_red, priority: 3, instance_limit: 1}
+  - {demo: ../demos/pick_green, priority: 2, instance_limit: 1}
+  - {demo: ../demos/pick_blue, priority: 1, instance_limit: 1}
 objects:
   - {id: bin_red, type: bin, size: [0.2, 0.2, 0.08], pose: {position: [0.32, 0.52, 0.04]}, features: {color: red}}
   - {id: bin_green, type: bin, size: [0.2, 0.2, 0.08], pose: {position: [0.72, 0.38, 0.04]}, features: {color: green}}
   - {id: bin_blue, type: bin, size: [0.2, 0.2, 0.08], pose: {position: [0.32, -0.52, 0.04]}, features: {color: blue}}
   - {id: cube_red_1, type: cube, size: [0.05, 0.05, 0.05], pose: {position: [0.48, 0.18, 0.025]}, features: {color: red}}
   - {id: cylinder_green_1, type: cylinder, size: [0.06, 0.06, 0.06], pose: {position: [0.55, 0.02, 0.03]}, features: {color: green}}
-  - {id: box_blue_1, type: box, size: [0.05, 0.05, 0.05], pose: {position: [0.50, -0.22, 0.025], orientation: [0.9659258, 0, 0, 0.2588190]}, features: {color: blue}}
+  - {id: box_blue_1, type: box, size: [0.05, 0.05, 0.05], pose: {position: [0.42, -0.34, 0.025], orientation: [0.9659258, 0, 0, 0.2588190]}, features: {color: blue}}
   - {id: cube_red_2, type: cube, size: [0.05, 0.05, 0.05], pose: {position: [0.42, 0.26, 0.025], orientation: [0.9238795, 0, 0, 0.3826834]}, features: {color: red}}
   - {id: cylinder_green_2, type: cylinder, size: [0.06, 0.06, 0.06], pose: {position: [0.60, 0.10, 0.03]}, features: {color: green}}
-  - {id: box_blue_2, type: box, size: [0.05, 0.05, 0.05], pose: {position: [0.44, -0.30, 0.025]}, features: {color: blue}}
+  - {id: box_blue_2, type: box, size: [0.05, 0.05, 0.05], pose: {position: [0.38, -0.38, 0.025]}, features: {color: blue}}

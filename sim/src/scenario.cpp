@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "robosched/behaviors/behavior_io.hpp"
+#include "robosched/behaviors/learning/learner.hpp"
 #include "robosched/behaviors/object_io.hpp"
 #include "robosched/behaviors/yaml_fields.hpp"
 #include "robosched/scheduler/policy.hpp"
@@ -140,17 +141,35 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     std::set<std::string> names;
     for (std::size_t i = 0; i < bs.size(); ++i) {
       const std::string f = fmt::format("behaviors[{}]", i);
-      yaml::ExpectMap(src, bs[i], f, {"file", "priority", "instance_limit"});
+      yaml::ExpectMap(src, bs[i], f, {"file", "demo", "name", "priority", "instance_limit"});
       ScenarioBehavior sb;
-      const std::string file =
-          yaml::String(src, yaml::Required(src, bs[i], "file", f + ".file"), f + ".file");
-      const std::filesystem::path path = std::filesystem::path(base_dir) / file;
-      if (!std::filesystem::exists(path)) {
-        yaml::Fail(src, bs[i]["file"], f + ".file",
-                   fmt::format("behavior file '{}' not found", path.string()));
+      if (bs[i]["file"] && bs[i]["demo"]) {
+        yaml::Fail(src, bs[i], f, "give either file (a behavior file) or demo (a demonstration folder)");
       }
-      sb.behavior = std::make_shared<const Behavior>(LoadBehavior(path.string()));
-      sb.source = path.string();
+      if (bs[i]["demo"]) {
+        // Single-shot learning on every run: demo.csv + scene.yaml in the folder.
+        const std::string dir = yaml::String(src, bs[i]["demo"], f + ".demo");
+        const std::filesystem::path path = std::filesystem::path(base_dir) / dir;
+        if (!std::filesystem::is_directory(path)) {
+          yaml::Fail(src, bs[i]["demo"], f + ".demo",
+                     fmt::format("demonstration folder '{}' not found", path.string()));
+        }
+        const std::string name = bs[i]["name"] ? yaml::String(src, bs[i]["name"], f + ".name")
+                                               : path.filename().string();
+        sb.behavior = std::make_shared<const Behavior>(learning::LearnTask(path.string(), name));
+        sb.source = path.string();
+      } else {
+        if (bs[i]["name"]) yaml::Fail(src, bs[i]["name"], f + ".name", "name goes with demo");
+        const std::string file =
+            yaml::String(src, yaml::Required(src, bs[i], "file", f + ".file (or demo)"), f + ".file");
+        const std::filesystem::path path = std::filesystem::path(base_dir) / file;
+        if (!std::filesystem::exists(path)) {
+          yaml::Fail(src, bs[i]["file"], f + ".file",
+                     fmt::format("behavior file '{}' not found", path.string()));
+        }
+        sb.behavior = std::make_shared<const Behavior>(LoadBehavior(path.string()));
+        sb.source = path.string();
+      }
       if (bs[i]["priority"]) sb.priority = yaml::Integer(src, bs[i]["priority"], f + ".priority");
       if (bs[i]["instance_limit"]) {
         sb.instance_limit = yaml::Integer(src, bs[i]["instance_limit"], f + ".instance_limit");

@@ -499,13 +499,31 @@ class Engine {
       if (mode_ == Mode::kIdle) BeginNext(chosen);
       return;
     }
+    // Tool commands of the running action take effect lazily; bring them up to now so that
+    // an object grasped earlier in this action counts as held when deciding on a deploy slot.
+    if (chosen != kNoProcess && active_ != kNoProcess && mode_ == Mode::kRunning) {
+      ApplyTools(active_, Ctx(active_).progress + (now_ - action_start_).ns());
+    }
     if (chosen != kNoProcess && held_ && held_by_ != chosen && FreeSlot() == std::nullopt) {
-      // Nowhere to set the held object down: the holder keeps the robot.
-      if (active_ != kNoProcess && active_can_continue) {
+      // Nowhere to set the held object down: only its holder may use the robot.
+      const ProcessId holder = held_by_;
+      const bool holder_runnable = std::any_of(cands.begin(), cands.end(),
+                                               [&](const Candidate& c) { return c.id == holder; });
+      if (holder_runnable && holder == active_) {
         Trace(active_, "no_deploy_slot", "preemption refused");
         if (mode_ == Mode::kIdle) BeginNext(active_);
         return;
       }
+      if (!holder_runnable) {
+        // The holder waits and the object blocks the gripper: nobody can run until the holder can.
+        if (active_ != kNoProcess) {
+          Trace(holder, "no_deploy_slot",
+                fmt::format("{} stays in the gripper", kernel_.resources()[*held_].id));
+          Suspend(active_, active_can_continue);
+        }
+        return;
+      }
+      chosen = holder;
     }
     if (active_ != kNoProcess) Suspend(active_, active_can_continue);
     if (chosen == kNoProcess) return;
@@ -546,7 +564,11 @@ class Engine {
   /// Acquires the next transition's resources and realises its path in the world.
   void PreparePath(ProcessId p) {
     ProcCtx& c = Ctx(p);
-    if (kernel_.process(p).current_transition && c.path) return;  // interrupted: resume it
+    if (kernel_.process(p).current_transition && c.path) {
+      // Interrupted: resume it, re-acquiring the preemptive resources withdrawn at suspension.
+      kernel_.BeginTransition(p);
+      return;
+    }
     const std::size_t t = kernel_.BeginTransition(p);
     const auto& tr = kernel_.behavior_of(p).transitions()[t];
     const auto& bindings = kernel_.process(p).bindings;
@@ -743,6 +765,11 @@ class Engine {
       for (const auto& proc : kernel_.processes()) {
         if (proc.status == ProcessStatus::kTerminated) continue;
         for (auto& line : kernel_.DescribeWait(proc.id)) result_.report.push_back(line);
+      }
+      if (held_ && FreeSlot() == std::nullopt) {
+        result_.report.push_back(
+            fmt::format("the gripper holds {} for {} and no deploy slot is free",
+                        kernel_.resources()[*held_].id, kernel_.process(held_by_).name));
       }
       for (const auto& line : result_.report) Trace(kNoProcess, "stuck", line);
     }

@@ -1,0 +1,284 @@
+// learn, generalize, demo-generate: single-shot learning from one demonstration (docs/learning.md).
+#include <fmt/format.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "robosched/behaviors/behavior_io.hpp"
+#include "robosched/behaviors/learning/demo_generator.hpp"
+#include "robosched/behaviors/learning/demonstration_io.hpp"
+#include "robosched/behaviors/learning/generalization.hpp"
+#include "robosched/behaviors/learning/learner.hpp"
+
+namespace robosched::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace robosched::learning;
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  ss.imbue(std::locale::classic());
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::istringstream in(item);
+    in.imbue(std::locale::classic());
+    double d = 0.0;
+    in >> d;
+    if (in.fail() || !(in >> std::ws).eof() || !std::isfinite(d)) {
+      throw std::invalid_argument(fmt::format("{}: '{}' is not a finite number", what, item));
+    }
+    v.push_back(d);
+  }
+  if (v.size() != n) {
+    throw std::invalid_argument(
+        fmt::format("{}: expected {} comma-separated numbers, got '{}'", what, n, text));
+  }
+  return v;
+}
+
+/// The plotting script: $ROBOSCHED_PLOT_SCRIPT, the source tree's, or ./experiments/.
+std::string PlotScript() {
+  if (const char* env = std::getenv("ROBOSCHED_PLOT_SCRIPT")) return env;
+#ifdef ROBOSCHED_EXPERIMENTS_DIR
+  if (fs::exists(fs::path(ROBOSCHED_EXPERIMENTS_DIR) / "plot_segments.py")) {
+    return (fs::path(ROBOSCHED_EXPERIMENTS_DIR) / "plot_segments.py").string();
+  }
+#endif
+  for (fs::path dir = fs::current_path(); !dir.empty(); dir = dir.parent_path()) {
+    const fs::path p = dir / "experiments" / "plot_segments.py";
+    if (fs::exists(p)) return p.string();
+    if (dir == dir.parent_path()) break;
+  }
+  return "experiments/plot_segments.py";
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// Runs the plotting script; throws with a clear message when the plot cannot be made.
+void RunPlot(const std::vector<std::string>& args, const std::string& png) {
+  const char* py_env = std::getenv("ROBOSCHED_PYTHON");
+  const std::string python = py_env ? py_env : "/usr/bin/python3";
+  std::string cmd = Quote(python) + " " + Quote(PlotScript());
+  for (const auto& a : args) cmd += " " + Quote(a);
+  const int status = std::system(cmd.c_str());
+  const int rc = status >= 0 && WIFEXITED(status) ? WEXITSTATUS(status) : status;
+  if (rc != 0) {
+    throw std::runtime_error(fmt::format(
+        "plot '{}' could not be made (`{}` exited with {}); it needs python3 with matplotlib "
+        "(Debian: python3-matplotlib; set ROBOSCHED_PYTHON to another interpreter). The other "
+        "outputs were written.",
+        png, cmd, rc));
+  }
+  fmt::print("wrote plot {}\n", png);
+}
+
+std::string ObjectsCsv(const Scene& scene) {
+  std::string out = "id,type,x,y,z,hull_radius_m\n";
+  out += fmt::format("arm,arm,{},{},{},{}\n", scene.tcp_start.position.x(),
+                     scene.tcp_start.position.y(), scene.tcp_start.position.z(),
+                     scene.tcp_hull_radius_m);
+  for (const auto& o : scene.objects) {
+    const auto& p = o.resource.pose.position;
+    out += fmt::format("{},{},{},{},{},{}\n", o.resource.id, o.resource.type, p.x(), p.y(), p.z(),
+                       o.hull_radius_m);
+  }
+  return out;
+}
+
+std::string Stem(const std::string& png) {
+  fs::path p(png);
+  return (p.parent_path() / p.stem()).string();
+}
+
+struct LearnArgs {
+  std::string demo, scene, out, name, plot;
+};
+
+void RunLearn(const LearnArgs& a) {
+  const Trajectory demo = LoadTrajectoryCsv(a.demo);
+  const Scene scene = LoadScene(a.scene);
+  LearnOptions opt;
+  opt.name = a.name.empty() ? fs::path(a.out).stem().string() : a.name;
+  const LearnedDemonstration learned = Learn(demo, scene, opt);
+  fmt::print("behavior '{}': {} samples, {} frames (", opt.name, demo.size(),
+             learned.frames.size());
+  for (std::size_t i = 0; i < learned.frames.size(); ++i) {
+    fmt::print("{}f{}={}", i ? ", " : "", i, learned.frames[i].ref);
+  }
+  fmt::print("), {} segments\n", learned.segmentation.segments.size());
+  fmt::print("{}", DescribeSegments(learned, demo));
+  const std::string text = SaveBehavior(learned.behavior);
+  WriteTextFile(a.out, text);
+  fmt::print("wrote behavior {}\n", a.out);
+  if (!a.plot.empty()) {
+    std::string csv = "t,x,y,z,gripper,segment,kind,frame\n";
+    for (std::size_t k = 0; k < learned.segmentation.segments.size(); ++k) {
+      const Segment& s = learned.segmentation.segments[k];
+      const bool obj = s.kind == Segment::Kind::kObject;
+      const std::string frame =
+          obj ? learned.frames[static_cast<std::size_t>(s.frame)].ref
+              : fmt::format("{}->{}", learned.frames[static_cast<std::size_t>(s.frame)].ref,
+                            learned.frames[static_cast<std::size_t>(s.to_frame)].ref);
+      for (std::size_t j = s.begin; j < s.end; ++j) {
+        const auto& smp = demo.samples[j];
+        csv += fmt::format("{},{},{},{},{},{},{},{}\n", smp.t_s, smp.pose.position.x(),
+                           smp.pose.position.y(), smp.pose.position.z(), smp.gripper, k,
+                           obj ? "object" : "transfer", frame);
+      }
+    }
+    const std::string stem = Stem(a.plot);
+    WriteTextFile(stem + "_samples.csv", csv);
+    WriteTextFile(stem + "_objects.csv", ObjectsCsv(scene));
+    RunPlot({"segments", stem + "_samples.csv", stem + "_objects.csv", a.plot}, a.plot);
+  }
+}
+
+struct GeneralizeArgs {
+  std::string behavior, scene, out, demo_scene, plot;
+  std::vector<std::string> shifts;
+  std::string transform;
+  double blend_window_s = GeneralizeOptions{}.blend_window_s;
+};
+
+void RunGeneralize(const GeneralizeArgs& a) {
+  const Behavior behavior = LoadBehavior(a.behavior);
+  const Scene original = LoadScene(a.scene);
+  Scene scene = original;
+  for (const auto& s : a.shifts) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw std::invalid_argument(fmt::format("--shift '{}': expected ID=dx,dy,dz,dyaw_deg", s));
+    }
+    const std::string id = s.substr(0, eq);
+    const auto v = ParseNumbers(s.substr(eq + 1), 4, fmt::format("--shift {}", id));
+    scene = ShiftObject(scene, id, {v[0], v[1], v[2]}, v[3] * kDegToRad);
+  }
+  if (!a.transform.empty()) {
+    const auto v = ParseNumbers(a.transform, 4, "--transform-scene");
+    scene = TransformScene(scene, {v[0], v[1], v[2]}, v[3] * kDegToRad);
+  }
+  std::unique_ptr<Scene> demo_scene;
+  if (!a.demo_scene.empty()) demo_scene = std::make_unique<Scene>(LoadScene(a.demo_scene));
+  GeneralizeOptions opt;
+  opt.blend_window_s = a.blend_window_s;
+  const SceneMatch match = MatchScene(behavior, scene, demo_scene ? demo_scene.get() : &original);
+  for (const auto& [ref, id] : match.object_of) fmt::print("matched {} -> {}\n", ref, id);
+  const Trajectory repro = Reproduce(behavior, match.poses, opt);
+  SaveTrajectoryCsv(repro, a.out);
+  fmt::print("wrote {} samples ({:.2f} s, path {:.3f} m) to {}\n", repro.size(), repro.Duration(),
+             repro.PathLength(), a.out);
+  if (!a.plot.empty()) {
+    const Trajectory before = Generalize(behavior, original, opt, &original);
+    const std::string stem = Stem(a.plot);
+    SaveTrajectoryCsv(before, stem + "_original.csv");
+    WriteTextFile(stem + "_original_objects.csv", ObjectsCsv(original));
+    WriteTextFile(stem + "_objects.csv", ObjectsCsv(scene));
+    RunPlot({"repro", stem + "_original.csv", a.out, stem + "_original_objects.csv",
+             stem + "_objects.csv", a.plot},
+            a.plot);
+  }
+}
+
+}  // namespace
+
+void RegisterLearningCommands(CLI::App& app) {
+  {
+    auto args = std::make_shared<LearnArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "learn",
+        "Learn a behavior from one demonstration (paper Sec. 3): segment the trajectory into "
+        "object-frame and transfer segments, express each in its frame and write a behavior YAML. "
+        "Prints the segments (sample ranges, frames, objects).");
+    cmd->add_option("DEMO", args->demo,
+                    "Demonstration CSV, header t,x,y,z,qw,qx,qy,qz,gripper: time in s (strictly "
+                    "increasing), TCP position in m (world), unit quaternion (w,x,y,z), gripper 0 "
+                    "open / 1 closed")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--scene", args->scene,
+                    "Scene YAML of the demonstration: tcp_start pose and objects (poses in m, "
+                    "quaternions w,x,y,z; optional hull_radius_m per object, m)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("-o,--output", args->out, "Behavior YAML to write")->required();
+    cmd->add_option(
+        "--name", args->name,
+        "Behavior name (also the key of its applied counts); default: the output file's "
+        "stem");
+    cmd->add_option("--plot", args->plot,
+                    "Also plot the samples coloured by frame (PNG; needs /usr/bin/python3 with "
+                    "matplotlib; the fed CSVs are written next to it)");
+    cmd->callback([args] { RunLearn(*args); });
+  }
+  {
+    auto args = std::make_shared<GeneralizeArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "generalize",
+        "Reproduce a learned behavior in a scene (paper Sec. 3.2): match its objects by type and "
+        "features, rebuild object and transfer frames, map the segments to world and blend them. "
+        "Writes the trajectory CSV (t,x,y,z,qw,qx,qy,qz,gripper; s, m).");
+    cmd->add_option("BEHAVIOR", args->behavior, "Behavior YAML (from `robosched learn`)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--scene", args->scene, "Scene YAML to reproduce in (same schema as learn's)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("-o,--output", args->out, "Trajectory CSV to write")->required();
+    cmd->add_option("--shift", args->shifts,
+                    "Move one object before reproducing: ID=dx,dy,dz,dyaw_deg (m, m, m, degrees); "
+                    "p -> p + d, q -> Rz(dyaw) q. Repeatable; applied before --transform-scene")
+        ->take_all();
+    cmd->add_option(
+        "--transform-scene", args->transform,
+        "Rigid motion of the whole scene incl. tcp_start: dx,dy,dz,yaw_deg (m, degrees); "
+        "p -> Rz(yaw) p + d, q -> Rz(yaw) q");
+    cmd->add_option(
+           "--demo-scene", args->demo_scene,
+           "Scene of the demonstration, for the tie-break between equally matching objects "
+           "(nearest to the demo pose); default: --scene before shifts")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--blend-window", args->blend_window_s,
+                    "Sigmoid blend window between segments, s (0 = no blending)")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--plot", args->plot,
+                    "Also plot the reproduction against the original scene's, with the objects "
+                    "(PNG; needs /usr/bin/python3 with matplotlib)");
+    cmd->callback([args] { RunGeneralize(*args); });
+  }
+  {
+    auto out = std::make_shared<std::string>();
+    auto seed = std::make_shared<std::uint64_t>(kDefaultDemoSeed);
+    CLI::App* cmd = app.add_subcommand(
+        "demo-generate",
+        "Regenerate the three shipped demonstrations (pick_red, pick_green, pick_blue): seeded, "
+        "human-like kinesthetic pick-and-place demos at ~100 Hz with jitter and hand tremor. "
+        "Writes DIR/<task>/demo.csv and DIR/<task>/scene.yaml (m, s).");
+    cmd->add_option("--out", *out, "Output directory (e.g. experiments/demos)")->required();
+    cmd->add_option("--seed", *seed, "Random seed (task i uses seed + i)")->capture_default_str();
+    cmd->callback([out, seed] {
+      for (const auto& name : WriteDefaultDemos(*out, *seed)) {
+        fmt::print("wrote {}/{}/demo.csv and scene.yaml\n", *out, name);
+      }
+    });
+  }
+}
+
+}  // namespace robosched::cli

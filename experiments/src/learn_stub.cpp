@@ -1,6 +1,0 @@
-// Placeholder until single-shot learning registers its commands.
-#include "commands.hpp"
-
-namespace robosched::cli {
-void RegisterLearningCommands(CLI::App&) {}
-}  // namespace robosched::cli

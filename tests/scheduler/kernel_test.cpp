@@ -1,0 +1,242 @@
+// The kernel: process creation and binding, transitions, applied counts, withdrawal.
+
+#include "robosched/scheduler/kernel.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace robosched {
+namespace {
+
+Resource Object(const std::string& id, const std::string& type, const std::string& color) {
+  Resource r;
+  r.id = id;
+  r.type = type;
+  r.features["color"] = color;
+  return r;
+}
+
+Resource Robot(const std::string& id) {
+  Resource r;
+  r.id = id;
+  r.type = id;
+  r.kind = ResourceKind::kRobotComponent;
+  r.preemptive = true;
+  return r;
+}
+
+Condition Cond(const std::string& ref, const std::string& type, const std::string& color = "") {
+  Condition c;
+  c.ref = ref;
+  c.type = type;
+  if (!color.empty()) {
+    FeatureRequirement f;
+    f.name = "color";
+    f.value = color;
+    c.features.push_back(f);
+  }
+  return c;
+}
+
+// pick: start --(part: fresh red cube, arm)--> carried --(part, bin, arm)--> done.
+Behavior Pick(const std::string& name, const std::string& color) {
+  BehaviorBuilder b(name);
+  const auto s0 = b.AddState("start");
+  const auto s1 = b.AddState("carried");
+  const auto s2 = b.AddState("done", true);
+  b.SetInitial(s0);
+  Condition part = Cond("part", "cube", color);
+  part.applied = {{name, 0, 0}};
+  Transition t0;
+  t0.from = s0;
+  t0.to = s1;
+  t0.conditions = {part, Cond("arm", "arm")};
+  t0.action.fixed_duration_s = 1.0;
+  Transition t1;
+  t1.from = s1;
+  t1.to = s2;
+  t1.conditions = {part, Cond("bin", "bin"), Cond("arm", "arm")};
+  t1.action.fixed_duration_s = 2.0;
+  b.AddTransition(t0);
+  b.AddTransition(t1);
+  return std::move(b).Build();
+}
+
+std::vector<Resource> Scene() {
+  return {Robot("arm"), Object("red1", "cube", "red"), Object("red2", "cube", "red"),
+          Object("bin", "bin", "grey")};
+}
+
+TEST(Kernel, SpawnsOneProcessPerMatchingObjectAndBindsIt) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, -1}}, Scene());
+  const auto ids = k.SpawnProcesses();
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_EQ(k.process(ids[0]).name, "pick#1");
+  EXPECT_EQ(k.process(ids[1]).name, "pick#2");
+  const auto a = k.Bound(ids[0], "part"), b = k.Bound(ids[1], "part");
+  ASSERT_TRUE(a && b);
+  EXPECT_NE(*a, *b);  // never two processes for the same object
+  EXPECT_EQ(k.owner(*a), ids[0]);
+  EXPECT_EQ(k.owner(*b), ids[1]);
+  EXPECT_EQ(k.owner(0), kNoProcess);  // the arm is not bound at creation
+  EXPECT_FALSE(k.Bound(ids[0], "arm"));
+  EXPECT_TRUE(k.SpawnProcesses().empty());  // nothing left to bind
+  EXPECT_EQ(k.process(ids[0]).status, ProcessStatus::kReady);
+}
+
+TEST(Kernel, InstanceLimitDefersTheSecondProcess) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, 1}}, Scene());
+  ASSERT_EQ(k.SpawnProcesses().size(), 1u);
+  EXPECT_TRUE(k.SpawnProcesses().empty());
+  EXPECT_EQ(k.LiveInstances(0), 1);
+  // Run the first process to the end; then the second one appears.
+  const ProcessId p = 0;
+  k.SetStatus(p, ProcessStatus::kActive);
+  EXPECT_EQ(k.BeginTransition(p), 0u);
+  EXPECT_FALSE(k.CompleteTransition(p));
+  EXPECT_EQ(k.BeginTransition(p), 1u);
+  EXPECT_TRUE(k.CompleteTransition(p));
+  EXPECT_EQ(k.process(p).status, ProcessStatus::kTerminated);
+  const auto next = k.SpawnProcesses();
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_EQ(k.process(next[0]).name, "pick#2");
+  EXPECT_NE(*k.Bound(next[0], "part"), *k.Bound(p, "part"));
+}
+
+TEST(Kernel, TerminationReleasesAndCountsApplications) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, 1}}, Scene());
+  k.SpawnProcesses();
+  const ProcessId p = 0;
+  const ResourceIndex part = *k.Bound(p, "part");
+  k.SetStatus(p, ProcessStatus::kActive);
+  k.BeginTransition(p);
+  EXPECT_EQ(k.owner(0), p);  // the arm is acquired with the transition
+  k.CompleteTransition(p);
+  k.BeginTransition(p);
+  const ResourceIndex bin = *k.Bound(p, "bin");
+  EXPECT_EQ(k.owner(bin), p);
+  std::vector<ResourceIndex> held = k.Held(p);
+  EXPECT_EQ(held, (std::vector<ResourceIndex>{0, part, bin}));
+  k.CompleteTransition(p);
+  EXPECT_TRUE(k.Held(p).empty());
+  EXPECT_EQ(k.resources()[part].AppliedCount("pick"), 1);
+  EXPECT_EQ(k.resources()[bin].AppliedCount("pick"), 1);
+  EXPECT_EQ(k.resources()[0].AppliedCount("pick"), 0);  // robot components are not counted
+  // The finished cube is not picked again: only the other one spawns.
+  const auto next = k.SpawnProcesses();
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_NE(*k.Bound(next[0], "part"), part);
+  EXPECT_FALSE(k.AllTerminated());
+}
+
+TEST(Kernel, StatusFollowsWhoHoldsWhat) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, -1}}, Scene());
+  k.SpawnProcesses();
+  k.SetStatus(0, ProcessStatus::kActive);
+  k.BeginTransition(0);  // 0 holds the arm
+  // Process 1 needs the arm held by 0: it is ready (the arm can be withdrawn), not runnable.
+  const auto n1 = k.Next(1);
+  EXPECT_FALSE(n1.check.can_run);
+  EXPECT_TRUE(n1.check.ready);
+  EXPECT_EQ(k.EvaluateStatus(1), ProcessStatus::kReady);
+  k.WithdrawPreemptive(0);
+  EXPECT_EQ(k.owner(0), kNoProcess);
+  EXPECT_TRUE(k.Next(1).check.can_run);
+  // The interrupted transition of 0 is still the one it resumes.
+  EXPECT_EQ(k.Next(0).transition, 0u);
+}
+
+TEST(Kernel, BlockedOnMissingBinAndDescribeWait) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, -1}}, {Robot("arm"), Object("red1", "cube", "red")});
+  k.SpawnProcesses();
+  k.SetStatus(0, ProcessStatus::kActive);
+  k.BeginTransition(0);
+  k.CompleteTransition(0);
+  EXPECT_EQ(k.EvaluateStatus(0), ProcessStatus::kBlocked);  // no bin in the scene
+  const auto lines = k.DescribeWait(0);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find("pick#1"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("carried"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("bin"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("no resource matches"), std::string::npos) << lines[0];
+  // An observer reports a bin: the process can go on.
+  k.AddResource(Object("bin", "bin", "grey"));
+  EXPECT_EQ(k.EvaluateStatus(0), ProcessStatus::kReady);
+}
+
+TEST(Kernel, FirstRunnableOutgoingTransitionInDeclaredOrder) {
+  // s0 --(part, arm)--> s1; s1 has two outgoing transitions: to a (needs a bin) and to b
+  // (needs only the arm). Start conditions are those of s0's first transition.
+  BehaviorBuilder b("choice");
+  const auto s0 = b.AddState("s0"), s1 = b.AddState("s1"), sa = b.AddState("a", true),
+             sb = b.AddState("b", true);
+  b.SetInitial(s0);
+  Condition part = Cond("part", "cube");
+  part.applied = {{"choice", 0, 0}};
+  Transition t0{s0, s1, {part, Cond("arm", "arm")}, {}};
+  t0.action.fixed_duration_s = 1;
+  Transition ta{s1, sa, {part, Cond("bin", "bin"), Cond("arm", "arm")}, {}};
+  ta.action.fixed_duration_s = 1;
+  Transition tb{s1, sb, {part, Cond("arm", "arm")}, {}};
+  tb.action.fixed_duration_s = 1;
+  b.AddTransition(t0);
+  b.AddTransition(ta);
+  b.AddTransition(tb);
+  const Behavior choice = std::move(b).Build();
+  auto after_first_step = [&](Kernel& k) {
+    ASSERT_EQ(k.SpawnProcesses().size(), 1u);
+    k.SetStatus(0, ProcessStatus::kActive);
+    ASSERT_EQ(k.BeginTransition(0), 0u);
+    ASSERT_FALSE(k.CompleteTransition(0));
+  };
+  {
+    Kernel k({{&choice, 0, -1}}, {Robot("arm"), Object("c", "cube", "red")});
+    after_first_step(k);
+    EXPECT_EQ(k.Next(0).transition, 2u);  // the first can-run one, not the first declared
+  }
+  {
+    Kernel k({{&choice, 0, -1}},
+             {Robot("arm"), Object("c", "cube", "red"), Object("bin", "bin", "x")});
+    after_first_step(k);
+    EXPECT_EQ(k.Next(0).transition, 1u);  // both can run: declared order wins
+  }
+  {
+    // Neither can run (the arm is held by another process): the first ready one is reported.
+    Kernel k({{&choice, 0, -1}},
+             {Robot("arm"), Object("c", "cube", "red"), Object("d", "cube", "blue")});
+    ASSERT_EQ(k.SpawnProcesses().size(), 2u);
+    k.SetStatus(0, ProcessStatus::kActive);
+    k.BeginTransition(0);
+    k.CompleteTransition(0);
+    k.WithdrawPreemptive(0);
+    k.SetStatus(0, ProcessStatus::kReady);
+    k.SetStatus(1, ProcessStatus::kActive);
+    k.BeginTransition(1);  // 1 holds the arm now
+    const auto nt = k.Next(0);
+    EXPECT_EQ(nt.transition, 2u);  // transition 1 needs a bin nobody has: blocked, not ready
+    EXPECT_TRUE(nt.check.ready);
+    EXPECT_FALSE(nt.check.can_run);
+  }
+}
+
+TEST(Kernel, RobotOnlyBehaviorSpawnsOnce) {
+  BehaviorBuilder b("wave");
+  const auto s0 = b.AddState("s0"), s1 = b.AddState("s1", true);
+  b.SetInitial(s0);
+  Transition t{s0, s1, {Cond("arm", "arm")}, {}};
+  t.action.fixed_duration_s = 1;
+  b.AddTransition(t);
+  const Behavior wave = std::move(b).Build();
+  Kernel k({{&wave, 0, -1}}, {Robot("arm")});
+  EXPECT_EQ(k.SpawnProcesses().size(), 1u);
+  EXPECT_TRUE(k.SpawnProcesses().empty());
+}
+
+}  // namespace
+}  // namespace robosched

@@ -1,0 +1,262 @@
+// Equations (1) and (2) of Sec. 2.2 on hand-built cases: groups of identical conditions,
+// preemptive vs non-preemptive resources held by others and overlapping groups decided by
+// bipartite matching (PAPER-NOTES "Process status").
+
+#include "robosched/scheduler/status.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace robosched {
+namespace {
+
+constexpr ProcessId kSelf = 0;
+constexpr ProcessId kOther = 1;
+
+Resource Object(const std::string& id, const std::string& type, const std::string& color) {
+  Resource r;
+  r.id = id;
+  r.type = type;
+  r.features["color"] = color;
+  return r;
+}
+
+Resource Robot(const std::string& id) {
+  Resource r;
+  r.id = id;
+  r.type = id;
+  r.kind = ResourceKind::kRobotComponent;
+  r.preemptive = true;
+  return r;
+}
+
+Condition Cond(const std::string& type, const std::string& color = "",
+               const std::string& ref = "") {
+  Condition c;
+  c.ref = ref;
+  c.type = type;
+  if (!color.empty()) {
+    FeatureRequirement f;
+    f.name = "color";
+    f.value = color;
+    c.features.push_back(f);
+  }
+  return c;
+}
+
+struct World {
+  std::vector<Resource> resources;
+  std::vector<ProcessId> owners;
+  StatusWorkspace ws;
+  std::map<std::string, ResourceIndex> bindings;
+
+  ResourceIndex Add(Resource r, ProcessId owner = kNoProcess) {
+    resources.push_back(std::move(r));
+    owners.push_back(owner);
+    return resources.size() - 1;
+  }
+  ConditionCheck Check(const std::vector<Condition>& conds) {
+    return CheckConditions(conds, bindings, kSelf, ResourceView{resources, owners}, ws);
+  }
+};
+
+// Every condition got a distinct resource that matches it.
+void ExpectValidAssignment(const World& w, const std::vector<Condition>& conds,
+                           const ConditionCheck& c) {
+  ASSERT_EQ(c.assignment.size(), conds.size());
+  std::set<ResourceIndex> used;
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    ASSERT_NE(c.assignment[i], kUnassigned) << "condition " << i;
+    EXPECT_TRUE(Match(conds[i], w.resources[c.assignment[i]])) << "condition " << i;
+    EXPECT_TRUE(used.insert(c.assignment[i]).second) << "resource used twice";
+  }
+}
+
+TEST(Status, GroupOfTwoIdenticalConditionsNeedsTwoResources) {
+  World w;
+  w.Add(Object("c1", "cube", "red"));
+  const std::vector<Condition> conds = {Cond("cube"), Cond("cube")};
+  ConditionCheck one = w.Check(conds);
+  EXPECT_FALSE(one.can_run);
+  EXPECT_FALSE(one.ready);
+  EXPECT_FALSE(one.used_matching);
+  EXPECT_EQ(one.unmatched.size(), 1u);  // m_g = 2 > |V_g| = 1: exactly one member is left over
+  w.Add(Object("c2", "cube", "blue"));
+  ConditionCheck two = w.Check(conds);
+  EXPECT_TRUE(two.can_run);
+  EXPECT_TRUE(two.ready);
+  EXPECT_FALSE(two.used_matching);
+  EXPECT_TRUE(two.unmatched.empty());
+  ExpectValidAssignment(w, conds, two);
+}
+
+TEST(Status, GroupCountsHeldAndFreeTogether) {
+  World w;
+  w.Add(Object("c1", "cube", "red"), kSelf);   // held: H_g
+  w.Add(Object("c2", "cube", "red"));          // free: V_g
+  w.Add(Object("c3", "cube", "red"), kOther);  // locked by another: neither
+  const std::vector<Condition> two = {Cond("cube"), Cond("cube")};
+  EXPECT_TRUE(w.Check(two).can_run);
+  const std::vector<Condition> three = {Cond("cube"), Cond("cube"), Cond("cube")};
+  const ConditionCheck c = w.Check(three);
+  EXPECT_FALSE(c.can_run);
+  EXPECT_FALSE(c.ready);  // a non-preemptive object held by another cannot be withdrawn
+}
+
+TEST(Status, PreemptiveResourceHeldByAnotherMakesReadyNotRunnable) {
+  World w;
+  w.Add(Robot("arm"), kOther);
+  w.Add(Object("c1", "cube", "red"), kSelf);
+  const std::vector<Condition> conds = {Cond("cube", "red", "part"), Cond("arm", "", "arm")};
+  const ConditionCheck c = w.Check(conds);
+  EXPECT_FALSE(c.can_run);  // Eq. (1) fails: the arm is not held or free
+  EXPECT_TRUE(c.ready);     // Eq. (2) holds: the arm can be withdrawn
+  EXPECT_TRUE(c.unmatched.empty());
+  ExpectValidAssignment(w, conds, c);
+  EXPECT_EQ(c.assignment[1], 0u);
+  // Once the other process lets go of the arm, the process can run.
+  w.owners[0] = kNoProcess;
+  EXPECT_TRUE(w.Check(conds).can_run);
+}
+
+TEST(Status, NonPreemptiveResourceHeldByAnotherBlocks) {
+  World w;
+  w.Add(Robot("arm"));
+  w.Add(Object("c1", "cube", "red"), kOther);
+  const std::vector<Condition> conds = {Cond("cube", "red"), Cond("arm")};
+  const ConditionCheck c = w.Check(conds);
+  EXPECT_FALSE(c.can_run);
+  EXPECT_FALSE(c.ready);
+  ASSERT_EQ(c.unmatched.size(), 1u);
+  EXPECT_EQ(c.unmatched[0], 0u);
+  EXPECT_EQ(c.assignment[0], kUnassigned);
+  EXPECT_EQ(c.assignment[1], 0u);
+}
+
+TEST(Status, PrefersHeldThenFreeResources) {
+  World w;
+  w.Add(Object("free", "cube", "red"));
+  w.Add(Object("mine", "cube", "red"), kSelf);
+  const std::vector<Condition> conds = {Cond("cube", "red")};
+  const ConditionCheck c = w.Check(conds);
+  ASSERT_TRUE(c.can_run);
+  EXPECT_EQ(c.assignment[0], 1u);  // the held cube, not the lower-index free one
+}
+
+TEST(Status, BoundRefRestrictsToItsResource) {
+  World w;
+  const ResourceIndex a = w.Add(Object("a", "cube", "red"));
+  const ResourceIndex b = w.Add(Object("b", "cube", "red"));
+  w.bindings["part"] = b;
+  const std::vector<Condition> conds = {Cond("cube", "red", "part")};
+  ConditionCheck c = w.Check(conds);
+  ASSERT_TRUE(c.can_run);
+  EXPECT_EQ(c.assignment[0], b);
+  // The bound cube is taken by another process: the free twin does not stand in for it.
+  w.owners[b] = kOther;
+  c = w.Check(conds);
+  EXPECT_FALSE(c.ready);
+  (void)a;
+}
+
+TEST(Status, OverlappingGroupsAreDecidedByMatching) {
+  // "any cube" and "red cube", resources red first then blue. A greedy per-group assignment
+  // gives the red cube to "any cube" and fails "red cube"; the right answer is any->blue.
+  World w;
+  const ResourceIndex red = w.Add(Object("red", "cube", "red"));
+  const ResourceIndex blue = w.Add(Object("blue", "cube", "blue"));
+  const std::vector<Condition> conds = {Cond("cube"), Cond("cube", "red")};
+  const ConditionCheck c = w.Check(conds);
+  EXPECT_TRUE(c.can_run);
+  EXPECT_TRUE(c.used_matching);
+  ExpectValidAssignment(w, conds, c);
+  EXPECT_EQ(c.assignment[0], blue);
+  EXPECT_EQ(c.assignment[1], red);
+}
+
+TEST(Status, OverlappingGroupsWithTwoRedCubesAreSatisfiable) {
+  World w;
+  w.Add(Object("red1", "cube", "red"));
+  w.Add(Object("red2", "cube", "red"));
+  const std::vector<Condition> conds = {Cond("cube", "red"), Cond("cube")};
+  const ConditionCheck c = w.Check(conds);
+  EXPECT_TRUE(c.can_run);
+  EXPECT_TRUE(c.used_matching);
+  ExpectValidAssignment(w, conds, c);
+}
+
+TEST(Status, OverlappingGroupsWithOneCubeAreNotSatisfiable) {
+  // Per-group counting would say yes (|any| = 1 >= 1 and |red| = 1 >= 1) but both groups
+  // want the same single cube.
+  World w;
+  w.Add(Object("red", "cube", "red"));
+  const std::vector<Condition> conds = {Cond("cube"), Cond("cube", "red")};
+  const ConditionCheck c = w.Check(conds);
+  EXPECT_FALSE(c.can_run);
+  EXPECT_FALSE(c.ready);
+  EXPECT_TRUE(c.used_matching);
+  EXPECT_EQ(c.unmatched.size(), 1u);
+}
+
+TEST(Status, TwoRedConditionsWithOneRedAndOneBlueFailWithoutMatching) {
+  World w;
+  w.Add(Object("red", "cube", "red"));
+  w.Add(Object("blue", "cube", "blue"));
+  const std::vector<Condition> conds = {Cond("cube", "red"), Cond("cube", "red")};
+  const ConditionCheck c = w.Check(conds);
+  EXPECT_FALSE(c.can_run);
+  EXPECT_FALSE(c.ready);
+  EXPECT_FALSE(c.used_matching);  // one group: counting is exact
+}
+
+TEST(Status, MatchingAlsoDecidesEquationTwo) {
+  World w;
+  w.Add(Robot("arm"), kOther);
+  w.Add(Object("red", "cube", "red"));
+  w.Add(Object("blue", "cube", "blue"));
+  const std::vector<Condition> conds = {Cond("cube"), Cond("cube", "red"), Cond("arm")};
+  const ConditionCheck c = w.Check(conds);
+  EXPECT_FALSE(c.can_run);
+  EXPECT_TRUE(c.ready);
+  EXPECT_TRUE(c.used_matching);
+  ExpectValidAssignment(w, conds, c);
+}
+
+TEST(Status, DisjointTypesNeverUseMatching) {
+  World w;
+  w.Add(Robot("arm"));
+  w.Add(Robot("gripper"));
+  w.Add(Object("red", "cube", "red"));
+  w.Add(Object("bin", "bin", "red"));
+  const std::vector<Condition> conds = {Cond("cube", "red"), Cond("bin", "red"), Cond("arm"),
+                                        Cond("gripper")};
+  const ConditionCheck c = w.Check(conds);
+  EXPECT_TRUE(c.can_run);
+  EXPECT_FALSE(c.used_matching);
+  ExpectValidAssignment(w, conds, c);
+}
+
+TEST(Status, WorkspaceReuseAcrossDifferentSizes) {
+  // The same workspace serves checks of growing and shrinking worlds.
+  StatusWorkspace ws;
+  std::vector<Resource> res;
+  std::vector<ProcessId> own;
+  const std::map<std::string, ResourceIndex> none;
+  const std::vector<Condition> conds = {Cond("cube"), Cond("cube", "red")};
+  for (int n = 0; n < 6; ++n) {
+    const ConditionCheck c = CheckConditions(conds, none, kSelf, ResourceView{res, own}, ws);
+    // Satisfiable iff at least two cubes and at least one red; cubes alternate red, blue.
+    EXPECT_EQ(c.can_run, n >= 2) << n;
+    std::string id = "c";  // (built in two steps: GCC 12 warns falsely on "c" + to_string)
+    id += std::to_string(n);
+    res.push_back(Object(id, "cube", n % 2 == 0 ? "red" : "blue"));
+    own.push_back(kNoProcess);
+  }
+  res.resize(1);
+  own.resize(1);
+  EXPECT_FALSE(CheckConditions(conds, none, kSelf, ResourceView{res, own}, ws).can_run);
+}
+
+}  // namespace
+}  // namespace robosched

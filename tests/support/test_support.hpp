@@ -1,0 +1,113 @@
+#pragma once
+/// @file test_support.hpp
+/// Helpers shared by the core tests: temporary files, small scenario builders and a portable
+/// seeded random source (std::mt19937_64 plus our own transforms, so every platform draws the
+/// same numbers; std::uniform_*_distribution is implementation-defined and not used).
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "robosched/behaviors/yaml_error.hpp"
+#include "robosched/sim/scenario.hpp"
+#include "robosched/sim/simulator.hpp"
+
+namespace robosched::testing {
+
+/// The repository root (set by CMake).
+inline std::filesystem::path SourceDir() { return std::filesystem::path(ROBOSCHED_SOURCE_DIR); }
+
+/// A directory under the system temp dir, removed when the object goes out of scope.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = "robosched_test";
+    if (info != nullptr) name += std::string("_") + info->test_suite_name() + "_" + info->name();
+    for (char& c : name) {
+      if (c == '/') c = '_';
+    }
+    path_ = std::filesystem::temp_directory_path() / name;
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  /// Writes `text` to `name` inside the directory and returns the full path.
+  std::string Write(const std::string& name, const std::string& text) const {
+    const auto p = path_ / name;
+    std::ofstream out(p, std::ios::binary);
+    out << text;
+    return p.string();
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::string ReadText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Parses scenario text whose behavior files (if any) live in `base_dir`.
+inline Scenario ScenarioFromText(const std::string& text, const std::string& base_dir = ".") {
+  return ParseScenario(text, "test.yaml", base_dir);
+}
+
+/// Runs a scenario under its own scheduler setting.
+inline RunResult RunScenario(const Scenario& sc, bool trace = false, bool invariants = true) {
+  const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
+  SimOptions opt;
+  opt.record_trace = trace;
+  opt.check_invariants = invariants;
+  return Simulate(sc, *policy, opt);
+}
+
+/// The metrics of the process named `name`; fails the test when there is none.
+inline const ProcessMetrics& ProcessNamed(const RunResult& r, const std::string& name) {
+  for (const auto& p : r.processes) {
+    if (p.process == name) return p;
+  }
+  ADD_FAILURE() << "no process named " << name;
+  static const ProcessMetrics kNone;
+  return kNone;
+}
+
+/// Seconds as a SimTime, for exact comparisons of integer-second textbook schedules.
+inline SimTime S(double seconds) { return SimTime::Seconds(seconds); }
+
+/// A portable random source: mt19937_64 output is specified by the standard; the transforms
+/// below are ours.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : gen_(seed) {}
+  std::uint64_t Next() { return gen_(); }
+  /// Uniform in [0, 1) with 53 random bits.
+  double Unit() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Unit(); }
+  /// Uniform integer in [lo, hi] (inclusive) by multiply-shift of the top 32 bits.
+  int Int(int lo, int hi) {
+    const std::uint64_t span = static_cast<std::uint64_t>(hi - lo) + 1;
+    return lo + static_cast<int>(((Next() >> 32) * span) >> 32);
+  }
+  bool Chance(double p) { return Unit() < p; }
+
+ private:
+  std::mt19937_64 gen_;
+};
+
+}  // namespace robosched::testing
