@@ -144,7 +144,8 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
       yaml::ExpectMap(src, bs[i], f, {"file", "demo", "name", "priority", "instance_limit"});
       ScenarioBehavior sb;
       if (bs[i]["file"] && bs[i]["demo"]) {
-        yaml::Fail(src, bs[i], f, "give either file (a behavior file) or demo (a demonstration folder)");
+        yaml::Fail(src, bs[i], f,
+                   "give either file (a behavior file) or demo (a demonstration folder)");
       }
       if (bs[i]["demo"]) {
         // Single-shot learning on every run: demo.csv + scene.yaml in the folder.
@@ -160,8 +161,8 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
         sb.source = path.string();
       } else {
         if (bs[i]["name"]) yaml::Fail(src, bs[i]["name"], f + ".name", "name goes with demo");
-        const std::string file =
-            yaml::String(src, yaml::Required(src, bs[i], "file", f + ".file (or demo)"), f + ".file");
+        const std::string file = yaml::String(
+            src, yaml::Required(src, bs[i], "file", f + ".file (or demo)"), f + ".file");
         const std::filesystem::path path = std::filesystem::path(base_dir) / file;
         if (!std::filesystem::exists(path)) {
           yaml::Fail(src, bs[i]["file"], f + ".file",

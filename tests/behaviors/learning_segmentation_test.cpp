@@ -124,9 +124,11 @@ TEST(LearningSegmentation, NoSampleInAnyHullIsAnError) {
 void ExpectPickAndPlaceStructure(const Segmentation& seg, std::size_t n) {
   const int obj = 0, bin = 1, arm = 2;
   using K = Segment::Kind;
-  const std::vector<std::tuple<K, int, int>> expected = {
-      {K::kObject, arm, arm},   {K::kTransfer, arm, obj}, {K::kObject, obj, obj},
-      {K::kTransfer, obj, bin}, {K::kObject, bin, bin}};
+  const std::vector<std::tuple<K, int, int>> expected = {{K::kObject, arm, arm},
+                                                         {K::kTransfer, arm, obj},
+                                                         {K::kObject, obj, obj},
+                                                         {K::kTransfer, obj, bin},
+                                                         {K::kObject, bin, bin}};
   ASSERT_EQ(seg.segments.size(), expected.size());
   for (std::size_t k = 0; k < expected.size(); ++k) {
     EXPECT_EQ(seg.segments[k].kind, std::get<0>(expected[k])) << "segment " << k;

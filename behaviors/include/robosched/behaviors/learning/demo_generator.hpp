@@ -57,7 +57,7 @@ struct DemoParams {
   /// Return to the start pose at the end. Off by default: a demonstration ends with the detach
   /// motion above the bin (the paper's last segment), so the next task starts with a move.
   bool return_home = false;
-  double detach_height_m = 0.30;       ///< Height of the detach motion above the bin centre.
+  double detach_height_m = 0.30;  ///< Height of the detach motion above the bin centre.
 };
 
 /// One pick-and-place task: grasp `object`, put it into `bin`; both must be in the scene.
