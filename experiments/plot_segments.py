@@ -37,6 +37,16 @@ def draw_objects(ax3, ax2, objects, style, label_suffix=""):
         ax2.annotate(o["id"] + label_suffix, (x, y), fontsize=7, xytext=(4, 4), textcoords="offset points")
 
 
+def label_axes(ax3, ax2):
+    """Metre labels on the 3D and top views; the top view at equal scale."""
+    ax3.set_xlabel("x [m]")
+    ax3.set_ylabel("y [m]")
+    ax3.set_zlabel("z [m]")
+    ax2.set_xlabel("x [m]")
+    ax2.set_ylabel("y [m]")
+    ax2.set_aspect("equal")
+
+
 def segments(samples_csv, objects_csv, out):
     rows = read(samples_csv)
     objects = read(objects_csv)
@@ -63,12 +73,7 @@ def segments(samples_csv, objects_csv, out):
         ax3.scatter(xs, ys, zs, s=3, color=color, label=label)
         ax2.scatter(xs, ys, s=3, color=color, label=label)
     draw_objects(ax3, ax2, objects, "white")
-    ax3.set_xlabel("x [m]")
-    ax3.set_ylabel("y [m]")
-    ax3.set_zlabel("z [m]")
-    ax2.set_xlabel("x [m]")
-    ax2.set_ylabel("y [m]")
-    ax2.set_aspect("equal")
+    label_axes(ax3, ax2)
     ax2.set_title("top view; dotted: frame hulls d_max")
     ax2.legend(fontsize=7, loc="best", markerscale=4)
     fig.suptitle("Segmented demonstration: object frames (warm) and transfer frames (blue)")
@@ -89,12 +94,7 @@ def repro(original_csv, repro_csv, obj_original_csv, obj_new_csv, out):
         ax2.plot(xs, ys, color=color, lw=1, label=label)
     draw_objects(ax3, ax2, read(obj_original_csv), "lightgray")
     draw_objects(ax3, ax2, read(obj_new_csv), "tomato", "'")
-    ax3.set_xlabel("x [m]")
-    ax3.set_ylabel("y [m]")
-    ax3.set_zlabel("z [m]")
-    ax2.set_xlabel("x [m]")
-    ax2.set_ylabel("y [m]")
-    ax2.set_aspect("equal")
+    label_axes(ax3, ax2)
     ax2.legend(fontsize=8)
     fig.suptitle("Generalization: reproduction in the original and in the new scene")
     fig.tight_layout()

@@ -8,21 +8,11 @@ robosched_add_test(learning_tests
   LIBS robosched::behaviors
 )
 
-# The learning subcommands alone, with a tiny main, until the robosched executable carries them
-# (experiments/src/learn_commands.cpp); the CLI test drives it.
-add_executable(robosched_learn_cli
-  ${PROJECT_SOURCE_DIR}/experiments/src/learn_commands.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/behaviors/learning_cli_main.cpp
-)
-target_include_directories(robosched_learn_cli PRIVATE ${PROJECT_SOURCE_DIR}/experiments/src)
-target_compile_definitions(robosched_learn_cli PRIVATE
-  ROBOSCHED_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments")
-target_link_libraries(robosched_learn_cli PRIVATE robosched::behaviors CLI11::CLI11 robosched_options)
-
+# The learn / generalize / demo-generate commands, driven through the robosched executable.
 robosched_add_test(learning_cli_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/behaviors/learning_cli_test.cpp
   LIBS robosched::behaviors
 )
 target_compile_definitions(learning_cli_tests PRIVATE
-  ROBOSCHED_LEARN_CLI="$<TARGET_FILE:robosched_learn_cli>")
-add_dependencies(learning_cli_tests robosched_learn_cli)
+  ROBOSCHED_LEARN_CLI="$<TARGET_FILE:robosched>")
+add_dependencies(learning_cli_tests robosched)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "robosched/behaviors/yaml_fields.hpp"
@@ -61,7 +62,11 @@ Trajectory ReadSamples(const std::string& src, const YAML::Node& n, const std::s
     if (qn < 1e-12) yaml::Fail(src, n[i], f, "quaternion of norm 0");
     TrajectorySample s;
     s.t_s = v[0];
-    s.pose = Pose::FromWxyz({v[1], v[2], v[3]}, v[4], v[5], v[6], v[7]);
+    // A quaternion already of unit norm is kept as written, so SaveBehavior's 17 digits load
+    // back bit for bit (normalising again can move a coefficient by an ulp).
+    s.pose.position = Eigen::Vector3d(v[1], v[2], v[3]);
+    s.pose.orientation = Eigen::Quaterniond(v[4], v[5], v[6], v[7]);
+    if (std::abs(qn - 1.0) > 1e-12) s.pose.orientation.normalize();
     s.gripper = v[8];
     if (!traj.samples.empty() && s.t_s < traj.samples.back().t_s) {
       yaml::Fail(src, n[i], f, "sample times must not decrease");
@@ -191,44 +196,40 @@ void EmitCondition(YAML::Emitter& out, const Condition& c) {
 
 }  // namespace
 
-Condition ParseCondition(const YAML::Node& n, const std::string& src) {
-  return [&] {
-    const std::string field = "condition";
-    yaml::ExpectMap(src, n, field, {"ref", "type", "features", "applied"});
-    Condition c;
-    if (n["ref"]) c.ref = yaml::String(src, n["ref"], field + ".ref");
-    c.type = yaml::String(src, yaml::Required(src, n, "type", field + ".type"), field + ".type");
-    if (n["features"]) {
-      if (!n["features"].IsMap())
-        yaml::Fail(src, n["features"], field + ".features", "expected a map");
-      for (const auto& kv : n["features"]) {
-        const std::string name = kv.first.Scalar();
-        c.features.push_back(
-            ReadFeatureRequirement(src, name, kv.second, field + ".features." + name));
-      }
+Condition ParseCondition(const YAML::Node& n, const std::string& src, const std::string& field) {
+  yaml::ExpectMap(src, n, field, {"ref", "type", "features", "applied"});
+  Condition c;
+  if (n["ref"]) c.ref = yaml::String(src, n["ref"], field + ".ref");
+  c.type = yaml::String(src, yaml::Required(src, n, "type", field + ".type"), field + ".type");
+  if (n["features"]) {
+    if (!n["features"].IsMap())
+      yaml::Fail(src, n["features"], field + ".features", "expected a map");
+    for (const auto& kv : n["features"]) {
+      const std::string name = kv.first.Scalar();
+      c.features.push_back(
+          ReadFeatureRequirement(src, name, kv.second, field + ".features." + name));
     }
-    if (n["applied"]) {
-      if (!n["applied"].IsMap())
-        yaml::Fail(src, n["applied"], field + ".applied", "expected a map");
-      for (const auto& kv : n["applied"]) {
-        const std::string name = kv.first.Scalar();
-        const std::string af = field + ".applied." + name;
-        yaml::ExpectMap(src, kv.second, af, {"at_least", "at_most"});
-        AppliedRequirement a;
-        a.behavior = name;
-        if (kv.second["at_least"])
-          a.at_least = yaml::Integer(src, kv.second["at_least"], af + ".at_least");
-        if (kv.second["at_most"])
-          a.at_most = yaml::Integer(src, kv.second["at_most"], af + ".at_most");
-        if (a.at_least < 0 || (a.at_most && *a.at_most < 0))
-          yaml::Fail(src, kv.second, af, "counts must be >= 0");
-        if (a.at_most && *a.at_most < a.at_least)
-          yaml::Fail(src, kv.second, af, "at_most is below at_least");
-        c.applied.push_back(a);
-      }
+  }
+  if (n["applied"]) {
+    if (!n["applied"].IsMap()) yaml::Fail(src, n["applied"], field + ".applied", "expected a map");
+    for (const auto& kv : n["applied"]) {
+      const std::string name = kv.first.Scalar();
+      const std::string af = field + ".applied." + name;
+      yaml::ExpectMap(src, kv.second, af, {"at_least", "at_most"});
+      AppliedRequirement a;
+      a.behavior = name;
+      if (kv.second["at_least"])
+        a.at_least = yaml::Integer(src, kv.second["at_least"], af + ".at_least");
+      if (kv.second["at_most"])
+        a.at_most = yaml::Integer(src, kv.second["at_most"], af + ".at_most");
+      if (a.at_least < 0 || (a.at_most && *a.at_most < 0))
+        yaml::Fail(src, kv.second, af, "counts must be >= 0");
+      if (a.at_most && *a.at_most < a.at_least)
+        yaml::Fail(src, kv.second, af, "at_most is below at_least");
+      c.applied.push_back(a);
     }
-    return c;
-  }();
+  }
+  return c;
 }
 
 Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
@@ -285,16 +286,8 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
     const YAML::Node conds = yaml::Required(src, t, "conditions", tf + ".conditions");
     yaml::ExpectSequence(src, conds, tf + ".conditions");
     for (std::size_t k = 0; k < conds.size(); ++k) {
-      try {
-        tr.conditions.push_back(ParseCondition(conds[k], src));
-      } catch (const InputError& e) {
-        // Re-anchor the field path under the transition.
-        std::string f = e.field();
-        if (f.rfind("condition", 0) == 0)
-          f = fmt::format("{}.conditions[{}]{}", tf, k, f.substr(9));
-        throw InputError(e.file(), e.line(), f,
-                         std::string(e.what()).substr(std::string(e.what()).find("': ") + 3));
-      }
+      tr.conditions.push_back(
+          ParseCondition(conds[k], src, fmt::format("{}.conditions[{}]", tf, k)));
       for (std::size_t j = 0; j + 1 < tr.conditions.size(); ++j) {
         if (!tr.conditions.back().ref.empty() && tr.conditions[j].ref == tr.conditions.back().ref) {
           yaml::Fail(

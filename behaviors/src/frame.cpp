@@ -61,4 +61,17 @@ Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3
   return f;
 }
 
+Frame BuildFrame(const FrameSpec& spec, const std::function<Pose(const std::string&)>& pose_of) {
+  switch (spec.kind) {
+    case FrameSpec::Kind::kWorld:
+      return Frame{};
+    case FrameSpec::Kind::kObject:
+      return Frame::FromPose(pose_of(spec.from));
+    case FrameSpec::Kind::kTransfer:
+      return TransferFrame(pose_of(spec.from).position, spec.from_hull_m, pose_of(spec.to).position,
+                           spec.to_hull_m);
+  }
+  return Frame{};
+}
+
 }  // namespace robosched

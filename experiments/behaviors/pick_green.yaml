@@ -1,3 +1,5 @@
+# A hand-written example behavior: waypoints expressed in object and transfer frames (see
+# docs/behavior-format.md). The paper scenarios learn theirs from experiments/demos instead.
 behavior: pick_green
 states: [start, reached, grasped, carried, done]
 initial: start

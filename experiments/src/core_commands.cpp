@@ -1,13 +1,12 @@
 // run and table: the simulator and the paper's experiment on the command line.
 #include <fmt/format.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 
 #include "commands.hpp"
 #include "paper_table.hpp"
+#include "plot_script.hpp"
+#include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/sim/simulator.hpp"
 
 namespace robosched::cli {
@@ -38,13 +37,6 @@ const char* OutcomeName(RunOutcome o) {
       return "time_limit";
   }
   return "?";
-}
-
-void WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
-  out << text;
-  if (!out) throw std::runtime_error(fmt::format("writing '{}' failed", path));
 }
 
 std::string PrintRun(const RunResult& r, const std::string& format) {
@@ -111,18 +103,6 @@ std::string PrintRun(const RunResult& r, const std::string& format) {
   return out;
 }
 
-std::string ExperimentsDir() {
-  if (const char* env = std::getenv("ROBOSCHED_EXPERIMENTS_DIR")) return env;
-  return ROBOSCHED_EXPERIMENTS_DIR;
-}
-
-int RunPlot(const std::string& script, const std::vector<std::string>& args) {
-  std::string cmd = fmt::format("/usr/bin/python3 '{}'",
-                                (std::filesystem::path(ExperimentsDir()) / script).string());
-  for (const auto& a : args) cmd += fmt::format(" '{}'", a);
-  return std::system(cmd.c_str());
-}
-
 }  // namespace
 
 void RegisterCoreCommands(CLI::App& app) {
@@ -139,7 +119,8 @@ void RegisterCoreCommands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   run->add_option("--scheduler", ra->scheduler,
                   "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
-      ->check(CLI::IsMember({"ps", "ps-np", "sjf", "srtf", "rr", "fcfs"}));
+      ->check(CLI::IsMember(
+          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
   run->add_option("--quantum", ra->quantum, "Round-robin time slice, seconds (> 0)");
   run->add_option("--trace", ra->trace,
                   "Write the event trace as CSV (time_s,process,behavior,event,detail)");
@@ -159,17 +140,18 @@ void RegisterCoreCommands(CLI::App& app) {
     const RunResult r = Simulate(sc, *policy, opt);
     fmt::print("{}", PrintRun(r, ra->format));
     std::string trace_path = ra->trace;
-    if (!ra->trace.empty()) WriteFile(ra->trace, TraceToCsv(r.trace));
+    if (!ra->trace.empty()) learning::WriteTextFile(ra->trace, TraceToCsv(r.trace));
     if (!ra->gantt.empty()) {
       if (trace_path.empty()) {
         trace_path = ra->gantt + ".trace.csv";
-        WriteFile(trace_path, TraceToCsv(r.trace));
+        learning::WriteTextFile(trace_path, TraceToCsv(r.trace));
       }
-      if (RunPlot("gantt.py",
-                  {trace_path, ra->gantt, fmt::format("{} on {}", r.scheduler, sc.name)}) != 0) {
-        fmt::print(stderr,
-                   "robosched: warning: the Gantt chart could not be drawn (is python3-matplotlib "
-                   "installed?)\n");
+      try {
+        RunPlotScript("gantt.py",
+                      {trace_path, ra->gantt, fmt::format("{} on {}", r.scheduler, sc.name)},
+                      ra->gantt);
+      } catch (const std::runtime_error& e) {
+        fmt::print(stderr, "robosched: warning: {}\n", e.what());
       }
       if (ra->trace.empty()) std::filesystem::remove(trace_path);
     }

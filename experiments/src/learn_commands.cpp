@@ -1,6 +1,5 @@
 // learn, generalize, demo-generate: single-shot learning from one demonstration (docs/learning.md).
 #include <fmt/format.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "plot_script.hpp"
 #include "robosched/behaviors/behavior_io.hpp"
 #include "robosched/behaviors/learning/demo_generator.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
@@ -49,43 +49,9 @@ std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const s
   return v;
 }
 
-/// The plotting script: $ROBOSCHED_PLOT_SCRIPT, the source tree's, or ./experiments/.
-std::string PlotScript() {
-  if (const char* env = std::getenv("ROBOSCHED_PLOT_SCRIPT")) return env;
-#ifdef ROBOSCHED_EXPERIMENTS_DIR
-  if (fs::exists(fs::path(ROBOSCHED_EXPERIMENTS_DIR) / "plot_segments.py")) {
-    return (fs::path(ROBOSCHED_EXPERIMENTS_DIR) / "plot_segments.py").string();
-  }
-#endif
-  for (fs::path dir = fs::current_path(); !dir.empty(); dir = dir.parent_path()) {
-    const fs::path p = dir / "experiments" / "plot_segments.py";
-    if (fs::exists(p)) return p.string();
-    if (dir == dir.parent_path()) break;
-  }
-  return "experiments/plot_segments.py";
-}
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-/// Runs the plotting script; throws with a clear message when the plot cannot be made.
+/// Runs experiments/plot_segments.py; throws with a clear message when the plot cannot be made.
 void RunPlot(const std::vector<std::string>& args, const std::string& png) {
-  const char* py_env = std::getenv("ROBOSCHED_PYTHON");
-  const std::string python = py_env ? py_env : "/usr/bin/python3";
-  std::string cmd = Quote(python) + " " + Quote(PlotScript());
-  for (const auto& a : args) cmd += " " + Quote(a);
-  const int status = std::system(cmd.c_str());
-  const int rc = status >= 0 && WIFEXITED(status) ? WEXITSTATUS(status) : status;
-  if (rc != 0) {
-    throw std::runtime_error(fmt::format(
-        "plot '{}' could not be made (`{}` exited with {}); it needs python3 with matplotlib "
-        "(Debian: python3-matplotlib; set ROBOSCHED_PYTHON to another interpreter). The other "
-        "outputs were written.",
-        png, cmd, rc));
-  }
+  RunPlotScript("plot_segments.py", args, png);
   fmt::print("wrote plot {}\n", png);
 }
 

@@ -24,13 +24,6 @@ ResourceIndex Kernel::AddResource(Resource r) {
   return resources_.size() - 1;
 }
 
-std::optional<ResourceIndex> Kernel::Find(const std::string& id) const {
-  for (ResourceIndex i = 0; i < resources_.size(); ++i) {
-    if (resources_[i].id == id) return i;
-  }
-  return std::nullopt;
-}
-
 void Kernel::SetResourcePose(ResourceIndex r, const Pose& pose) { resources_.at(r).pose = pose; }
 
 int Kernel::LiveInstances(std::size_t behavior) const {

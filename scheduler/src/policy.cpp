@@ -127,8 +127,8 @@ std::unique_ptr<SchedulingPolicy> MakePolicy(const std::string& name, double qua
     }
     return std::make_unique<RoundRobinPolicy>(std::llround(quantum_s * 1e9), quantum_s);
   }
-  throw std::invalid_argument(
-      fmt::format("unknown scheduler '{}'; expected one of ps, ps-np, sjf, srtf, rr, fcfs", name));
+  throw std::invalid_argument(fmt::format("unknown scheduler '{}'; expected one of {}", name,
+                                          fmt::join(kPolicyNames, ", ")));
 }
 
 }  // namespace robosched

@@ -196,8 +196,8 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     for (const char* n : kPolicyNames) known = known || s.scheduler == n;
     if (!known) {
       yaml::Fail(src, root["scheduler"], "scheduler",
-                 fmt::format("unknown scheduler '{}'; expected ps, ps-np, sjf, srtf, rr or fcfs",
-                             s.scheduler));
+                 fmt::format("unknown scheduler '{}'; expected one of {}", s.scheduler,
+                             fmt::join(kPolicyNames, ", ")));
     }
   }
   if (root["quantum_s"]) s.quantum_s = yaml::Positive(src, root["quantum_s"], "quantum_s");

@@ -235,21 +235,6 @@ class Engine {
     return Pose::Identity();
   }
 
-  /// Frame of an action given a resolver from condition refs to poses.
-  template <typename Resolve>
-  static Frame BuildFrame(const FrameSpec& fs, Resolve resolve) {
-    switch (fs.kind) {
-      case FrameSpec::Kind::kWorld:
-        return Frame{};
-      case FrameSpec::Kind::kObject:
-        return Frame::FromPose(resolve(fs.from));
-      case FrameSpec::Kind::kTransfer:
-        return TransferFrame(resolve(fs.from).position, fs.from_hull_m, resolve(fs.to).position,
-                             fs.to_hull_m);
-    }
-    return Frame{};
-  }
-
   template <typename Resolve>
   TimedPath MakePath(const Transition& t, Resolve resolve,
                      const std::map<std::string, ResourceIndex>* refs) {
@@ -260,7 +245,7 @@ class Engine {
       path.duration = SimTime::Seconds(*a.fixed_duration_s).ns();
       return path;
     }
-    const Frame frame = BuildFrame(a.frame, resolve);
+    const Frame frame = robosched::BuildFrame(a.frame, resolve);
     const auto& samples = a.segment.samples;
     path.poses.reserve(samples.size());
     for (const auto& s : samples) path.poses.push_back(frame.ToWorld(s.pose));

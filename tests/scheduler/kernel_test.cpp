@@ -6,38 +6,14 @@
 
 #include <algorithm>
 
+#include "../support/resource_builders.hpp"
+
 namespace robosched {
 namespace {
 
-Resource Object(const std::string& id, const std::string& type, const std::string& color) {
-  Resource r;
-  r.id = id;
-  r.type = type;
-  r.features["color"] = color;
-  return r;
-}
-
-Resource Robot(const std::string& id) {
-  Resource r;
-  r.id = id;
-  r.type = id;
-  r.kind = ResourceKind::kRobotComponent;
-  r.preemptive = true;
-  return r;
-}
-
-Condition Cond(const std::string& ref, const std::string& type, const std::string& color = "") {
-  Condition c;
-  c.ref = ref;
-  c.type = type;
-  if (!color.empty()) {
-    FeatureRequirement f;
-    f.name = "color";
-    f.value = color;
-    c.features.push_back(f);
-  }
-  return c;
-}
+using testing::Cond;
+using testing::Object;
+using testing::Robot;
 
 // pick: start --(part: fresh red cube, arm)--> carried --(part, bin, arm)--> done.
 Behavior Pick(const std::string& name, const std::string& color) {
@@ -46,17 +22,17 @@ Behavior Pick(const std::string& name, const std::string& color) {
   const auto s1 = b.AddState("carried");
   const auto s2 = b.AddState("done", true);
   b.SetInitial(s0);
-  Condition part = Cond("part", "cube", color);
+  Condition part = Cond("cube", color, "part");
   part.applied = {{name, 0, 0}};
   Transition t0;
   t0.from = s0;
   t0.to = s1;
-  t0.conditions = {part, Cond("arm", "arm")};
+  t0.conditions = {part, Cond("arm", "", "arm")};
   t0.action.fixed_duration_s = 1.0;
   Transition t1;
   t1.from = s1;
   t1.to = s2;
-  t1.conditions = {part, Cond("bin", "bin"), Cond("arm", "arm")};
+  t1.conditions = {part, Cond("bin", "", "bin"), Cond("arm", "", "arm")};
   t1.action.fixed_duration_s = 2.0;
   b.AddTransition(t0);
   b.AddTransition(t1);
@@ -177,13 +153,13 @@ TEST(Kernel, FirstRunnableOutgoingTransitionInDeclaredOrder) {
   const auto s0 = b.AddState("s0"), s1 = b.AddState("s1"), sa = b.AddState("a", true),
              sb = b.AddState("b", true);
   b.SetInitial(s0);
-  Condition part = Cond("part", "cube");
+  Condition part = Cond("cube", "", "part");
   part.applied = {{"choice", 0, 0}};
-  Transition t0{s0, s1, {part, Cond("arm", "arm")}, {}};
+  Transition t0{s0, s1, {part, Cond("arm", "", "arm")}, {}};
   t0.action.fixed_duration_s = 1;
-  Transition ta{s1, sa, {part, Cond("bin", "bin"), Cond("arm", "arm")}, {}};
+  Transition ta{s1, sa, {part, Cond("bin", "", "bin"), Cond("arm", "", "arm")}, {}};
   ta.action.fixed_duration_s = 1;
-  Transition tb{s1, sb, {part, Cond("arm", "arm")}, {}};
+  Transition tb{s1, sb, {part, Cond("arm", "", "arm")}, {}};
   tb.action.fixed_duration_s = 1;
   b.AddTransition(t0);
   b.AddTransition(ta);
@@ -229,7 +205,7 @@ TEST(Kernel, RobotOnlyBehaviorSpawnsOnce) {
   BehaviorBuilder b("wave");
   const auto s0 = b.AddState("s0"), s1 = b.AddState("s1", true);
   b.SetInitial(s0);
-  Transition t{s0, s1, {Cond("arm", "arm")}, {}};
+  Transition t{s0, s1, {Cond("arm", "", "arm")}, {}};
   t.action.fixed_duration_s = 1;
   b.AddTransition(t);
   const Behavior wave = std::move(b).Build();

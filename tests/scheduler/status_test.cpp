@@ -8,42 +8,17 @@
 
 #include <set>
 
+#include "../support/resource_builders.hpp"
+
 namespace robosched {
 namespace {
 
+using testing::Cond;
+using testing::Object;
+using testing::Robot;
+
 constexpr ProcessId kSelf = 0;
 constexpr ProcessId kOther = 1;
-
-Resource Object(const std::string& id, const std::string& type, const std::string& color) {
-  Resource r;
-  r.id = id;
-  r.type = type;
-  r.features["color"] = color;
-  return r;
-}
-
-Resource Robot(const std::string& id) {
-  Resource r;
-  r.id = id;
-  r.type = id;
-  r.kind = ResourceKind::kRobotComponent;
-  r.preemptive = true;
-  return r;
-}
-
-Condition Cond(const std::string& type, const std::string& color = "",
-               const std::string& ref = "") {
-  Condition c;
-  c.ref = ref;
-  c.type = type;
-  if (!color.empty()) {
-    FeatureRequirement f;
-    f.name = "color";
-    f.value = color;
-    c.features.push_back(f);
-  }
-  return c;
-}
 
 struct World {
   std::vector<Resource> resources;

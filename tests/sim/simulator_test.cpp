@@ -19,6 +19,21 @@ using testing::S;
 using testing::SourceDir;
 using testing::TempDir;
 
+// Samples and tools of a world-frame action: 11 samples 1 s apart from x = 0.5 m along +x, 1 cm
+// per step; closes on `part` at sample 0 and opens at sample `open_at` (the gripper column says
+// so too; the simulator acts on the tool commands).
+std::string StraightSamples(int open_at) {
+  std::string s;
+  for (int k = 0; k <= 10; ++k) {
+    const bool closed = k < open_at;
+    s += "        - [" + std::to_string(k) + ", " + std::to_string(0.5 + 0.01 * k) +
+         ", 0, 0.025, 1, 0, 0, 0, " + (closed ? "1" : "0") + "]\n";
+  }
+  return s +
+         "      tools:\n        - {sample: 0, command: close, object: part}\n        - {sample: " +
+         std::to_string(open_at) + ", command: open}\n";
+}
+
 // One long world-frame trajectory: 11 samples 1 s apart along +x, 1 cm per step (at 0.1 m/s
 // that takes 0.1 s, so the demonstration timing governs). Closes on the cube at sample 0 and
 // opens at sample 10: nominal duration 10 s + grasp 0.5 s + release 0.25 s = 10.75 s.
@@ -38,13 +53,7 @@ transitions:
       frame: {kind: world}
       samples:
 )";
-  for (int k = 0; k <= 10; ++k) {
-    s += "        - [" + std::to_string(k) + ", " + std::to_string(0.5 + 0.01 * k) +
-         ", 0, 0.025, 1, 0, 0, 0, " + (k == 10 ? "0" : "1") + "]\n";
-  }
-  s += "      tools:\n        - {sample: 0, command: close, object: part}\n        - {sample: 10, "
-       "command: open}\n";
-  return s;
+  return s + StraightSamples(10);
 }
 
 // A short trajectory elsewhere in the cell (2 s), no tool commands.
@@ -285,13 +294,7 @@ transitions:
       frame: {kind: world}
       samples:
 )";
-  for (int k = 0; k <= 10; ++k) {
-    s += "        - [" + std::to_string(k) + ", " + std::to_string(0.5 + 0.01 * k) +
-         ", 0, 0.025, 1, 0, 0, 0, 0]\n";
-  }
-  s += "      tools:\n        - {sample: 0, command: close, object: part}\n        - {sample: 2, "
-       "command: open}\n";
-  return s;
+  return s + StraightSamples(2);
 }
 
 const char* kHoldB = R"(behavior: hold_b

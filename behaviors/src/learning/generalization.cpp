@@ -13,23 +13,13 @@
 namespace robosched::learning {
 
 Frame BuildFrame(const FrameSpec& spec, const FramePoses& poses) {
-  auto pose_of = [&](const std::string& ref) -> const Pose& {
+  return robosched::BuildFrame(spec, [&](const std::string& ref) -> Pose {
     auto it = poses.find(ref);
     if (it == poses.end()) {
       throw std::invalid_argument(fmt::format("no pose for frame ref '{}'", ref));
     }
     return it->second;
-  };
-  switch (spec.kind) {
-    case FrameSpec::Kind::kWorld:
-      return Frame{};
-    case FrameSpec::Kind::kObject:
-      return Frame::FromPose(pose_of(spec.from));
-    case FrameSpec::Kind::kTransfer:
-      return TransferFrame(pose_of(spec.from).position, spec.from_hull_m, pose_of(spec.to).position,
-                           spec.to_hull_m);
-  }
-  return Frame{};
+  });
 }
 
 std::vector<std::size_t> TransitionPath(const Behavior& b) {

@@ -40,25 +40,6 @@ Condition RobotCondition(const char* ref) {
   return c;
 }
 
-/// A unit quaternion that normalisation leaves bit-for-bit unchanged, so a behavior written by
-/// SaveBehavior (17 digits) and re-normalised by LoadBehavior loads exactly as it was built.
-/// Repeated normalisation can oscillate between two neighbours, so when q.normalized() is not a
-/// fixed point, the quaternions within one ulp per coefficient are searched for one.
-Eigen::Quaterniond StableUnit(const Eigen::Quaterniond& q0) {
-  const Eigen::Quaterniond q = q0.normalized();
-  if (q.normalized().coeffs() == q.coeffs()) return q;
-  for (int combo = 0; combo < 81; ++combo) {
-    Eigen::Quaterniond c = q;
-    int code = combo;
-    for (int i = 0; i < 4; ++i, code /= 3) {
-      const int step = code % 3 - 1;
-      if (step != 0) c.coeffs()[i] = std::nextafter(c.coeffs()[i], step * 2.0);
-    }
-    if (c.normalized().coeffs() == c.coeffs()) return c;
-  }
-  return q;
-}
-
 bool Contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
@@ -208,7 +189,6 @@ LearnedDemonstration Learn(const Trajectory& demo, const Scene& scene, const Lea
       TrajectorySample s;
       s.t_s = demo.samples[j].t_s - t0;
       s.pose = frame.ToFrame(demo.samples[j].pose);
-      s.pose.orientation = StableUnit(s.pose.orientation);
       s.gripper = demo.samples[j].gripper;
       a.segment.samples.push_back(s);
     }

@@ -84,27 +84,18 @@ void EuclideanDistance::Row(const ReferenceFrame& f, const SampleSet& s, std::si
 
 double TemporalDistance::operator()(const ReferenceFrame& f, const SampleSet& s,
                                     std::size_t j) const {
-  const double dx = s.x[j] - f.origin.x();
-  const double dy = s.y[j] - f.origin.y();
-  const double dz = s.z[j] - f.origin.z();
-  return std::sqrt(dx * dx + dy * dy + dz * dz) + weight_ * std::abs(s.t[j] - f.time_s);
+  return EuclideanDistance{}(f, s, j) + weight_ * std::abs(s.t[j] - f.time_s);
 }
 
 void TemporalDistance::Row(const ReferenceFrame& f, const SampleSet& s, std::size_t begin,
                            std::size_t end, double* __restrict out) const {
-  const double ox = f.origin.x(), oy = f.origin.y(), oz = f.origin.z(), ot = f.time_s;
+  // The spatial part, then the same sum as operator(): bit-identical to it.
+  EuclideanDistance{}.Row(f, s, begin, end, out);
+  const double ot = f.time_s;
   const double w = weight_;
   const double* __restrict t = s.t.data() + begin;
-  const double* __restrict x = s.x.data() + begin;
-  const double* __restrict y = s.y.data() + begin;
-  const double* __restrict z = s.z.data() + begin;
   const std::size_t len = end - begin;
-  for (std::size_t k = 0; k < len; ++k) {
-    const double dx = x[k] - ox;
-    const double dy = y[k] - oy;
-    const double dz = z[k] - oz;
-    out[k] = std::sqrt(dx * dx + dy * dy + dz * dz) + w * std::abs(t[k] - ot);
-  }
+  for (std::size_t k = 0; k < len; ++k) out[k] += w * std::abs(t[k] - ot);
 }
 
 void SetClosestApproachTimes(std::vector<ReferenceFrame>& frames, const SampleSet& samples) {

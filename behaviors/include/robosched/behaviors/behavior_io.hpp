@@ -22,7 +22,8 @@ Behavior ParseBehaviorNode(const YAML::Node& node, const std::string& source);
 /// Writes a behavior in the same schema; LoadBehavior(SaveBehavior(b)) reproduces b.
 std::string SaveBehavior(const Behavior& behavior);
 
-/// Parses a condition node (shared with scenario files).
-Condition ParseCondition(const YAML::Node& node, const std::string& source);
+/// Parses a condition node; `field` is its path in the file, e.g. "transitions[0].conditions[1]".
+Condition ParseCondition(const YAML::Node& node, const std::string& source,
+                         const std::string& field);
 
 }  // namespace robosched

@@ -2,6 +2,7 @@
 /// @file frame.hpp
 /// Reference frames of actions (Sec. 3.2): world, object frames and transfer frames.
 
+#include <functional>
 #include <string>
 
 #include "robosched/behaviors/pose.hpp"
@@ -42,5 +43,10 @@ struct FrameSpec {
   double from_hull_m = 0.0;  ///< kTransfer: hull radius d_max of the preceding frame.
   double to_hull_m = 0.0;    ///< kTransfer: hull radius d_max of the subsequent frame.
 };
+
+/// Builds the frame an action's spec names from the world pose of each ref: object frames are
+/// the rigid frame of the pose, transfer frames TransferFrame of the two origins with the spec's
+/// hull radii, world the identity. `pose_of` may throw for a ref it does not know.
+Frame BuildFrame(const FrameSpec& spec, const std::function<Pose(const std::string&)>& pose_of);
 
 }  // namespace robosched

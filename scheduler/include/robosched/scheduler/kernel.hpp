@@ -45,8 +45,6 @@ class Kernel {
   ResourceIndex AddResource(Resource r);
   const std::vector<Resource>& resources() const { return resources_; }
   ProcessId owner(ResourceIndex r) const { return owners_[r]; }
-  /// Index of a resource by id, or nullopt.
-  std::optional<ResourceIndex> Find(const std::string& id) const;
   /// Updates where an object is (after it was moved by the robot).
   void SetResourcePose(ResourceIndex r, const Pose& pose);
 
