@@ -6,3 +6,8 @@ robosched_add_library(sim
   src/simulator.cpp
 )
 target_link_libraries(robosched_sim PUBLIC robosched::scheduler robosched::behaviors)
+
+# Physics (Bullet placement) and the real-time executor add their sources here.
+foreach(part physics executor)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+endforeach()

@@ -10,5 +10,11 @@ namespace robosched::cli {
 void RegisterCoreCommands(CLI::App& app);
 /// learn, generalize: single-shot learning from a demonstration.
 void RegisterLearningCommands(CLI::App& app);
+/// robot: inspect a URDF robot (joints, limits, forward kinematics).
+void RegisterRobotCommands(CLI::App& app);
+/// validate: check and replan every motion of a schedule on the robot model.
+void RegisterValidateCommands(CLI::App& app);
+/// sweep, merge, summarize: parameter sweeps over many episodes.
+void RegisterSweepCommands(CLI::App& app);
 
 }  // namespace robosched::cli

@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "robosched 0.1.0");
   robosched::cli::RegisterCoreCommands(app);
   robosched::cli::RegisterLearningCommands(app);
+  robosched::cli::RegisterRobotCommands(app);
+  robosched::cli::RegisterValidateCommands(app);
+  robosched::cli::RegisterSweepCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,1 @@
+target_sources(robosched PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/validate_commands.cpp)
