@@ -71,14 +71,31 @@ void ReadJobs(const std::string& src, const YAML::Node& jobs, Scenario& s) {
   }
 }
 
+WorkcellBox ReadBox(const std::string& src, const YAML::Node& n, const std::string& f,
+                    std::initializer_list<const char*> extra) {
+  if (extra.size() > 0) {
+    yaml::ExpectMap(src, n, f, {"id", "size", "pose"});
+  } else {
+    yaml::ExpectMap(src, n, f, {"size", "pose"});
+  }
+  WorkcellBox b;
+  const auto size = yaml::Numbers(src, yaml::Required(src, n, "size", f + ".size"), f + ".size", 3);
+  for (double v : size) {
+    if (!(v > 0.0)) yaml::Fail(src, n["size"], f + ".size", "box sizes must be > 0 (metres)");
+  }
+  b.size_m = Eigen::Vector3d(size[0], size[1], size[2]);
+  b.pose = yaml::ReadPose(src, yaml::Required(src, n, "pose", f + ".pose"), f + ".pose");
+  return b;
+}
+
 }  // namespace
 
 Scenario ParseScenario(const std::string& text, const std::string& src,
                        const std::string& base_dir) {
   const YAML::Node root = yaml::LoadText(text, src);
   yaml::ExpectMap(src, root, "",
-                  {"name", "robot", "deploy_areas", "objects", "behaviors", "jobs", "scheduler",
-                   "quantum_s", "rr_arrival_order", "max_time_s"});
+                  {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors",
+                   "jobs", "scheduler", "quantum_s", "rr_arrival_order", "max_time_s"});
   Scenario s;
   s.source = src;
   s.name = root["name"] ? yaml::String(src, root["name"], "name")
@@ -90,8 +107,24 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
   if (const YAML::Node r = root["robot"]) {
     yaml::ExpectMap(
         src, r, "robot",
-        {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s", "release_s"});
+        {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s", "release_s", "urdf",
+         "base", "home_joints"});
     if (r["home"]) s.home = yaml::ReadPose(src, r["home"], "robot.home");
+    if (r["urdf"]) {
+      const std::filesystem::path path =
+          std::filesystem::path(base_dir) / yaml::String(src, r["urdf"], "robot.urdf");
+      if (!std::filesystem::is_regular_file(path)) {
+        yaml::Fail(src, r["urdf"], "robot.urdf",
+                   fmt::format("robot description '{}' not found", path.string()));
+      }
+      s.workcell.robot_urdf = path.lexically_normal().string();
+    }
+    if (r["base"]) s.workcell.robot_base = yaml::ReadPose(src, r["base"], "robot.base");
+    if (r["home_joints"]) {
+      yaml::ExpectSequence(src, r["home_joints"], "robot.home_joints");
+      s.workcell.home_joints =
+          yaml::Numbers(src, r["home_joints"], "robot.home_joints", r["home_joints"].size());
+    }
     if (r["linear_speed_m_per_s"]) {
       s.limits.linear_speed_m_per_s =
           yaml::Positive(src, r["linear_speed_m_per_s"], "robot.linear_speed_m_per_s");
@@ -103,6 +136,23 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     if (r["grasp_s"]) s.limits.grasp_s = yaml::NonNegative(src, r["grasp_s"], "robot.grasp_s");
     if (r["release_s"])
       s.limits.release_s = yaml::NonNegative(src, r["release_s"], "robot.release_s");
+  }
+  if (const YAML::Node t = root["table"]) {
+    if (t.IsScalar() && t.as<std::string>() == "none") {
+      s.workcell.table.reset();
+    } else {
+      s.workcell.table = ReadBox(src, t, "table", {});
+      s.workcell.table->id = "table";
+    }
+  }
+  if (const YAML::Node obs = root["obstacles"]) {
+    yaml::ExpectSequence(src, obs, "obstacles");
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const std::string f = fmt::format("obstacles[{}]", i);
+      s.workcell.obstacles.push_back(ReadBox(src, obs[i], f, {"id"}));
+      s.workcell.obstacles.back().id =
+          yaml::String(src, yaml::Required(src, obs[i], "id", f + ".id"), f + ".id");
+    }
   }
   if (const YAML::Node d = root["deploy_areas"]) {
     yaml::ExpectSequence(src, d, "deploy_areas");

@@ -32,6 +32,24 @@ double RunResult::mean_ready_total_s() const {
   return s / static_cast<double>(processes.size());
 }
 
+const char* MotionKindName(MotionKind kind) {
+  switch (kind) {
+    case MotionKind::kTask:
+      return "task";
+    case MotionKind::kTransfer:
+      return "transfer";
+    case MotionKind::kConnect:
+      return "connect";
+    case MotionKind::kDeploy:
+      return "deploy";
+    case MotionKind::kRegrasp:
+      return "regrasp";
+    case MotionKind::kRestore:
+      return "restore";
+  }
+  return "?";
+}
+
 std::string TraceToCsv(const std::vector<TraceEvent>& trace) {
   std::string out = "time_s,process,behavior,event,detail\n";
   for (const auto& e : trace) {
@@ -366,9 +384,11 @@ class Engine {
           grasp_offset_ = tcp.Inverse() * kernel_.resources()[*tool.object].pose;
           place_[*tool.object] = Place::kGripper;
           Trace(p, "grasp", kernel_.resources()[*tool.object].id);
+          NoteTool(tool.at, true, kernel_.resources()[*tool.object].id);
         }
       } else if (held_) {
         const ResourceIndex obj = *held_;
+        NoteTool(tool.at, false, kernel_.resources()[obj].id);
         kernel_.SetResourcePose(obj, tcp * grasp_offset_);
         place_[obj] = Place::kScene;
         held_.reset();
@@ -384,6 +404,7 @@ class Engine {
     Demand(c.path.has_value(), "an action starts without a path");
     mode_ = Mode::kRunning;
     action_start_ = now_;
+    if (opt_.record_motions) BeginPiece(active_);
     Trace(active_, c.progress > 0 ? "resume" : "transition_start",
           fmt::format("transition {} at {} s of {} s", *kernel_.process(active_).current_transition,
                       FormatSeconds(SimTime::Nanoseconds(c.progress)),
@@ -401,6 +422,7 @@ class Engine {
     const ProcessId p = active_;
     ProcCtx& c = Ctx(p);
     ApplyTools(p, c.path->duration);
+    if (opt_.record_motions) EndPiece(p, c.path->duration);
     if (!c.path->abstract) tcp_ = c.path->poses.back();
     result_.task_motion += now_ - action_start_;
     c.path.reset();
@@ -535,6 +557,8 @@ class Engine {
     PreparePath(p);
     const Pose start = Ctx(p).path->abstract ? tcp_ : Ctx(p).path->poses.front();
     const SimTime connect = motion_->MoveDuration(tcp_, start);
+    if (opt_.record_motions && connect > SimTime::Zero())
+      RecordMove(p, MotionKind::kConnect, tcp_, start, now_, connect, SimTime::Zero(), {});
     tcp_ = start;
     if (connect > SimTime::Zero()) {
       // A gap between consecutive segments is bridged as task motion.
@@ -568,6 +592,7 @@ class Engine {
     if (mode_ == Mode::kRunning) {
       c.progress += (now_ - action_start_).ns();
       ApplyTools(p, c.progress);
+      if (opt_.record_motions) EndPiece(p, c.progress);
       if (!c.path->abstract) tcp_ = c.path->PoseAt(c.progress);
       result_.task_motion += now_ - action_start_;
       ++robot_gen_;  // cancels the pending completion
@@ -610,7 +635,14 @@ class Engine {
       const DeployArea& area = sc_.deploy_areas[slot->first];
       const Pose obj_pose = area.SlotPose(slot->second);
       const Pose drop = obj_pose * grasp_offset_.Inverse();
-      sw.deploy = motion_->MoveDuration(tcp, drop) + SimTime::Seconds(sc_.limits.release_s);
+      const SimTime move = motion_->MoveDuration(tcp, drop);
+      sw.deploy = move + SimTime::Seconds(sc_.limits.release_s);
+      if (opt_.record_motions) {
+        RecordMove(owner, MotionKind::kDeploy, tcp, drop, now_, move,
+                   SimTime::Seconds(sc_.limits.release_s), {});
+        result_.motions.back().tools.push_back(
+            {now_ + sw.deploy, 1, false, kernel_.resources()[*held_].id, grasp_offset_});
+      }
       tcp = drop;
       kernel_.SetResourcePose(*held_, obj_pose);
       place_[*held_] = Place::kDeployed;
@@ -632,7 +664,14 @@ class Engine {
       const auto& d = *c.deployed;
       const Pose obj_pose = kernel_.resources()[d.object].pose;
       const Pose grasp = obj_pose * d.offset.Inverse();
-      sw.regrasp = motion_->MoveDuration(tcp, grasp) + SimTime::Seconds(sc_.limits.grasp_s);
+      const SimTime move = motion_->MoveDuration(tcp, grasp);
+      sw.regrasp = move + SimTime::Seconds(sc_.limits.grasp_s);
+      if (opt_.record_motions) {
+        const std::string& id = kernel_.resources()[d.object].id;
+        RecordMove(q, MotionKind::kRegrasp, tcp, grasp, now_ + sw.deploy, move,
+                   SimTime::Seconds(sc_.limits.grasp_s), {id});
+        result_.motions.back().tools.push_back({now_ + sw.deploy + sw.regrasp, 1, true, id, d.offset});
+      }
       tcp = grasp;
       held_ = d.object;
       held_by_ = q;
@@ -653,6 +692,10 @@ class Engine {
       target = c.path->poses.front();
     }
     sw.restore = motion_->MoveDuration(tcp, target);
+    if (opt_.record_motions && sw.restore > SimTime::Zero()) {
+      RecordMove(q, MotionKind::kRestore, tcp, target, now_ + sw.deploy + sw.regrasp, sw.restore,
+                 SimTime::Zero(), {});
+    }
     tcp_ = target;
     if (sw.restore > SimTime::Zero())
       Trace(q, "restore", fmt::format("{} s", FormatSeconds(sw.restore)));
@@ -671,6 +714,98 @@ class Engine {
       queue_.Push(now_ + total, SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
     } else {
       StartAction();
+    }
+  }
+
+  // ---- motion records (validation) ----------------------------------------------------------
+  std::vector<ObjectState> World() const {
+    std::vector<ObjectState> out;
+    const auto& res = kernel_.resources();
+    for (ResourceIndex r = 0; r < res.size(); ++r) {
+      if (res[r].preemptive || r >= place_.size()) continue;
+      if (place_[r] != Place::kScene && place_[r] != Place::kDeployed) continue;
+      out.push_back({res[r].id, res[r].type, res[r].size_m, res[r].pose});
+    }
+    return out;
+  }
+
+  void StartRecord(ProcessId p, MotionKind kind) {
+    MotionRecord m;
+    m.process = p == kNoProcess ? "" : kernel_.process(p).name;
+    m.kind = kind;
+    if (held_) {
+      m.held = kernel_.resources()[*held_].id;
+      m.held_offset = grasp_offset_;
+    }
+    m.world = World();
+    result_.motions.push_back(std::move(m));
+  }
+
+  void RecordMove(ProcessId p, MotionKind kind, const Pose& from, const Pose& to, SimTime start,
+                  SimTime move, SimTime dwell, std::vector<std::string> contacts) {
+    StartRecord(p, kind);
+    MotionRecord& m = result_.motions.back();
+    m.start = start;
+    m.end = start + move + dwell;
+    m.times = {start, start + move};
+    m.poses = {from, to};
+    m.contacts = std::move(contacts);
+  }
+
+  /// A task action starts or resumes: remember the world it starts in.
+  void BeginPiece(ProcessId p) {
+    ProcCtx& c = Ctx(p);
+    const auto& tr = kernel_.behavior_of(p).transitions()[*kernel_.process(p).current_transition];
+    const bool transfer = tr.action.frame.kind == FrameSpec::Kind::kTransfer;
+    StartRecord(p, transfer ? MotionKind::kTransfer : MotionKind::kTask);
+    MotionRecord& m = result_.motions.back();
+    for (const std::string* ref : {&tr.action.frame.from, &tr.action.frame.to}) {
+      if (ref->empty()) continue;
+      if (auto r = kernel_.Bound(p, *ref)) m.contacts.push_back(kernel_.resources()[*r].id);
+    }
+    piece_from_ = c.progress;
+    piece_open_ = true;
+  }
+
+  void NoteTool(std::int64_t at, bool close, const std::string& object) {
+    if (!opt_.record_motions || !piece_open_) return;
+    MotionRecord& m = result_.motions.back();
+    m.tools.push_back({action_start_ + SimTime::Nanoseconds(at - piece_from_), 0, close, object,
+                       grasp_offset_});
+  }
+
+  /// The running task action stops at `to` ns of its path (done or preempted).
+  void EndPiece(ProcessId p, std::int64_t to) {
+    if (!piece_open_) return;
+    piece_open_ = false;
+    const TimedPath& path = *Ctx(p).path;
+    MotionRecord& m = result_.motions.back();
+    const SimTime base = action_start_ - SimTime::Nanoseconds(piece_from_);
+    m.start = action_start_;
+    m.end = base + SimTime::Nanoseconds(to);
+    if (path.abstract) {
+      m.times = {m.start, m.end};
+      m.poses = {tcp_, tcp_};
+    } else {
+      m.times.push_back(m.start);
+      m.poses.push_back(path.PoseAt(piece_from_));
+      for (std::size_t k = 0; k < path.poses.size(); ++k) {
+        if (path.arrive[k] <= piece_from_ || path.arrive[k] > to) continue;
+        m.times.push_back(base + SimTime::Nanoseconds(path.arrive[k]));
+        m.poses.push_back(path.poses[k]);
+      }
+      if (m.times.back() < m.end) {
+        m.times.push_back(m.end);
+        m.poses.push_back(path.PoseAt(to));
+      }
+      if (m.poses.size() < 2) {
+        m.times.push_back(m.end);
+        m.poses.push_back(m.poses.back());
+      }
+    }
+    for (auto& t : m.tools) {
+      const auto it = std::upper_bound(m.times.begin(), m.times.end(), t.time);
+      t.after_pose = it == m.times.begin() ? 0 : static_cast<std::size_t>(it - m.times.begin()) - 1;
     }
   }
 
@@ -786,6 +921,8 @@ class Engine {
   std::uint64_t next_stamp_ = 0;
   bool slice_running_ = false;
   bool slice_expired_ = false;
+  std::int64_t piece_from_ = 0;  ///< Path progress (ns) where the recorded task piece began.
+  bool piece_open_ = false;
 };
 
 }  // namespace

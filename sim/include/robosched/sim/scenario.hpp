@@ -37,6 +37,25 @@ struct ScenarioBehavior {
   std::string source;       ///< File it came from (for messages).
 };
 
+/// A box of the workcell (table, fixed obstacle): full extents in metres, centre pose.
+struct WorkcellBox {
+  std::string id;
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
+  Pose pose;
+};
+
+/// The robot and the fixed geometry that planning-aware validation checks motions against.
+/// The event engine does not use it.
+struct Workcell {
+  std::string robot_urdf;          ///< Resolved path; empty: the project's default robot.
+  Pose robot_base;                 ///< The robot's root frame in the world.
+  std::vector<double> home_joints; ///< Joint values (rad) near the home pose; empty: default.
+  std::optional<WorkcellBox> table = WorkcellBox{
+      "table", Eigen::Vector3d(1.2, 1.4, 0.04),
+      Pose{Eigen::Vector3d(0.45, 0.0, -0.02), Eigen::Quaterniond::Identity()}};
+  std::vector<WorkcellBox> obstacles;
+};
+
 /// Where a newly created process queues when its arrival coincides with an RR slice expiry.
 enum class RrArrivalOrder { kBeforePreempted, kAfterPreempted };
 
@@ -46,6 +65,7 @@ struct Scenario {
   std::string source;  ///< File path (for messages).
   Pose home;           ///< TCP home pose; the arm resource's pose.
   RobotLimits limits;
+  Workcell workcell;
   std::vector<DeployArea> deploy_areas;
   std::vector<ScenarioObject> objects;
   std::vector<ScenarioBehavior> behaviors;

@@ -56,6 +56,49 @@ struct ContextSwitch {
   SimTime restore;  ///< Moving to the new process's saved pose (or its first pose).
 };
 
+/// What a robot motion is for (validation and export name these).
+enum class MotionKind {
+  kTask,      ///< A task action in an object frame (exact: never replanned).
+  kTransfer,  ///< A task action in a transfer frame (may be replanned).
+  kConnect,   ///< Bridging a gap between consecutive actions of one process.
+  kDeploy,    ///< Context switch: carrying a held object to a deploy slot.
+  kRegrasp,   ///< Context switch: moving to a deployed object and grasping it.
+  kRestore,   ///< Context switch: moving to the saved pose or the first pose of an action.
+};
+/// "task", "transfer", "connect", "deploy", "regrasp", "restore".
+const char* MotionKindName(MotionKind kind);
+
+/// An object of the world as it is at the start of a motion.
+struct ObjectState {
+  std::string id;
+  std::string type;
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< Bounding-box extents.
+  Pose pose;
+};
+
+/// One robot motion of the schedule with the world it moves through, recorded when
+/// SimOptions::record_motions is set. Poses are TCP poses in the world frame.
+struct MotionRecord {
+  std::string process;
+  MotionKind kind = MotionKind::kTask;
+  SimTime start, end;          ///< Including tool dwell at the end.
+  std::vector<SimTime> times;  ///< When the TCP reaches each pose.
+  std::vector<Pose> poses;     ///< At least two.
+  /// Gripper closing on (or opening from) an object during the motion.
+  struct ToolChange {
+    SimTime time;
+    std::size_t after_pose = 0;  ///< Index of the last pose reached when it happens.
+    bool close = false;
+    std::string object;  ///< Grasped or released object (may be empty for an idle open).
+    Pose offset;         ///< Object pose relative to the TCP while held.
+  };
+  std::vector<ToolChange> tools;
+  std::string held;  ///< Object in the gripper at the start, empty when none.
+  Pose held_offset;  ///< Its pose relative to the TCP.
+  std::vector<std::string> contacts;  ///< Objects the gripper and held object may touch.
+  std::vector<ObjectState> world;     ///< Every other object present at the start.
+};
+
 /// Why the run ended.
 enum class RunOutcome { kCompleted, kStuck, kTimeLimit };
 
@@ -67,6 +110,7 @@ struct RunResult {
   std::vector<ContextSwitch> switches;
   std::vector<TraceEvent> trace;    ///< Empty unless SimOptions::record_trace.
   std::vector<std::string> report;  ///< Stuck/time-limit report: who waits for what.
+  std::vector<MotionRecord> motions;  ///< Empty unless SimOptions::record_motions.
   SimTime total;                    ///< First process ready -> last terminated.
   SimTime end_time;                 ///< Simulated time when the run ended.
   SimTime task_motion;              ///< Robot time spent in task actions.
@@ -88,6 +132,7 @@ struct InvariantViolation : std::logic_error {
 struct SimOptions {
   bool record_trace = false;
   bool check_invariants = false;        ///< Throw InvariantViolation when an invariant breaks.
+  bool record_motions = false;          ///< Fill RunResult::motions (for validation).
   const MotionModel* motion = nullptr;  ///< nullptr: straight-line model from the scenario.
 };
 
