@@ -8,6 +8,6 @@ robosched_add_library(sim
 target_link_libraries(robosched_sim PUBLIC robosched::scheduler robosched::behaviors)
 
 # Physics (Bullet placement) and the real-time executor add their sources here.
-foreach(part physics executor)
+foreach(part physics validate executor)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
 endforeach()

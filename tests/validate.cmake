@@ -3,3 +3,7 @@ robosched_add_test(motion_record_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/motion_record_test.cpp
   LIBS robosched::sim)
 target_include_directories(motion_record_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+robosched_add_test(validation_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/validation_test.cpp
+  LIBS robosched::sim)
+target_include_directories(validation_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})

@@ -53,8 +53,7 @@ TEST_P(MotionRecords, CoverEveryRobotSecondInOrderAndJoinUp) {
 
 INSTANTIATE_TEST_SUITE_P(Policies, MotionRecords,
                          ::testing::Values(std::make_pair("ps", 0.0), std::make_pair("sjf", 0.0),
-                                           std::make_pair("rr", 20.0),
-                                           std::make_pair("rr", 80.0)));
+                                           std::make_pair("rr", 20.0), std::make_pair("rr", 80.0)));
 
 TEST(MotionRecords, SwitchWorkMatchesTheContextSwitches) {
   const RunResult r = RunPaper("rr", 40.0, true);

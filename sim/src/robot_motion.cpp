@@ -1,0 +1,75 @@
+#include "robosched/sim/robot_motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace robosched {
+namespace {
+
+Eigen::Isometry3d ToIso(const Pose& p) {
+  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
+  iso.translate(p.position);
+  iso.rotate(p.orientation);
+  return iso;
+}
+
+std::array<double, 14> Key(const Pose& a, const Pose& b) {
+  return {a.position.x(),    a.position.y(),    a.position.z(),    a.orientation.w(),
+          a.orientation.x(), a.orientation.y(), a.orientation.z(), b.position.x(),
+          b.position.y(),    b.position.z(),    b.orientation.w(), b.orientation.x(),
+          b.orientation.y(), b.orientation.z()};
+}
+
+}  // namespace
+
+RobotMotionModel::RobotMotionModel(RobotLimits limits,
+                                   std::shared_ptr<const planning::RobotModel> robot,
+                                   const Pose& robot_base, Eigen::VectorXd posture)
+    : line_(limits),
+      robot_(std::move(robot)),
+      base_inverse_(robot_base.Inverse()),
+      posture_(std::move(posture)) {}
+
+double RobotMotionModel::JointTime(const Pose& from, const Pose& to) const {
+  const auto key = Key(from, to);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+  }
+  // Both ends solved from fixed seeds (the posture, then the start), so the answer does not
+  // depend on which moves were asked before.
+  double time = -1.0;
+  const planning::IkResult a = planning::SolveIk(*robot_, ToIso(base_inverse_ * from), posture_);
+  if (a.ok) {
+    const planning::IkResult b = planning::SolveIk(*robot_, ToIso(base_inverse_ * to), a.q);
+    if (b.ok) {
+      const Eigen::VectorXd v = robot_->velocity_limits();
+      time = 0.0;
+      for (int j = 0; j < v.size(); ++j) {
+        if (v[j] > 0) time = std::max(time, std::abs(b.q[j] - a.q[j]) / v[j]);
+      }
+    }
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  cache_.emplace(key, time);
+  return time;
+}
+
+std::size_t RobotMotionModel::cache_size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return cache_.size();
+}
+
+SimTime RobotMotionModel::DoMoveDuration(const Pose& from, const Pose& to) const {
+  const SimTime line = line_.MoveDuration(from, to);
+  const double joint = JointTime(from, to);
+  return joint > line.seconds() ? SimTime::Seconds(joint) : line;
+}
+
+SimTime RobotMotionModel::DoStepDuration(const Pose& from, const Pose& to, double demo_dt_s) const {
+  const SimTime line = line_.StepDuration(from, to, demo_dt_s);
+  const double joint = JointTime(from, to);
+  return joint > line.seconds() ? SimTime::Seconds(joint) : line;
+}
+
+}  // namespace robosched

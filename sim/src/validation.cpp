@@ -1,0 +1,499 @@
+#include "robosched/sim/validation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "robosched/planning/collision_scene.hpp"
+#include "robosched/planning/joint_planner.hpp"
+
+namespace robosched {
+
+const char* MotionStatusName(MotionStatus s) {
+  switch (s) {
+    case MotionStatus::kOk:
+      return "ok";
+    case MotionStatus::kReplanned:
+      return "replanned";
+    case MotionStatus::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+namespace {
+
+using planning::CollisionScene;
+using planning::Geometry;
+
+Eigen::Isometry3d ToIso(const Pose& p) {
+  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
+  iso.translate(p.position);
+  iso.rotate(p.orientation);
+  return iso;
+}
+
+bool Replannable(MotionKind k) { return k != MotionKind::kTask; }
+
+/// The collision shape of a scene object, shrunk by the resting-contact tolerance.
+Geometry ObjectShape(const std::string& type, const Eigen::Vector3d& size, double shrink,
+                     const Eigen::Isometry3d& pose) {
+  const Eigen::Vector3d s = (size.array() - 2.0 * shrink).max(1e-4).matrix();
+  if (type.find("cylinder") != std::string::npos) {
+    return planning::CylinderShape(std::min(s.x(), s.y()) / 2.0, s.z(), pose);
+  }
+  return planning::BoxShape(s, pose);
+}
+
+/// The gripper's bodies: `tool` (shapes of RobotModel::tool()) and the links rigidly fixed to
+/// the last movable joint before the TCP (the flange and a gripper written in the URDF).
+std::vector<std::string> GripperBodies(const planning::RobotModel& robot) {
+  std::vector<std::string> out = {"tool"};
+  int link = robot.tool_link();
+  const auto& links = robot.links();
+  const auto& joints = robot.joints();
+  while (link >= 0) {
+    const int j = links[static_cast<std::size_t>(link)].parent_joint;
+    if (j < 0 || joints[static_cast<std::size_t>(j)].type != planning::JointType::kFixed) break;
+    link = joints[static_cast<std::size_t>(j)].parent_link;
+  }
+  if (link < 0) return out;
+  std::vector<int> stack = {link};
+  while (!stack.empty()) {
+    const int l = stack.back();
+    stack.pop_back();
+    out.push_back(links[static_cast<std::size_t>(l)].name);
+    for (const auto& jt : joints) {
+      if (jt.parent_link == l && jt.type == planning::JointType::kFixed)
+        stack.push_back(jt.child_link);
+    }
+  }
+  return out;
+}
+
+Geometry BoxOf(const WorkcellBox& b) { return planning::BoxShape(b.size_m, ToIso(b.pose)); }
+
+/// TCP samples of a recorded motion with their times; free moves are straight lines sampled
+/// finely enough for IK to follow them.
+void Samples(const MotionRecord& m, const ValidationOptions& o, std::vector<Pose>* poses,
+             std::vector<double>* times, std::vector<std::size_t>* index_of_record_pose) {
+  poses->clear();
+  times->clear();
+  index_of_record_pose->clear();
+  for (std::size_t k = 0; k < m.poses.size(); ++k) {
+    if (k > 0) {
+      const Pose& a = m.poses[k - 1];
+      const Pose& b = m.poses[k];
+      const int n =
+          std::max({1, static_cast<int>(std::ceil(TranslationDistance(a, b) / o.line_step_m)),
+                    static_cast<int>(std::ceil(RotationDistance(a, b) / o.line_step_rad))});
+      const double t0 = m.times[k - 1].seconds(), t1 = m.times[k].seconds();
+      for (int i = 1; i < n; ++i) {
+        const double s = static_cast<double>(i) / n;
+        poses->push_back(Interpolate(a, b, s));
+        times->push_back(t0 + s * (t1 - t0));
+      }
+    }
+    index_of_record_pose->push_back(poses->size());
+    poses->push_back(m.poses[k]);
+    times->push_back(m.times[k].seconds());
+  }
+}
+
+struct Validator {
+  const Scenario& sc;
+  const RunResult& run;
+  std::shared_ptr<const planning::RobotModel> robot;
+  const ValidationOptions& opt;
+  Eigen::Isometry3d base;
+  CollisionScene fixed;
+  std::vector<std::string> gripper;
+
+  Validator(const Scenario& s, const RunResult& r, std::shared_ptr<const planning::RobotModel> rb,
+            const ValidationOptions& o)
+      : sc(s),
+        run(r),
+        robot(std::move(rb)),
+        opt(o),
+        base(ToIso(s.workcell.robot_base)),
+        fixed(robot, base),
+        gripper(GripperBodies(*robot)) {
+    if (sc.workcell.table) {
+      const WorkcellBox& t = *sc.workcell.table;
+      fixed.AddTable(t.id, t.pose.position.z() + t.size_m.z() / 2.0, t.size_m,
+                     t.pose.position.head<2>());
+    }
+    for (const auto& b : sc.workcell.obstacles) fixed.AddObstacle(b.id, BoxOf(b));
+    for (const auto& b : opt.extra_obstacles) fixed.AddObstacle(b.id, BoxOf(b));
+  }
+
+  /// The objects of the motion's frame and whatever rests on them (parts already dropped
+  /// into a bin): placing onto a support may touch what is already on it.
+  std::vector<std::string> Contacts(const MotionRecord& m) const {
+    std::vector<std::string> out = m.contacts;
+    for (const auto& c : m.world) {
+      if (std::find(m.contacts.begin(), m.contacts.end(), c.id) == m.contacts.end()) continue;
+      for (const auto& o : m.world) {
+        if (o.id == c.id) continue;
+        const Eigen::Vector3d d =
+            c.pose.orientation.inverse() * (o.pose.position - c.pose.position);
+        if (std::abs(d.x()) <= c.size_m.x() / 2 && std::abs(d.y()) <= c.size_m.y() / 2 &&
+            d.z() > 0.0) {
+          out.push_back(o.id);
+        }
+      }
+    }
+    return out;
+  }
+
+  /// Bodies the held object may touch: the gripper and the objects of the motion.
+  std::vector<std::string> HeldIgnores(const std::vector<std::string>& contacts) const {
+    std::vector<std::string> out = contacts;
+    for (const auto& g : gripper) {
+      if (g != "tool") out.push_back(g);
+    }
+    return out;
+  }
+
+  /// 0.1 mm and 1 mrad: well inside what a real controller tracks.
+  static planning::IkOptions IkSettings() {
+    planning::IkOptions o;
+    o.position_tolerance_m = 1e-4;
+    o.orientation_tolerance_rad = 1e-3;
+    return o;
+  }
+
+  Eigen::Isometry3d ToRoot(const Pose& world) const { return base.inverse() * ToIso(world); }
+
+  Eigen::VectorXd HomeConfiguration() const {
+    Eigen::VectorXd seed;
+    if (!sc.workcell.home_joints.empty()) {
+      if (static_cast<int>(sc.workcell.home_joints.size()) != robot->dof()) {
+        throw ValidationError(
+            fmt::format("{}: robot.home_joints has {} values, the robot has {} joints", sc.source,
+                        sc.workcell.home_joints.size(), robot->dof()));
+      }
+      seed = Eigen::Map<const Eigen::VectorXd>(sc.workcell.home_joints.data(), robot->dof());
+    } else {
+      seed = (robot->lower_limits() + robot->upper_limits()) / 2.0;
+    }
+    const planning::IkResult ik = planning::SolveIk(*robot, ToRoot(sc.home), seed, IkSettings());
+    if (!ik.ok) {
+      throw ValidationError(fmt::format("the home pose is not reachable: {}", ik.message));
+    }
+    try {
+      fixed.ValidateStartState(ik.q);
+    } catch (const planning::CollisionSceneError& e) {
+      throw ValidationError(fmt::format("the robot's start configuration: {}", e.what()));
+    }
+    return ik.q;
+  }
+
+  /// The scene a motion moves through: fixed geometry, the other objects, the held object.
+  CollisionScene SceneFor(const MotionRecord& m) const {
+    CollisionScene scene = fixed;
+    for (const auto& o : m.world) {
+      scene.AddObstacle(o.id, ObjectShape(o.type, o.size_m, opt.resting_contact_m, ToIso(o.pose)));
+    }
+    for (const auto& c : Contacts(m)) {
+      for (const auto& g : gripper) scene.AllowCollision(g, c);
+    }
+    if (!m.held.empty()) {
+      std::string type;
+      Eigen::Vector3d size = Eigen::Vector3d::Constant(0.05);
+      for (const auto& o : sc.objects) {
+        if (o.resource.id == m.held) {
+          type = o.resource.type;
+          size = o.resource.size_m;
+        }
+      }
+      scene.AttachObject(m.held,
+                         ObjectShape(type, size, opt.resting_contact_m, ToIso(m.held_offset)),
+                         HeldIgnores(Contacts(m)));
+    }
+    return scene;
+  }
+
+  ValidationReport Run() {
+    ValidationReport report;
+    for (int ji : robot->movable_joints())
+      report.joint_names.push_back(robot->joints()[static_cast<std::size_t>(ji)].name);
+    Eigen::VectorXd q = HomeConfiguration();
+    for (std::size_t i = 0; i < run.motions.size(); ++i) {
+      MotionCheck c = Check(i, &q);
+      switch (c.status) {
+        case MotionStatus::kOk:
+          ++report.ok;
+          break;
+        case MotionStatus::kReplanned:
+          ++report.replanned;
+          break;
+        case MotionStatus::kFailed:
+          ++report.failed;
+          break;
+      }
+      report.motions.push_back(std::move(c));
+    }
+    return report;
+  }
+
+  MotionCheck Check(std::size_t index, Eigen::VectorXd* q) {
+    const MotionRecord& m = run.motions[index];
+    MotionCheck c;
+    c.index = index;
+    c.process = m.process;
+    c.kind = m.kind;
+    c.start_s = m.start.seconds();
+    c.end_s = m.end.seconds();
+    std::vector<Pose> poses;
+    std::vector<double> times;
+    std::vector<std::size_t> record_index;
+    Samples(m, opt, &poses, &times, &record_index);
+    std::vector<Eigen::Isometry3d> targets;
+    targets.reserve(poses.size());
+    for (const auto& p : poses) targets.push_back(ToRoot(p));
+    const planning::PathIkResult ik = planning::SolvePathIk(*robot, targets, *q, IkSettings());
+    if (!ik.ok) {
+      const std::size_t k = static_cast<std::size_t>(std::max(ik.failed_index, 0));
+      c.unreachable = UnreachableFinding{times[k], poses[k], ik.message};
+      if (JointSpaceMove(m, targets.back(), times, q, &c)) return c;
+      c.status = MotionStatus::kFailed;
+      c.reason = fmt::format("unreachable TCP pose at {:.3f} s: {}", times[k], ik.message);
+      return c;
+    }
+    // Pieces between tool changes: the held object changes only at their ends.
+    CollisionScene scene = SceneFor(m);
+    std::vector<std::size_t> cuts = {0};
+    for (const auto& t : m.tools)
+      cuts.push_back(record_index[std::min(t.after_pose, record_index.size() - 1)]);
+    cuts.push_back(ik.q.size() - 1);
+    std::vector<Eigen::VectorXd> out_q;
+    std::vector<double> out_t;
+    double delay = 0.0;  // A replanned piece that takes longer than scheduled.
+    for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
+      const std::size_t a = cuts[p], b = std::max(cuts[p], cuts[p + 1]);
+      std::vector<Eigen::VectorXd> piece(ik.q.begin() + static_cast<std::ptrdiff_t>(a),
+                                         ik.q.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+      const planning::MotionReport r = scene.CheckPath(piece);
+      bool replaced = false;
+      if (r.collision) {
+        const std::size_t seg = static_cast<std::size_t>(std::max(r.segment, 0));
+        const std::size_t k0 = std::min(a + seg, times.size() - 1);
+        const std::size_t k1 = std::min(k0 + 1, times.size() - 1);
+        const double t = times[k0] + r.fraction * (times[k1] - times[k0]);
+        if (!c.collision) {
+          c.collision = CollisionFinding{t, r.body_a, r.body_b, std::max(0.0, -r.clearance_m)};
+        }
+        if (!Replannable(m.kind)) {
+          c.status = MotionStatus::kFailed;
+          c.reason = fmt::format(
+              "{} collides with {} at {:.3f} s in an object-frame segment (not replanned)",
+              r.body_a, r.body_b, t);
+        } else {
+          auto plan = Replan(scene, piece.front(), piece.back());
+          if (!plan) {
+            c.status = MotionStatus::kFailed;
+            c.reason = fmt::format("{} collides with {} at {:.3f} s and replanning found no path",
+                                   r.body_a, r.body_b, t);
+          } else {
+            replaced = true;
+            if (c.status == MotionStatus::kOk) c.status = MotionStatus::kReplanned;
+            const double window = times[b] - times[a];
+            const double duration = plan->t.back();
+            c.planned_duration_s += duration;
+            // Slower than planned is always allowed: stretch a short plan to the window.
+            const double scale = duration < window && duration > 0 ? window / duration : 1.0;
+            delay += std::max(0.0, duration - window);
+            for (std::size_t k = 0; k < plan->q.size(); ++k) {
+              if (!out_q.empty() && k == 0) continue;
+              out_q.push_back(plan->q[k]);
+              out_t.push_back(times[a] + plan->t[k] * scale);
+            }
+            if (c.reason.empty()) {
+              c.reason = fmt::format("{} collided with {} at {:.3f} s; replanned ({:.3f} s)",
+                                     r.body_a, r.body_b, t, duration);
+            }
+          }
+        }
+      }
+      if (!replaced) {
+        for (std::size_t k = a; k <= b; ++k) {
+          if (!out_q.empty() && k == a) continue;
+          out_q.push_back(ik.q[k]);
+          out_t.push_back(times[k] + delay);
+        }
+      }
+      // The tool change at the end of this piece.
+      if (p < m.tools.size()) {
+        const auto& tool = m.tools[p];
+        if (tool.close && !tool.object.empty()) {
+          if (scene.HasObstacle(tool.object))
+            scene.AttachObstacle(tool.object, ik.q[b], HeldIgnores(Contacts(m)));
+        } else if (!tool.close && scene.has_held_object()) {
+          scene.PlaceHeldObject(ik.q[b]);
+          // The released object rests on what it was placed on, touching the gripper.
+          for (const auto& ct : HeldIgnores(Contacts(m))) scene.AllowCollision(tool.object, ct);
+        }
+      }
+    }
+    if (m.end.seconds() > out_t.back()) {
+      out_t.push_back(m.end.seconds() + delay);
+      out_q.push_back(out_q.back());
+    }
+    c.trajectory = JointTrajectory{std::move(out_t), std::move(out_q)};
+    *q = ik.q.back();
+    return c;
+  }
+
+  /// A free move whose straight TCP line leaves the reachable workspace (or the joint limits)
+  /// is made in joint space instead, when its goal is reachable: planned, collision-free.
+  bool JointSpaceMove(const MotionRecord& m, const Eigen::Isometry3d& goal,
+                      const std::vector<double>& times, Eigen::VectorXd* q, MotionCheck* c) {
+    // Only when the robot is at the start: the first sample was reached.
+    if (!Replannable(m.kind) || m.poses.size() != 2 || !c->unreachable ||
+        c->unreachable->time_s <= times.front()) {
+      return false;
+    }
+    for (const auto& t : m.tools) {
+      if (t.after_pose + 1 < m.poses.size()) return false;  // a tool change mid-way
+    }
+    const planning::IkResult end = planning::SolveIk(*robot, goal, *q, IkSettings());
+    if (!end.ok) return false;
+    CollisionScene scene = SceneFor(m);
+    auto plan = Replan(scene, *q, end.q);
+    if (!plan) return false;
+    c->status = MotionStatus::kReplanned;
+    c->planned_duration_s = plan->t.back();
+    const double window = times.back() - times.front();
+    const double scale = c->planned_duration_s < window && c->planned_duration_s > 0
+                             ? window / c->planned_duration_s
+                             : 1.0;
+    for (std::size_t k = 0; k < plan->q.size(); ++k) {
+      c->trajectory.t.push_back(times.front() + plan->t[k] * scale);
+      c->trajectory.q.push_back(plan->q[k]);
+    }
+    if (m.end.seconds() > c->trajectory.t.back()) {
+      c->trajectory.t.push_back(m.end.seconds());
+      c->trajectory.q.push_back(end.q);
+    }
+    c->reason = fmt::format(
+        "the straight TCP line is not reachable at {:.3f} s ({}); moved in joint space ({:.3f} s)",
+        c->unreachable->time_s, c->unreachable->message, c->planned_duration_s);
+    *q = end.q;
+    return true;
+  }
+
+  std::optional<JointTrajectory> Replan(const CollisionScene& scene, const Eigen::VectorXd& from,
+                                        const Eigen::VectorXd& to) const {
+    planning::PlannerOptions po;
+    po.planner = opt.planner;
+    po.seed = static_cast<std::uint32_t>(opt.seed);
+    po.max_iterations = opt.max_iterations;
+    const planning::JointPlanner planner(scene, po, cache);
+    const planning::PlanResult plan = planner.Plan(from, to);
+    if (!plan.ok()) return std::nullopt;
+    const planning::JointTrajectory traj =
+        planning::TimeParameterize(plan.path, robot->velocity_limits());
+    return JointTrajectory{traj.t, traj.q};
+  }
+  std::shared_ptr<planning::PlanCache> cache = std::make_shared<planning::PlanCache>();
+};
+
+std::string Num(double v) { return fmt::format("{:.6f}", v); }
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    switch (ch) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      default:
+        if (static_cast<unsigned char>(ch) < 0x20) {
+          out += fmt::format("\\u{:04x}", static_cast<int>(ch));
+        } else {
+          out += ch;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+ValidationReport ValidateSchedule(const Scenario& scenario, const RunResult& run,
+                                  std::shared_ptr<const planning::RobotModel> robot,
+                                  const ValidationOptions& options) {
+  Validator v(scenario, run, std::move(robot), options);
+  return v.Run();
+}
+
+std::string ValidationReportJson(const ValidationReport& r) {
+  std::string out = fmt::format(
+      "{{\n  \"passed\": {},\n  \"counts\": {{\"ok\": {}, \"replanned\": {}, \"failed\": {}}},\n"
+      "  \"joints\": [",
+      r.passed() ? "true" : "false", r.ok, r.replanned, r.failed);
+  for (std::size_t i = 0; i < r.joint_names.size(); ++i)
+    out += (i ? ", " : "") + JsonString(r.joint_names[i]);
+  out += "],\n  \"motions\": [";
+  for (std::size_t i = 0; i < r.motions.size(); ++i) {
+    const MotionCheck& m = r.motions[i];
+    out += i ? ",\n    " : "\n    ";
+    out += fmt::format(
+        "{{\"index\": {}, \"process\": {}, \"kind\": \"{}\", \"start_s\": {}, \"end_s\": {}, "
+        "\"status\": \"{}\"",
+        m.index, JsonString(m.process), MotionKindName(m.kind), Num(m.start_s), Num(m.end_s),
+        MotionStatusName(m.status));
+    if (m.status != MotionStatus::kOk) {
+      if (m.collision) {
+        out += fmt::format(
+            ", \"collision\": {{\"time_s\": {}, \"bodies\": [{}, {}], \"depth_m\": {}}}",
+            Num(m.collision->time_s), JsonString(m.collision->body_a),
+            JsonString(m.collision->body_b), Num(m.collision->depth_m));
+      }
+      if (m.unreachable) {
+        const Pose& p = m.unreachable->pose;
+        out += fmt::format(
+            ", \"unreachable\": {{\"time_s\": {}, \"position\": [{}, {}, {}], "
+            "\"orientation\": [{}, {}, {}, {}], \"message\": {}}}",
+            Num(m.unreachable->time_s), Num(p.position.x()), Num(p.position.y()),
+            Num(p.position.z()), Num(p.orientation.w()), Num(p.orientation.x()),
+            Num(p.orientation.y()), Num(p.orientation.z()), JsonString(m.unreachable->message));
+      }
+      if (m.status == MotionStatus::kReplanned)
+        out += fmt::format(", \"planned_duration_s\": {}", Num(m.planned_duration_s));
+      out += ", \"reason\": " + JsonString(m.reason);
+    }
+    out += "}";
+  }
+  out += r.motions.empty() ? "]\n}\n" : "\n  ]\n}\n";
+  return out;
+}
+
+std::string JointTrajectoryCsv(const ValidationReport& r) {
+  std::string out = "t";
+  for (const auto& n : r.joint_names) out += "," + n;
+  out += "\n";
+  double last = -1.0;
+  for (const auto& m : r.motions) {
+    for (std::size_t k = 0; k < m.trajectory.t.size(); ++k) {
+      const double t = m.trajectory.t[k];
+      if (t <= last) continue;  // consecutive motions share their end/start sample
+      last = t;
+      out += fmt::format("{:.6f}", t);
+      for (int j = 0; j < m.trajectory.q[k].size(); ++j)
+        out += fmt::format(",{:.9f}", m.trajectory.q[k][j]);
+      out += "\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace robosched
