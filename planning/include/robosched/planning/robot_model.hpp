@@ -34,9 +34,9 @@ struct Geometry {
   enum class Kind { kBox, kCylinder, kSphere, kMesh };
   Kind kind = Kind::kBox;
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< Full extents (kBox).
-  double radius = 0.0;  ///< kCylinder (axis along local z) and kSphere.
-  double length = 0.0;  ///< kCylinder.
-  std::shared_ptr<const TriangleMesh> mesh;            ///< kMesh.
+  double radius = 0.0;                       ///< kCylinder (axis along local z) and kSphere.
+  double length = 0.0;                       ///< kCylinder.
+  std::shared_ptr<const TriangleMesh> mesh;  ///< kMesh.
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< Shape pose in the link frame.
 };
 
@@ -67,6 +67,7 @@ struct Tool {
   std::vector<Geometry> collision;  ///< Gripper shapes in the attach link's frame.
 };
 
+/// Copyable and cheap to copy: copies share the immutable loaded data.
 class RobotModel {
  public:
   /// Loads a URDF file; mesh paths (relative or package://) resolve against its folder.
@@ -76,24 +77,30 @@ class RobotModel {
                               const std::string& base_dir, Tool tool = {});
 
   const std::string& name() const;
-  int dof() const;                                ///< Number of movable joints.
-  const std::vector<Link>& links() const;         ///< Root first, parents before children.
-  const std::vector<Joint>& joints() const;       ///< Parents before children.
-  const std::vector<int>& movable_joints() const; ///< joints() indices in q order (from root).
-  int LinkIndex(const std::string& name) const;   ///< -1 when unknown.
-  int tool_link() const;                          ///< Link the tool is attached to.
+  int dof() const;                                 ///< Number of movable joints.
+  const std::vector<Link>& links() const;          ///< Root first, parents before children.
+  const std::vector<Joint>& joints() const;        ///< Parents before children.
+  const std::vector<int>& movable_joints() const;  ///< joints() indices in q order (from root).
+  int LinkIndex(const std::string& name) const;    ///< -1 when unknown.
+  int tool_link() const;                           ///< Link the tool is attached to.
   const Tool& tool() const;
   Eigen::VectorXd lower_limits() const;
   Eigen::VectorXd upper_limits() const;
   Eigen::VectorXd velocity_limits() const;
   std::vector<std::string> warnings() const;  ///< E.g. missing visual meshes, ignored.
+  const std::string& source() const;          ///< The URDF file (or source name) it came from.
 
   /// Poses of every link in the root frame at joint values q (size dof()).
-  void ForwardKinematics(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>* link_poses) const;
+  void ForwardKinematics(const Eigen::VectorXd& q,
+                         std::vector<Eigen::Isometry3d>* link_poses) const;
   Eigen::Isometry3d LinkPose(const Eigen::VectorXd& q, int link) const;
   Eigen::Isometry3d TcpPose(const Eigen::VectorXd& q) const;
   /// 6 x dof geometric Jacobian of the TCP in the root frame: rows 0-2 linear, 3-5 angular.
   Eigen::Matrix<double, 6, Eigen::Dynamic> TcpJacobian(const Eigen::VectorXd& q) const;
+  /// The same Jacobian and the TCP pose in one pass, into caller-owned storage (no allocation
+  /// once `jacobian` has dof() columns).
+  void TcpJacobian(const Eigen::VectorXd& q, Eigen::Isometry3d* tcp,
+                   Eigen::Matrix<double, 6, Eigen::Dynamic>* jacobian) const;
   bool WithinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
   /// Link pairs joined by a joint (directly or through fixed joints): the default
   /// allowed-collision pairs for self-collision checks, each (lower index, higher index).
@@ -101,6 +108,7 @@ class RobotModel {
 
  private:
   struct Data;
+  void CheckSize(const Eigen::VectorXd& q) const;  ///< Throws std::invalid_argument.
   std::shared_ptr<const Data> data_;
 };
 
@@ -112,6 +120,10 @@ struct IkOptions {
   double damping = 0.02;
   double posture_gain = 0.1;  ///< Null-space pull to `posture` for redundant arms.
   Eigen::VectorXd posture;    ///< Empty: middle of the joint ranges.
+  double max_step_rad = 0.4;  ///< Largest joint change per iteration (rad or m).
+  /// Further deterministic starts when the seed fails (mid-range posture, then seeded random
+  /// configurations). SolvePathIk uses them for the first sample only, to stay continuous.
+  int restarts = 4;
 };
 
 struct IkResult {

@@ -1,0 +1,116 @@
+/// @file collision_bench.cpp
+/// (a) Full-robot collision checks (kinematics, shape update, broadphase, narrowphase) of
+///     the default KUKA LWR 4 against a table and ten objects; target >= 500,000 checks/s.
+/// (b) Replanning a blocked transfer in the default workcell (table, six objects, a bin, a
+///     box across the straight path): RRTConnect + simplification; target median < 0.5 ms.
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "robosched/planning/collision_scene.hpp"
+#include "robosched/planning/joint_planner.hpp"
+
+namespace robosched::planning {
+namespace {
+
+std::shared_ptr<const RobotModel> Robot() {
+  static const auto robot = std::make_shared<RobotModel>(RobotModel::LoadUrdf(
+      std::string(ROBOSCHED_SOURCE_DIR) + "/experiments/robots/kuka_lwr4/kuka_lwr4.urdf"));
+  return robot;
+}
+
+Eigen::Isometry3d At(double x, double y, double z) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(x, y, z);
+  return pose;
+}
+
+Eigen::VectorXd AboveTable(double yaw) {
+  Eigen::VectorXd q(7);
+  q << yaw, 0.3, 0.0, 1.7, 0.0, 1.14, 0.0;
+  return q;
+}
+
+/// Table and `objects` 5 cm cubes and cylinders on it, in x 0.25..0.75, y -0.55..0.55.
+CollisionScene Workcell(int objects) {
+  CollisionScene scene(Robot());
+  scene.AddTable("table", 0.0, Eigen::Vector3d(1.6, 1.6, 0.05));
+  for (int i = 0; i < objects; ++i) {
+    const double x = 0.3 + 0.1 * (i % 5), y = -0.5 + 0.25 * (i / 5) + (i % 2) * 0.05;
+    if (i % 2 == 0) {
+      scene.AddObstacle("cube_" + std::to_string(i),
+                        BoxShape(Eigen::Vector3d(0.05, 0.05, 0.05), At(x, y, 0.025)));
+    } else {
+      scene.AddObstacle("cylinder_" + std::to_string(i),
+                        CylinderShape(0.025, 0.08, At(x, y, 0.04)));
+    }
+  }
+  return scene;
+}
+
+/// Configurations spread over the workspace above the table (seeded, portable transform).
+std::vector<Eigen::VectorXd> Configurations(int n) {
+  std::mt19937_64 rng(42);
+  const auto uniform = [&rng](double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  };
+  std::vector<Eigen::VectorXd> qs;
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd q = AboveTable(uniform(-1.5, 1.5));
+    for (int j = 1; j < 7; ++j) q[j] += uniform(-0.3, 0.3);
+    qs.push_back(q);
+  }
+  return qs;
+}
+
+void BM_FullRobotCheck(benchmark::State& state) {
+  const CollisionScene scene = Workcell(10);
+  const std::vector<Eigen::VectorXd> qs = Configurations(1024);
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    hits += scene.InCollision(qs[i++ & 1023]);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["colliding_fraction"] =
+      static_cast<double>(hits) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FullRobotCheck);
+
+void BM_CheckMotionTransfer(benchmark::State& state) {
+  const CollisionScene scene = Workcell(6);
+  const Eigen::VectorXd from = AboveTable(0.8), to = AboveTable(-0.8);
+  int samples = 0;
+  for (auto _ : state) {
+    const MotionReport r = scene.CheckMotion(from, to);
+    samples = r.samples;
+    benchmark::DoNotOptimize(r.collision);
+  }
+  state.counters["samples"] = samples;
+}
+BENCHMARK(BM_CheckMotionTransfer);
+
+void BM_ReplanTransfer(benchmark::State& state) {
+  InitializePlanning();
+  CollisionScene scene = Workcell(6);
+  scene.AddObstacle("bin", BoxShape(Eigen::Vector3d(0.2, 0.2, 0.1), At(0.45, -0.45, 0.05)));
+  scene.AddObstacle("wall", BoxShape(Eigen::Vector3d(0.1, 0.1, 0.5), At(0.47, 0.0, 0.25)));
+  const Eigen::VectorXd from = AboveTable(0.6), to = AboveTable(-0.6);  // Object -> bin.
+  const JointPlanner planner(scene);
+  std::size_t waypoints = 0;
+  for (auto _ : state) {
+    const PlanResult r = planner.Plan(from, to);
+    if (r.status != PlanStatus::kPlanned) state.SkipWithError(r.message.c_str());
+    waypoints = r.path.size();
+  }
+  state.counters["waypoints"] = static_cast<double>(waypoints);
+}
+BENCHMARK(BM_ReplanTransfer)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly();
+
+}  // namespace
+}  // namespace robosched::planning
+
+BENCHMARK_MAIN();

@@ -1,0 +1,5 @@
+# Tests of collision checking and joint-space replanning (planning/collision.cmake).
+robosched_add_test(collision_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/planning/collision_scene_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/planning/joint_planner_test.cpp
+  LIBS robosched::planning)
