@@ -1,0 +1,4 @@
+# Tests of the placement models (keep-pose default, Bullet) and the deploy-slot chooser.
+robosched_add_test(physics_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/physics/placement_test.cpp
+  LIBS robosched::sim)
