@@ -8,6 +8,7 @@
 #include "plot_script.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/planning/robot_model.hpp"
+#include "robosched/sim/robot_motion.hpp"
 #include "robosched/sim/simulator.hpp"
 #include "robosched/sim/validation.hpp"
 
@@ -67,6 +68,7 @@ void RegisterValidateCommands(CLI::App& app) {
     int iterations = 20000;
     std::vector<std::string> obstacles;
     bool quiet = false;
+    std::string motion = "robot";
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (YAML; see docs/scenario-format.md)")
@@ -93,6 +95,10 @@ void RegisterValidateCommands(CLI::App& app) {
   cmd->add_option("--export", a->export_dir,
                   "Write the validated joint trajectories (CSV: t, then one column per joint; "
                   "seconds, radians) into this folder");
+  cmd->add_option("--motion", a->motion,
+                  "Timing of the schedule: robot (TCP limits and the joints' velocity limits, "
+                  "default) or line (TCP limits only, as `run`)")
+      ->check(CLI::IsMember({"robot", "line"}));
   cmd->add_flag("--quiet", a->quiet, "Print only the summary and the motions that are not ok");
   cmd->callback([a] {
     Scenario sc = LoadScenario(a->scenario);
@@ -116,6 +122,12 @@ void RegisterValidateCommands(CLI::App& app) {
     const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
     SimOptions so;
     so.record_motions = true;
+    std::unique_ptr<RobotMotionModel> timed;
+    if (a->motion == "robot") {
+      timed = std::make_unique<RobotMotionModel>(sc.limits, robot, sc.workcell.robot_base,
+                                                 HomeJoints(sc, *robot));
+      so.motion = timed.get();
+    }
     const RunResult run = Simulate(sc, *policy, so);
     if (run.outcome != RunOutcome::kCompleted) {
       for (const auto& line : run.report) fmt::print(stderr, "robosched: {}\n", line);

@@ -105,10 +105,9 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
   s.limits = RobotLimits{0.0, 0.0, 0.0, 0.0};
   if (!has_jobs) s.limits = RobotLimits{};
   if (const YAML::Node r = root["robot"]) {
-    yaml::ExpectMap(
-        src, r, "robot",
-        {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s", "release_s", "urdf",
-         "base", "home_joints"});
+    yaml::ExpectMap(src, r, "robot",
+                    {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s",
+                     "release_s", "urdf", "base", "home_joints"});
     if (r["home"]) s.home = yaml::ReadPose(src, r["home"], "robot.home");
     if (r["urdf"]) {
       const std::filesystem::path path =

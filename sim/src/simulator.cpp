@@ -670,7 +670,8 @@ class Engine {
         const std::string& id = kernel_.resources()[d.object].id;
         RecordMove(q, MotionKind::kRegrasp, tcp, grasp, now_ + sw.deploy, move,
                    SimTime::Seconds(sc_.limits.grasp_s), {id});
-        result_.motions.back().tools.push_back({now_ + sw.deploy + sw.regrasp, 1, true, id, d.offset});
+        result_.motions.back().tools.push_back(
+            {now_ + sw.deploy + sw.regrasp, 1, true, id, d.offset});
       }
       tcp = grasp;
       held_ = d.object;
@@ -770,8 +771,8 @@ class Engine {
   void NoteTool(std::int64_t at, bool close, const std::string& object) {
     if (!opt_.record_motions || !piece_open_) return;
     MotionRecord& m = result_.motions.back();
-    m.tools.push_back({action_start_ + SimTime::Nanoseconds(at - piece_from_), 0, close, object,
-                       grasp_offset_});
+    m.tools.push_back(
+        {action_start_ + SimTime::Nanoseconds(at - piece_from_), 0, close, object, grasp_offset_});
   }
 
   /// The running task action stops at `to` ns of its path (done or preempted).

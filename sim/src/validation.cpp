@@ -34,6 +34,14 @@ Eigen::Isometry3d ToIso(const Pose& p) {
   return iso;
 }
 
+/// 0.1 mm and 1 mrad: well inside what a real controller tracks.
+planning::IkOptions IkSettings() {
+  planning::IkOptions o;
+  o.position_tolerance_m = 1e-4;
+  o.orientation_tolerance_rad = 1e-3;
+  return o;
+}
+
 bool Replannable(MotionKind k) { return k != MotionKind::kTask; }
 
 /// The collision shape of a scene object, shrunk by the resting-contact tolerance.
@@ -156,38 +164,16 @@ struct Validator {
     return out;
   }
 
-  /// 0.1 mm and 1 mrad: well inside what a real controller tracks.
-  static planning::IkOptions IkSettings() {
-    planning::IkOptions o;
-    o.position_tolerance_m = 1e-4;
-    o.orientation_tolerance_rad = 1e-3;
-    return o;
-  }
-
   Eigen::Isometry3d ToRoot(const Pose& world) const { return base.inverse() * ToIso(world); }
 
   Eigen::VectorXd HomeConfiguration() const {
-    Eigen::VectorXd seed;
-    if (!sc.workcell.home_joints.empty()) {
-      if (static_cast<int>(sc.workcell.home_joints.size()) != robot->dof()) {
-        throw ValidationError(
-            fmt::format("{}: robot.home_joints has {} values, the robot has {} joints", sc.source,
-                        sc.workcell.home_joints.size(), robot->dof()));
-      }
-      seed = Eigen::Map<const Eigen::VectorXd>(sc.workcell.home_joints.data(), robot->dof());
-    } else {
-      seed = (robot->lower_limits() + robot->upper_limits()) / 2.0;
-    }
-    const planning::IkResult ik = planning::SolveIk(*robot, ToRoot(sc.home), seed, IkSettings());
-    if (!ik.ok) {
-      throw ValidationError(fmt::format("the home pose is not reachable: {}", ik.message));
-    }
+    const Eigen::VectorXd q = HomeJoints(sc, *robot);
     try {
-      fixed.ValidateStartState(ik.q);
+      fixed.ValidateStartState(q);
     } catch (const planning::CollisionSceneError& e) {
       throw ValidationError(fmt::format("the robot's start configuration: {}", e.what()));
     }
-    return ik.q;
+    return q;
   }
 
   /// The scene a motion moves through: fixed geometry, the other objects, the held object.
@@ -427,6 +413,24 @@ std::string JsonString(const std::string& s) {
 }
 
 }  // namespace
+
+Eigen::VectorXd HomeJoints(const Scenario& sc, const planning::RobotModel& robot) {
+  Eigen::VectorXd seed;
+  if (!sc.workcell.home_joints.empty()) {
+    if (static_cast<int>(sc.workcell.home_joints.size()) != robot.dof()) {
+      throw ValidationError(
+          fmt::format("{}: robot.home_joints has {} values, the robot has {} joints", sc.source,
+                      sc.workcell.home_joints.size(), robot.dof()));
+    }
+    seed = Eigen::Map<const Eigen::VectorXd>(sc.workcell.home_joints.data(), robot.dof());
+  } else {
+    seed = (robot.lower_limits() + robot.upper_limits()) / 2.0;
+  }
+  const Eigen::Isometry3d target = ToIso(sc.workcell.robot_base).inverse() * ToIso(sc.home);
+  const planning::IkResult ik = planning::SolveIk(robot, target, seed, IkSettings());
+  if (!ik.ok) throw ValidationError(fmt::format("the home pose is not reachable: {}", ik.message));
+  return ik.q;
+}
 
 ValidationReport ValidateSchedule(const Scenario& scenario, const RunResult& run,
                                   std::shared_ptr<const planning::RobotModel> robot,

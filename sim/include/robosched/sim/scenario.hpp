@@ -47,12 +47,12 @@ struct WorkcellBox {
 /// The robot and the fixed geometry that planning-aware validation checks motions against.
 /// The event engine does not use it.
 struct Workcell {
-  std::string robot_urdf;          ///< Resolved path; empty: the project's default robot.
-  Pose robot_base;                 ///< The robot's root frame in the world.
-  std::vector<double> home_joints; ///< Joint values (rad) near the home pose; empty: default.
-  std::optional<WorkcellBox> table = WorkcellBox{
-      "table", Eigen::Vector3d(1.2, 1.4, 0.04),
-      Pose{Eigen::Vector3d(0.45, 0.0, -0.02), Eigen::Quaterniond::Identity()}};
+  std::string robot_urdf;           ///< Resolved path; empty: the project's default robot.
+  Pose robot_base;                  ///< The robot's root frame in the world.
+  std::vector<double> home_joints;  ///< Joint values (rad) near the home pose; empty: default.
+  std::optional<WorkcellBox> table =
+      WorkcellBox{"table", Eigen::Vector3d(1.2, 1.4, 0.04),
+                  Pose{Eigen::Vector3d(0.45, 0.0, -0.02), Eigen::Quaterniond::Identity()}};
   std::vector<WorkcellBox> obstacles;
 };
 

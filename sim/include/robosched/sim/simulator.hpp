@@ -93,8 +93,8 @@ struct MotionRecord {
     Pose offset;         ///< Object pose relative to the TCP while held.
   };
   std::vector<ToolChange> tools;
-  std::string held;  ///< Object in the gripper at the start, empty when none.
-  Pose held_offset;  ///< Its pose relative to the TCP.
+  std::string held;                   ///< Object in the gripper at the start, empty when none.
+  Pose held_offset;                   ///< Its pose relative to the TCP.
   std::vector<std::string> contacts;  ///< Objects the gripper and held object may touch.
   std::vector<ObjectState> world;     ///< Every other object present at the start.
 };
@@ -108,14 +108,14 @@ struct RunResult {
   RunOutcome outcome = RunOutcome::kCompleted;
   std::vector<ProcessMetrics> processes;  ///< In creation order.
   std::vector<ContextSwitch> switches;
-  std::vector<TraceEvent> trace;    ///< Empty unless SimOptions::record_trace.
-  std::vector<std::string> report;  ///< Stuck/time-limit report: who waits for what.
+  std::vector<TraceEvent> trace;      ///< Empty unless SimOptions::record_trace.
+  std::vector<std::string> report;    ///< Stuck/time-limit report: who waits for what.
   std::vector<MotionRecord> motions;  ///< Empty unless SimOptions::record_motions.
-  SimTime total;                    ///< First process ready -> last terminated.
-  SimTime end_time;                 ///< Simulated time when the run ended.
-  SimTime task_motion;              ///< Robot time spent in task actions.
-  SimTime switch_motion;            ///< Robot time spent in context-switch work.
-  std::size_t events = 0;           ///< Events processed.
+  SimTime total;                      ///< First process ready -> last terminated.
+  SimTime end_time;                   ///< Simulated time when the run ended.
+  SimTime task_motion;                ///< Robot time spent in task actions.
+  SimTime switch_motion;              ///< Robot time spent in context-switch work.
+  std::size_t events = 0;             ///< Events processed.
 
   int context_switches() const { return static_cast<int>(switches.size()); }
   double mean_flow_s() const;

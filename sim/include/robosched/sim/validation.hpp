@@ -83,6 +83,10 @@ struct ValidationError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The robot's joint values at the scenario's home pose (IK seeded from robot.home_joints or
+/// mid-range). Throws ValidationError when the home pose is out of reach.
+Eigen::VectorXd HomeJoints(const Scenario& scenario, const planning::RobotModel& robot);
+
 /// Checks every motion of `run` (simulated with SimOptions::record_motions) in `scenario`'s
 /// workcell on `robot`. Deterministic for equal inputs and seed.
 ValidationReport ValidateSchedule(const Scenario& scenario, const RunResult& run,
