@@ -70,7 +70,7 @@ BENCHMARK(BM_SegmentReference)->Args({100000, 10})->Unit(benchmark::kMillisecond
 void BM_Generalize(benchmark::State& state) {
   DemoTask task = DefaultDemoTasks()[2];  // pick_blue, spiral transfer
   DemoParams params;
-  params.sample_period_s = 0.01 * 1256.0 / static_cast<double>(state.range(0));  // ~n samples
+  params.sample_period_s = 0.01 * 1313.0 / static_cast<double>(state.range(0));  // ~n samples
   const Trajectory demo = GenerateDemo(task, params, 5);
   const Behavior b = LearnBehavior(demo, task.scene, "pick_blue");
   const Scene moved = ShiftObject(ShiftObject(task.scene, "box_blue", {0.05, -0.1, 0.0}, 0.7),

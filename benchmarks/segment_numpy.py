@@ -58,21 +58,26 @@ def main():
     origins, d_max, x = make_problem(n, m)
     segment(origins, d_max, x)  # warm up
     reps = 20
-    t0 = time.perf_counter()
-    for _ in range(reps):
-        segment(origins, d_max, x)
-    full = (time.perf_counter() - t0) / reps
-    t0 = time.perf_counter()
-    for _ in range(reps):
+
+    def core():
         d = cdist(origins, x)
         r = 1.0 / (1.0 + d)
         best = np.argmax(r, axis=0)
-        _ = d[best, np.arange(n)] < d_max[best]
-    core = (time.perf_counter() - t0) / reps
-    print(f"numpy/scipy segmentation, {n} samples x {m} frames:")
-    print(f"  cdist + relevance + argmax + threshold: {core * 1e3:.2f} ms")
-    print(f"  whole pipeline (incl. W and segments):  {full * 1e3:.2f} ms")
+        return d[best, np.arange(n)] < d_max[best]
 
+    def timed(fn):
+        # Wall time and CPU time of this process: Google Benchmark's "Time" and "CPU" columns.
+        # On a loaded machine compare CPU with CPU.
+        t0, c0 = time.perf_counter(), time.process_time()
+        for _ in range(reps):
+            fn()
+        return (time.perf_counter() - t0) / reps, (time.process_time() - c0) / reps
+
+    full_wall, full_cpu = timed(lambda: segment(origins, d_max, x))
+    core_wall, core_cpu = timed(core)
+    print(f"numpy/scipy segmentation, {n} samples x {m} frames (wall / CPU per run):")
+    print(f"  cdist + relevance + argmax + threshold: {core_wall * 1e3:.2f} ms / {core_cpu * 1e3:.2f} ms")
+    print(f"  whole pipeline (incl. W and segments):  {full_wall * 1e3:.2f} ms / {full_cpu * 1e3:.2f} ms")
 
 if __name__ == "__main__":
     main()

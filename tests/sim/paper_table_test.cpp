@@ -94,14 +94,24 @@ TEST(PaperTableSetting1, PsAndSjfRunOneProcessAfterAnother) {
   EXPECT_EQ(t.sjf.context_switches(), 5);
 }
 
-// Calibration target (the lead calibrates the scenario so this holds): with q = 160 s each
-// process fits into one slice, so RR(160) runs the six processes one after another.
-// Known calibration gap: the learned jobs are 156-175 s of task motion at the calibrated speed, so
-// RR(160) needs 9 switches, not 5. Disabled until the demonstrations and speed are recalibrated.
-TEST(PaperTable, DISABLED_Rr160FitsOneSlice) {
+// With q = 160 s each process fits into one slice (paper, Sec. 4), so RR(160) runs the six
+// processes one after another: the minimum of 5 switches, no preemption, and each process's own
+// work (first dispatch to termination, minus the context-switch work that brought it in, which
+// the slice does not include) is at most one quantum. The last process would get fresh slices
+// without a switch, so the job length is checked, not only the switch count.
+TEST(PaperTable, Rr160FitsOneSlice) {
+  const SimTime quantum = SimTime::Seconds(160);
   for (int setting : {1, 2}) {
     SCOPED_TRACE("setting " + std::to_string(setting));
-    EXPECT_EQ(TableFor(setting).rr.back().context_switches(), 5);
+    const RunResult& rr160 = TableFor(setting).rr.back();
+    EXPECT_EQ(rr160.context_switches(), 5);
+    std::map<std::string, SimTime> switch_in;
+    for (const auto& sw : rr160.switches) switch_in[sw.to] += sw.deploy + sw.regrasp + sw.restore;
+    for (const auto& p : rr160.processes) {
+      SCOPED_TRACE(p.process);
+      EXPECT_EQ(p.preemptions, 0);
+      EXPECT_LE(p.terminated - p.first_active - switch_in[p.process], quantum);
+    }
   }
 }
 

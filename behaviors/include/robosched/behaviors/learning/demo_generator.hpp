@@ -42,12 +42,12 @@ struct DemoParams {
   double tremor_amplitude_m = 0.0004;  ///< Physiological tremor (8-12 Hz), per axis.
   double tremor_rotation_rad = 0.003;  ///< Orientation tremor amplitude.
   double sensor_noise_m = 0.0001;      ///< White measurement noise (std dev), per axis.
-  double mean_speed_m_s = 0.22;        ///< Average speed of reaches and transfers.
+  double mean_speed_m_s = 0.16;        ///< Average speed of reaches and transfers.
   double pregrasp_height_m = 0.12;     ///< Approach starts this far above the grasp point.
-  double lift_height_m = 0.18;         ///< Lift above the grasp point.
-  double preplace_height_m = 0.24;     ///< Above the bin centre before placing.
+  double lift_height_m = 0.12;         ///< Lift above the grasp point (object clears bin rims).
+  double preplace_height_m = 0.18;     ///< Above the bin centre before placing.
   double place_clearance_m = 0.01;     ///< Object bottom above the bin rim when released.
-  double arch_height_m = 0.08;         ///< Extra height in the middle of an arched transfer.
+  double arch_height_m = 0.05;         ///< Extra height in the middle of an arched transfer.
   double spiral_radius_m = 0.03;       ///< Peak radius of a spiral transfer.
   double spiral_turns = 1.5;           ///< Turns of a spiral transfer.
   double reach_curvature_m = 0.02;     ///< Max sideways bow of a reach (random sign, size).
@@ -57,7 +57,7 @@ struct DemoParams {
   /// Return to the start pose at the end. Off by default: a demonstration ends with the detach
   /// motion above the bin (the paper's last segment), so the next task starts with a move.
   bool return_home = false;
-  double detach_height_m = 0.30;  ///< Height of the detach motion above the bin centre.
+  double detach_height_m = 0.22;  ///< Height of the detach motion above the bin centre.
 };
 
 /// One pick-and-place task: grasp `object`, put it into `bin`; both must be in the scene.
