@@ -2,12 +2,14 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <optional>
 
 #include "commands.hpp"
 #include "paper_table.hpp"
 #include "plot_script.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/sim/simulator.hpp"
+#include "sweep.hpp"
 
 namespace robosched::cli {
 namespace {
@@ -112,11 +114,16 @@ void RegisterCoreCommands(CLI::App& app) {
   struct RunArgs {
     std::string scenario, scheduler, trace, gantt, format = "text";
     double quantum = 0.0;
+    std::string from_sweep;  // run --from-sweep SWEEP.yaml --point N (docs/sweeps.md)
+    std::uint64_t point = 0;
   };
   auto ra = std::make_shared<RunArgs>();
   run->add_option("scenario", ra->scenario, "Scenario file (YAML; see docs/scenario-format.md)")
-      ->required()
       ->check(CLI::ExistingFile);
+  run->add_option("--from-sweep", ra->from_sweep,
+                  "Instead of a scenario: point --point of this sweep file (docs/sweeps.md)")
+      ->check(CLI::ExistingFile);
+  run->add_option("--point", ra->point, "With --from-sweep: the point index");
   run->add_option("--scheduler", ra->scheduler,
                   "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
       ->check(CLI::IsMember(
@@ -126,10 +133,22 @@ void RegisterCoreCommands(CLI::App& app) {
                   "Write the event trace as CSV (time_s,process,behavior,event,detail)");
   run->add_option("--gantt", ra->gantt,
                   "Draw a Gantt chart PNG of the schedule (needs python3-matplotlib)");
-  run->add_option("--format", ra->format, "Output: text, csv (one row per process) or json")
-      ->check(CLI::IsMember({"text", "csv", "json"}));
+  run->add_option("--format", ra->format,
+                  "Output: text, csv (one row per process), json, or row (with --from-sweep: the "
+                  "point's sweep results row)")
+      ->check(CLI::IsMember({"text", "csv", "json", "row"}));
   run->callback([ra] {
-    Scenario sc = LoadScenario(ra->scenario);
+    std::optional<sweep::LoadedPoint> point;
+    if (ra->from_sweep.empty() == ra->scenario.empty())
+      throw CLI::ValidationError("scenario", "give a scenario file or --from-sweep (not both)");
+    if (!ra->from_sweep.empty()) {
+      if (!ra->scheduler.empty() || ra->quantum != 0.0)
+        throw CLI::ValidationError("--from-sweep", "the sweep point fixes scheduler and quantum");
+      point = sweep::LoadPoint(ra->from_sweep, ra->point);
+    } else if (ra->format == "row") {
+      throw CLI::ValidationError("--format", "row needs --from-sweep");
+    }
+    Scenario sc = point ? point->episode.scenario : LoadScenario(ra->scenario);
     if (!ra->scheduler.empty()) sc.scheduler = ra->scheduler;
     if (ra->quantum != 0.0) sc.quantum_s = ra->quantum;
     if (ra->quantum < 0.0)
@@ -137,8 +156,13 @@ void RegisterCoreCommands(CLI::App& app) {
     const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
     SimOptions opt;
     opt.record_trace = !ra->trace.empty() || !ra->gantt.empty();
+    if (point) opt.motion = point->episode.motion.get();
     const RunResult r = Simulate(sc, *policy, opt);
-    fmt::print("{}", PrintRun(r, ra->format));
+    if (point && ra->format == "row") {
+      fmt::print("{}{}", sweep::CsvHeader(), sweep::Sweep::Row(point->params, r));
+    } else {
+      fmt::print("{}", PrintRun(r, ra->format));
+    }
     std::string trace_path = ra->trace;
     if (!ra->trace.empty()) learning::WriteTextFile(ra->trace, TraceToCsv(r.trace));
     if (!ra->gantt.empty()) {

@@ -1,0 +1,169 @@
+#!/usr/bin/env python3
+"""Plots of robosched sweep results (CSV or SQLite; docs/sweeps.md).
+
+  plot_sweep.py curves RESULTS OUT.png [--metric mean_flow_s] [--where COL=VALUE ...]
+      the metric against the quantum, one curve per scheduler with its 95 % interval band
+      (schedulers without a time slice are drawn as flat lines with bands)
+  plot_sweep.py heatmap RESULTS OUT.png --x quantum_s --y priorities [--metric total_s]
+                [--where COL=VALUE ...]
+      the mean of the metric over two axes
+
+Means and intervals are over every row of a cell: the seeds and every axis not plotted (use
+--where to fix the others). Only completed runs count. Run with /usr/bin/python3 (Debian's
+python3-matplotlib).
+"""
+import argparse
+import csv
+import math
+import sqlite3
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def t975(df):
+    """Two-sided 95 % Student t quantile (as robosched summarize)."""
+    if df <= 30:
+        return T975[df - 1]
+    z, n = 1.959963984540054, float(df)
+    return (z + (z**3 + z) / (4 * n) + (5 * z**5 + 16 * z**3 + 3 * z) / (96 * n * n) +
+            (3 * z**7 + 19 * z**5 + 17 * z**3 - 15 * z) / (384 * n**3))
+
+
+def rows(path):
+    """Yields every results row as a dict of strings."""
+    if path.endswith(".sqlite"):
+        con = sqlite3.connect(path)
+        cur = con.execute("SELECT * FROM points ORDER BY sweep, point")
+        names = [d[0] for d in cur.description]
+        for r in cur:
+            yield {k: ("" if v is None else str(v)) for k, v in zip(names, r)}
+        con.close()
+    else:
+        with open(path, newline="") as f:
+            yield from csv.DictReader(f)
+
+
+class Stats:
+    """Welford's running mean and variance."""
+
+    def __init__(self):
+        self.n, self.mean, self.m2 = 0, 0.0, 0.0
+
+    def add(self, x):
+        self.n += 1
+        d = x - self.mean
+        self.mean += d / self.n
+        self.m2 += d * (x - self.mean)
+
+    def half(self):
+        if self.n < 2:
+            return 0.0
+        return t975(self.n - 1) * math.sqrt(self.m2 / (self.n - 1)) / math.sqrt(self.n)
+
+
+def selected(path, where):
+    conds = [w.split("=", 1) for w in where]
+    for r in rows(path):
+        if r.get("outcome") != "completed":
+            continue
+        if all(_same(r.get(k, ""), v) for k, v in conds):
+            yield r
+
+
+def _same(a, b):
+    try:
+        return float(a) == float(b)
+    except ValueError:
+        return a == b
+
+
+def _key(v):
+    try:
+        return (0, float(v), v)
+    except ValueError:
+        return (1, 0.0, v)
+
+
+def curves(args):
+    groups = {}  # scheduler -> quantum -> Stats
+    for r in selected(args.results, args.where):
+        q = r["quantum_s"]
+        groups.setdefault(r["scheduler"], {}).setdefault(q, Stats()).add(float(r[args.metric]))
+    if not groups:
+        sys.exit("plot_sweep.py: no completed rows to plot")
+    quanta = sorted({float(q) for g in groups.values() for q in g if q != ""})
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for sched, g in sorted(groups.items()):
+        if "" in g:  # no time slice: flat across the quantum range
+            s = g[""]
+            xs = quanta if len(quanta) > 1 else [0, 1]
+            ax.plot(xs, [s.mean] * len(xs), "--", label=sched.upper())
+            ax.fill_between(xs, s.mean - s.half(), s.mean + s.half(), alpha=0.2)
+            continue
+        qs = sorted(g, key=float)
+        xs = [float(q) for q in qs]
+        m = [g[q].mean for q in qs]
+        h = [g[q].half() for q in qs]
+        ax.plot(xs, m, "o-", markersize=3, label=f"{sched.upper()}(q)")
+        ax.fill_between(xs, [a - b for a, b in zip(m, h)], [a + b for a, b in zip(m, h)],
+                        alpha=0.25)
+    ax.set_xlabel("quantum q [s]")
+    ax.set_ylabel(args.metric)
+    ax.set_title(args.title or f"{args.metric} against the quantum (mean, 95 % interval)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=120)
+
+
+def heatmap(args):
+    cells = {}
+    for r in selected(args.results, args.where):
+        key = (r[args.x] or "-", r[args.y] or "-")
+        cells.setdefault(key, Stats()).add(float(r[args.metric]))
+    if not cells:
+        sys.exit("plot_sweep.py: no completed rows to plot")
+    xs = sorted({k[0] for k in cells}, key=_key)
+    ys = sorted({k[1] for k in cells}, key=_key)
+    grid = [[cells[(x, y)].mean if (x, y) in cells else float("nan") for x in xs] for y in ys]
+    fig, ax = plt.subplots(figsize=(max(6, 0.5 * len(xs) + 3), max(4, 0.4 * len(ys) + 2)))
+    im = ax.imshow(grid, aspect="auto", origin="lower", cmap="viridis")
+    ax.set_xticks(range(len(xs)))
+    ax.set_xticklabels(xs, rotation=90 if len(xs) > 12 else 0)
+    ax.set_yticks(range(len(ys)))
+    ax.set_yticklabels(ys)
+    ax.set_xlabel(args.x)
+    ax.set_ylabel(args.y)
+    fig.colorbar(im, ax=ax, label=f"mean {args.metric}")
+    ax.set_title(args.title or f"mean {args.metric}")
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=120)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    sub = p.add_subparsers(dest="kind", required=True)
+    for name in ("curves", "heatmap"):
+        s = sub.add_parser(name)
+        s.add_argument("results")
+        s.add_argument("out")
+        s.add_argument("--metric", default="mean_flow_s" if name == "curves" else "total_s")
+        s.add_argument("--where", action="append", default=[], help="COL=VALUE filter")
+        s.add_argument("--title")
+        if name == "heatmap":
+            s.add_argument("--x", default="quantum_s")
+            s.add_argument("--y", default="priorities")
+    args = p.parse_args()
+    (curves if args.kind == "curves" else heatmap)(args)
+
+
+if __name__ == "__main__":
+    main()

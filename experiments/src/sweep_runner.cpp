@@ -1,0 +1,364 @@
+#include "sweep_runner.hpp"
+
+#include <fmt/format.h>
+#include <mpi.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+namespace robosched::sweep {
+
+std::uint64_t Selection::Count() const {
+  if (from >= to || shard_count == 0) return 0;
+  const std::uint64_t first = from + (shard_index + shard_count - from % shard_count) % shard_count;
+  if (first >= to) return 0;
+  return (to - 1 - first) / shard_count + 1;
+}
+
+bool Selection::Contains(std::uint64_t p) const {
+  return p >= from && p < to && p % shard_count == shard_index;
+}
+
+std::uint64_t RemainingPoints(const Selection& selection, const std::vector<std::uint64_t>& done) {
+  std::uint64_t n = selection.Count();
+  for (std::uint64_t p : done) n -= selection.Contains(p) ? 1 : 0;
+  return n;
+}
+
+// ---- MPI -------------------------------------------------------------------------------------
+
+MpiSession::MpiSession() {
+  const bool launched =
+      std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+  if (!launched) return;
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  active_ = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiSession::~MpiSession() {
+  if (active_) MPI_Finalize();
+}
+
+bool MpiSession::ShareStart(bool ok, std::vector<std::uint64_t>* done) const {
+  if (!active_ || size_ == 1) return ok;
+  unsigned long long head[2] = {ok ? 1ULL : 0ULL, done->size()};
+  MPI_Bcast(head, 2, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  done->resize(head[1]);
+  if (head[1] > 0) {
+    static_assert(sizeof(unsigned long long) == sizeof(std::uint64_t));
+    MPI_Bcast(done->data(), static_cast<int>(head[1]), MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  }
+  return head[0] == 1;
+}
+
+void MpiSession::Abort(int code) const {
+  if (active_) MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);
+}
+
+namespace {
+
+constexpr int kRowsTag = 17;
+
+/// The remaining points of a selection, in order, optionally only every `stride`-th of them
+/// starting at the `offset`-th (an MPI rank's share).
+class PointCursor {
+ public:
+  PointCursor(const Selection& s, const std::vector<std::uint64_t>& done, std::uint64_t stride,
+              std::uint64_t offset)
+      : s_(s), done_(done), stride_(stride), offset_(offset) {
+    next_ = s.from + (s.shard_index + s.shard_count - s.from % s.shard_count) % s.shard_count;
+  }
+  /// The next point of this share; false at the end.
+  bool Next(std::uint64_t* out) {
+    while (next_ < s_.to) {
+      const std::uint64_t p = next_;
+      next_ += s_.shard_count;
+      while (d_ < done_.size() && done_[d_] < p) ++d_;
+      if (d_ < done_.size() && done_[d_] == p) continue;
+      const std::uint64_t ordinal = ordinal_++;
+      if (ordinal % stride_ != offset_) continue;
+      *out = p;
+      return true;
+    }
+    return false;
+  }
+  /// Ordinal, among the remaining points, of the point returned last (stride 1: its owner
+  /// rank is ordinal % ranks).
+  std::uint64_t last_ordinal() const { return ordinal_ - 1; }
+
+ private:
+  Selection s_;
+  const std::vector<std::uint64_t>& done_;
+  std::uint64_t stride_, offset_;
+  std::uint64_t next_ = 0;
+  std::size_t d_ = 0;
+  std::uint64_t ordinal_ = 0;
+};
+
+/// Worker threads that run the points of a cursor and give their rows back in order.
+class OrderedPool {
+ public:
+  OrderedPool(const Sweep& sweep, PointCursor cursor, int jobs)
+      : sweep_(sweep),
+        cursor_(std::move(cursor)),
+        window_(std::max<std::size_t>(1024, 128 * static_cast<std::size_t>(jobs))),
+        slots_(window_) {
+    for (int j = 0; j < jobs; ++j) threads_.emplace_back([this] { Work(); });
+  }
+  ~OrderedPool() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stop_ = true;
+    }
+    space_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+  OrderedPool(const OrderedPool&) = delete;
+  OrderedPool& operator=(const OrderedPool&) = delete;
+
+  /// The next row in point order; false when every point is done.
+  bool Next(std::string* row) {
+    std::unique_lock<std::mutex> lock(m_);
+    Slot& s = slots_[consumed_ % window_];
+    ready_.wait(lock, [&] { return error_ || s.ready || (exhausted_ && consumed_ == claimed_); });
+    if (error_) std::rethrow_exception(error_);
+    if (!s.ready) return false;
+    row->swap(s.row);
+    s.ready = false;
+    ++consumed_;
+    if (waiting_ > 0) space_.notify_all();
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kChunk = 8;
+  struct Slot {
+    bool ready = false;
+    std::string row;
+  };
+
+  void Work() {
+    Episode ep;
+    std::uint64_t points[kChunk];
+    std::string rows[kChunk];
+    std::unique_lock<std::mutex> lock(m_);
+    while (true) {
+      ++waiting_;
+      space_.wait(lock,
+                  [&] { return stop_ || exhausted_ || claimed_ + kChunk <= consumed_ + window_; });
+      --waiting_;
+      if (stop_ || exhausted_) return;
+      const std::uint64_t first = claimed_;
+      std::size_t n = 0;
+      while (n < kChunk && cursor_.Next(&points[n])) ++n;
+      claimed_ += n;
+      if (n < kChunk) exhausted_ = true;
+      lock.unlock();
+      try {
+        for (std::size_t k = 0; k < n; ++k) {
+          const PointParams p = sweep_.Params(points[k]);
+          sweep_.Build(p, ep);
+          SimOptions opt;
+          opt.motion = ep.motion.get();
+          rows[k] = Sweep::Row(p, Simulate(ep.scenario, *ep.policy, opt));
+        }
+      } catch (...) {
+        lock.lock();
+        if (!error_) error_ = std::current_exception();
+        ready_.notify_all();
+        return;
+      }
+      lock.lock();
+      for (std::size_t k = 0; k < n; ++k) {
+        Slot& s = slots_[(first + k) % window_];
+        s.row.swap(rows[k]);
+        s.ready = true;
+      }
+      ready_.notify_all();
+      if (exhausted_) space_.notify_all();
+    }
+  }
+
+  const Sweep& sweep_;
+  PointCursor cursor_;
+  const std::size_t window_;
+  std::vector<Slot> slots_;
+  std::vector<std::thread> threads_;
+  std::mutex m_;
+  std::condition_variable ready_, space_;
+  std::uint64_t claimed_ = 0, consumed_ = 0;
+  int waiting_ = 0;
+  bool exhausted_ = false, stop_ = false;
+  std::exception_ptr error_;
+};
+
+/// Progress on stderr: a bar with rate and ETA on a terminal, plain lines every 10 s otherwise.
+class Progress {
+ public:
+  Progress(bool enabled, std::uint64_t total, std::string label)
+      : enabled_(enabled), tty_(::isatty(2) == 1), total_(total), label_(std::move(label)) {}
+  void Update(std::uint64_t done, bool force = false) {
+    if (!enabled_) return;
+    const double t = Elapsed();
+    if (!force && t - last_ < (tty_ ? 0.2 : 10.0)) return;
+    last_ = t;
+    const double rate = t > 0 ? static_cast<double>(done) / t : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
+    const double frac = total_ ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
+    if (tty_) {
+      constexpr int kWidth = 30;
+      const int fill = static_cast<int>(frac * kWidth);
+      fmt::print(stderr, "\r{:5.1f}% [{}{}] {}/{} points  {:.0f} pt/s  ETA {}   ", frac * 100,
+                 std::string(static_cast<std::size_t>(fill), '#'),
+                 std::string(static_cast<std::size_t>(kWidth - fill), ' '), done, total_, rate,
+                 Clock(eta));
+    } else {
+      fmt::print(stderr, "robosched: {}: {}/{} points ({:.1f}%), {:.0f} points/s, ETA {}\n", label_,
+                 done, total_, frac * 100, rate, Clock(eta));
+    }
+  }
+  void Finish(std::uint64_t done) {
+    if (!enabled_) return;
+    if (tty_) {
+      Update(done, true);
+      fmt::print(stderr, "\n");
+    }
+    const double t = Elapsed();
+    fmt::print(stderr, "robosched: {}: {} points in {:.2f} s ({:.0f} points/s)\n", label_, done, t,
+               t > 0 ? static_cast<double>(done) / t : 0.0);
+  }
+  double Elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  static std::string Clock(double s) {
+    const auto t = static_cast<long long>(s + 0.5);
+    return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
+                     : fmt::format("{}:{:02}", t / 60, t % 60);
+  }
+  bool enabled_, tty_;
+  std::uint64_t total_;
+  std::string label_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double last_ = 0.0;
+};
+
+/// Waits for an MPI request, sleeping between polls instead of spinning.
+void WaitFor(MPI_Request& req) {
+  int done = 0;
+  while (true) {
+    MPI_Test(&req, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+}
+
+/// Rows received from one MPI rank, in its order.
+struct RemoteRows {
+  std::string buf;
+  std::size_t pos = 0;
+  bool Take(std::string* row) {
+    if (pos >= buf.size()) return false;
+    const std::size_t nl = buf.find('\n', pos);
+    row->assign(buf, pos, nl - pos + 1);
+    pos = nl + 1;
+    return true;
+  }
+};
+
+}  // namespace
+
+RunStats RunSweep(const Sweep& sweep, const RunOptions& options, ResultSink* sink,
+                  const MpiSession& mpi) {
+  const auto ranks = static_cast<std::uint64_t>(mpi.size());
+  const auto rank = static_cast<std::uint64_t>(mpi.rank());
+  const int jobs = std::max(1, options.jobs);
+  OrderedPool pool(sweep, PointCursor(options.selection, options.done, ranks, rank), jobs);
+  RunStats stats;
+  std::string row;
+  if (rank != 0) {
+    // Send this rank's rows to rank 0 in batches.
+    std::string batch;
+    Progress clock(false, 0, "");
+    auto send = [&] {
+      if (batch.empty()) return;
+      // Non-blocking send, polled with short sleeps: MPI's blocking calls spin on a core
+      // that the worker threads need.
+      MPI_Request req;
+      MPI_Isend(batch.data(), static_cast<int>(batch.size()), MPI_CHAR, 0, kRowsTag, MPI_COMM_WORLD,
+                &req);
+      WaitFor(req);
+      batch.clear();
+    };
+    while (pool.Next(&row)) {
+      batch += row;
+      ++stats.points;
+      if (batch.size() > (1u << 20) || stats.points % 512 == 0) send();
+    }
+    send();
+    stats.seconds = clock.Elapsed();
+    return stats;
+  }
+  const std::uint64_t total = RemainingPoints(options.selection, options.done);
+  Progress progress(options.progress, total, options.label);
+  PointCursor all(options.selection, options.done, 1, 0);
+  std::vector<RemoteRows> remote(ranks);
+  std::uint64_t p = 0;
+  double last_commit = 0.0;
+  std::size_t batch_rows = 0;
+  while (all.Next(&p)) {
+    const std::uint64_t owner = all.last_ordinal() % ranks;
+    bool got = false;
+    if (owner == 0) {
+      got = pool.Next(&row);
+    } else {
+      RemoteRows& r = remote[owner];
+      if (!r.Take(&row)) {
+        MPI_Status st;
+        int arrived = 0;
+        while (true) {
+          MPI_Iprobe(static_cast<int>(owner), kRowsTag, MPI_COMM_WORLD, &arrived, &st);
+          if (arrived) break;
+          std::this_thread::sleep_for(std::chrono::microseconds(100));
+        }
+        int count = 0;
+        MPI_Get_count(&st, MPI_CHAR, &count);
+        r.buf.resize(static_cast<std::size_t>(count));
+        r.pos = 0;
+        MPI_Recv(r.buf.data(), count, MPI_CHAR, static_cast<int>(owner), kRowsTag, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE);
+        got = r.Take(&row);
+      } else {
+        got = true;
+      }
+    }
+    if (!got) throw std::logic_error(fmt::format("sweep: no row for point {}", p));
+    sink->Add(row);
+    ++stats.points;
+    ++batch_rows;
+    const double t = progress.Elapsed();
+    if (batch_rows >= options.commit_rows || t - last_commit >= options.commit_interval_s) {
+      sink->Commit();
+      batch_rows = 0;
+      last_commit = t;
+    }
+    progress.Update(stats.points);
+  }
+  sink->Commit();
+  stats.seconds = progress.Elapsed();
+  progress.Finish(stats.points);
+  return stats;
+}
+
+}  // namespace robosched::sweep

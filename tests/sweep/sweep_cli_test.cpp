@@ -1,0 +1,331 @@
+// robosched sweep / merge / summarize and run --from-sweep, driven as a user would: the same
+// bytes whatever the threads, ranks and shards; nothing lost after kill -9; clear errors.
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "sweep_io.hpp"
+
+namespace robosched::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSrc = ROBOSCHED_SOURCE_DIR;
+const std::string kCli = ROBOSCHED_SWEEP_CLI;
+
+struct CliRun {
+  int code;
+  std::string out;
+};
+
+CliRun Cli(const std::string& args, const std::string& prefix = "") {
+  const fs::path log = fs::temp_directory_path() /
+                       fmt::format("robosched_sweep_cli_{}.log", static_cast<long>(::getpid()));
+  const std::string cmd = prefix + " " + kCli + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  fs::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool HaveMpirun() { return std::system("command -v mpirun > /dev/null 2>&1") == 0; }
+
+/// mpirun as root in a sandbox without ssh: only local ranks, shared-memory transport (and no
+/// leak reports from MPI in sanitizer builds).
+const char* kMpirun =
+    "ASAN_OPTIONS=detect_leaks=0 OMPI_MCA_plm=isolated "
+    "OMPI_MCA_btl_vader_single_copy_mechanism=none "
+    "OMPI_MCA_rmaps_base_oversubscribe=1 mpirun --allow-run-as-root --oversubscribe "
+    "--mca btl self,vader -n 2";
+
+class SweepCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("robosched_sweep_cli_{}_{}",
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+                       static_cast<long>(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string P(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Write(const std::string& name, const std::string& text) {
+    std::ofstream(P(name)) << text;
+    return P(name);
+  }
+  static std::string Read(const std::string& path) { return ReadAll(path); }
+  /// Every row of a results file (CSV or SQLite) joined, for content comparisons.
+  static std::string Rows(const std::string& path) {
+    std::string out;
+    ReadResults(
+        path, "",
+        [&](const std::vector<std::string>& h) { out += fmt::format("{}\n", fmt::join(h, ",")); },
+        [&](const std::vector<std::string>& f) { out += fmt::format("{}\n", fmt::join(f, ",")); });
+    return out;
+  }
+  /// A small jobs-model sweep: 4 scheduler configurations x 2 arrivals x 2 costs x 5 seeds.
+  std::string SmallSweep() {
+    return Write("small.yaml",
+                 "name: small\nbase: " + kSrc + "/experiments/sweeps/base/paper_jobs.yaml\n" + R"(
+base_seed: 99
+jobs_switch_cost_s: 20
+jitter: {arrival_s: 5}
+axes:
+  scheduler: [ps, rr]
+  quantum_s: {from: 20, to: 60, step: 20}
+  arrival: [start, {poisson_per_s: 0.05}]
+  switch_cost_factor: [0.5, 1]
+  seeds: {count: 5}
+)");
+  }
+  fs::path dir_;
+};
+
+TEST_F(SweepCli, ThreadsAndRanksGiveTheSameBytes) {
+  const std::string sweep = SmallSweep();
+  const CliRun one = Cli("sweep " + sweep + " -o " + P("j1.csv") + " --jobs 1");
+  ASSERT_EQ(one.code, 0) << one.out;
+  EXPECT_NE(one.out.find("80 points"), std::string::npos) << one.out;
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("j2.csv") + " --jobs 2 -q").code, 0);
+  const std::string ref = Read(P("j1.csv"));
+  EXPECT_EQ(std::count(ref.begin(), ref.end(), '\n'), 81);
+  EXPECT_EQ(ref, Read(P("j2.csv")));
+  if (!HaveMpirun()) GTEST_SKIP() << "mpirun not found";
+  const CliRun mpi = Cli("sweep " + sweep + " -o " + P("m2.csv") + " --jobs 1 -q", kMpirun);
+  ASSERT_EQ(mpi.code, 0) << mpi.out;
+  EXPECT_EQ(ref, Read(P("m2.csv")));
+  const CliRun mpi2 =
+      Cli("sweep " + sweep + " -o " + P("m22.csv") + " --jobs 2 --points 3:77 -q", kMpirun);
+  ASSERT_EQ(mpi2.code, 0) << mpi2.out;
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("p.csv") + " --points 3:77 -q").code, 0);
+  EXPECT_EQ(Read(P("p.csv")), Read(P("m22.csv")));
+}
+
+TEST_F(SweepCli, ShardsMergedEqualTheWhole) {
+  const std::string sweep = SmallSweep();
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("all.csv") + " -q").code, 0);
+  std::string shards, dbs;
+  for (int i = 0; i < 3; ++i) {
+    const CliRun r =
+        Cli(fmt::format("sweep {} -o {} --shard {}/3 -q", sweep, P(fmt::format("s{}.csv", i)), i));
+    ASSERT_EQ(r.code, 0) << r.out;
+    shards += fmt::format(" {}", P(fmt::format("s{}.csv", i)));
+    ASSERT_EQ(Cli(fmt::format("sweep {} -o {} --shard {}/3 -q", sweep,
+                              P(fmt::format("s{}.sqlite", i)), i))
+                  .code,
+              0);
+    dbs += fmt::format(" {}", P(fmt::format("s{}.sqlite", i)));
+  }
+  const CliRun m = Cli("merge" + shards + " -o " + P("merged.csv"));
+  ASSERT_EQ(m.code, 0) << m.out;
+  EXPECT_EQ(Read(P("all.csv")), Read(P("merged.csv")));
+  // Ranges too; and the SQLite shards hold the same rows as one SQLite run.
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("a.csv") + " --points :33 -q").code, 0);
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("b.csv") + " --points 33: -q").code, 0);
+  ASSERT_EQ(Cli("merge " + P("b.csv") + " " + P("a.csv") + " -o " + P("ab.csv")).code, 0);
+  EXPECT_EQ(Read(P("all.csv")), Read(P("ab.csv")));
+  ASSERT_EQ(Cli("merge" + dbs + " -o " + P("merged.sqlite")).code, 0);
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("all.sqlite") + " -q").code, 0);
+  EXPECT_EQ(Rows(P("all.sqlite")), Rows(P("merged.sqlite")));
+  // A shard merged twice is refused.
+  const CliRun dup = Cli("merge " + P("s0.csv") + " " + P("s0.csv") + " -o " + P("dup.csv"));
+  EXPECT_NE(dup.code, 0);
+  EXPECT_NE(dup.out.find("more than one input"), std::string::npos) << dup.out;
+}
+
+/// Starts a sweep as a child process, kills it with SIGKILL once `min_rows` rows are
+/// committed to `out` (CSV) or the database file has grown, and returns the rows committed.
+void KillMidRun(const std::string& sweep, const std::string& out, int min_rows) {
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl(kCli.c_str(), kCli.c_str(), "sweep", sweep.c_str(), "-o", out.c_str(), "--jobs", "1",
+            "--commit-every", "16", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    int rows = 0;
+    if (out.ends_with(".csv")) {
+      const std::string text = ReadAll(out);
+      rows = static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
+    } else if (fs::exists(out + "-wal") || fs::exists(out)) {
+      try {
+        ReadResults(
+            out, "", [](const auto&) {}, [&](const auto&) { ++rows; });
+      } catch (const std::exception&) {
+      }
+    }
+    if (rows >= min_rows) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before it was killed";
+}
+
+TEST_F(SweepCli, KilledAndResumedEqualsUninterrupted) {
+  // 12 scheduler configurations x 500 seeds: long enough to be killed mid-run.
+  const std::string sweep =
+      Write("big.yaml", "name: big\nbase: " + kSrc + "/experiments/sweeps/base/paper_jobs.yaml\n" +
+                            R"(
+jobs_switch_cost_s: 20
+jitter: {arrival_s: 5}
+axes:
+  scheduler: [ps, sjf, rr]
+  quantum_s: {from: 10, to: 100, step: 10}
+  seeds: {count: 500}
+)");
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("whole.csv") + " -q").code, 0);
+  const std::string whole = Read(P("whole.csv"));
+  KillMidRun(sweep, P("cut.csv"), 100);
+  std::string cut = Read(P("cut.csv"));
+  const auto rows = std::count(cut.begin(), cut.end(), '\n') - 1;
+  EXPECT_GE(rows, 100);
+  EXPECT_LT(rows, 6000) << "not killed mid-run";
+  std::ofstream(P("cut.csv"), std::ios::app) << "4711,rr,3";  // as if killed mid-write
+  const CliRun resumed = Cli("sweep " + sweep + " -o " + P("cut.csv") + " --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find("already in"), std::string::npos) << resumed.out;
+  EXPECT_EQ(whole, Read(P("cut.csv")));
+  // Resuming a complete sweep runs nothing and changes nothing.
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("cut.csv") + " --resume -q").code, 0);
+  EXPECT_EQ(whole, Read(P("cut.csv")));
+
+  // SQLite: committed transactions survive; the resumed database holds every point once.
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("whole.sqlite") + " -q").code, 0);
+  KillMidRun(sweep, P("cut.sqlite"), 100);
+  const CliRun again = Cli("sweep " + sweep + " -o " + P("cut.sqlite") + " -q");
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.out.find("--resume"), std::string::npos) << again.out;
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("cut.sqlite") + " --resume -q").code, 0);
+  EXPECT_EQ(Rows(P("whole.sqlite")), Rows(P("cut.sqlite")));
+}
+
+TEST_F(SweepCli, APointRerunAloneEqualsItsRow) {
+  // The geometric paper episode with jitter, speed and switch-cost axes.
+  const std::string sweep = Write("geo.yaml", "name: geo\nbase: " + kSrc +
+                                                  "/experiments/scenarios/paper_setting1.yaml\n" +
+                                                  R"(
+task_objects: [cube_red_1, cylinder_green_1, box_blue_1, cube_red_2, cylinder_green_2, box_blue_2]
+jitter: {position_m: 0.02, arrival_s: 10}
+axes:
+  scheduler: [sjf, rr]
+  quantum_s: [60]
+  arrival: [{every_s: 20}]
+  speed_factor: [1, 1.5]
+  switch_cost_factor: [1, 2]
+  instances: [1, 2]
+  seeds: [3]
+)");
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("geo.csv") + " -q").code, 0);
+  std::istringstream rows(Read(P("geo.csv")));
+  std::string header, line;
+  std::getline(rows, header);
+  for (int n = 0; std::getline(rows, line); ++n) {
+    const CliRun r = Cli(fmt::format("run --from-sweep {} --point {} --format row", sweep, n));
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.out, header + "\n" + line + "\n") << "point " << n;
+  }
+  const CliRun text = Cli("run --from-sweep " + sweep + " --point 15");
+  EXPECT_EQ(text.code, 0) << text.out;
+  EXPECT_NE(text.out.find("pick_red#4"), std::string::npos) << text.out;  // instances: 2
+  const CliRun beyond = Cli("run --from-sweep " + sweep + " --point 16");
+  EXPECT_EQ(beyond.code, 2);
+  EXPECT_NE(beyond.out.find("beyond the sweep's 16 points"), std::string::npos) << beyond.out;
+}
+
+TEST_F(SweepCli, BadInputFailsBeforeAnyWork) {
+  const std::string base = "base: " + kSrc + "/experiments/sweeps/base/paper_jobs.yaml\n";
+  struct Case {
+    std::string sweep, args, message;
+  };
+  const Case cases[] = {
+      {base + "axes: {scheduler: [rr], quantum_s: [10], colours: [red]}\n", "",
+       "field 'axes.colours': unknown field"},
+      {base + "axes: {scheduler: [rr], quantum_s: {from: 30, to: 10, step: 10}}\n", "",
+       "empty range"},
+      {base + "axes: {scheduler: [rr], quantum_s: [0]}\n", "", "expected a number > 0"},
+      {base + "axes: {scheduler: [rr], quantum_s: [-10]}\n", "", "expected a number > 0"},
+      {base + "axes: {seeds: {count: 40}}\n", "--max-points 10", "pass --yes"},
+      {base + "axes: {seeds: {count: 40}}\n", "--points 30:10", "empty range"},
+      {base + "axes: {seeds: {count: 40}}\n", "--points 0:41", "beyond the sweep's 40 points"},
+      {base + "axes: {seeds: {count: 40}}\n", "--shard 3/3", "expected 0 <= i < N"},
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    const std::string sweep = Write(fmt::format("bad{}.yaml", i), c.sweep);
+    const std::string out = P(fmt::format("bad{}.csv", i++));
+    const CliRun r = Cli("sweep " + sweep + " -o " + out + " " + c.args);
+    EXPECT_NE(r.code, 0) << c.sweep;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out)) << "work started for " << c.sweep;
+  }
+  const CliRun txt = Cli("sweep " + Write("ok.yaml", base) + " -o " + P("r.txt"));
+  EXPECT_NE(txt.code, 0);
+  EXPECT_NE(txt.out.find("must end in .csv"), std::string::npos) << txt.out;
+  const std::string many = Write("many.yaml", base + "axes: {seeds: {count: 40}}\n");
+  EXPECT_EQ(Cli("sweep " + many + " -o " + P("y.csv") + " --max-points 10 --yes -q").code, 0);
+}
+
+TEST_F(SweepCli, SqliteAppendsSweepsAndSummarizes) {
+  const std::string sweep = SmallSweep();
+  const std::string other = Write("other.yaml", "name: other\nbase: " + kSrc +
+                                                    "/experiments/sweeps/base/paper_jobs.yaml\n" +
+                                                    "axes: {scheduler: [fcfs, sjf]}\n");
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("r.sqlite") + " -q").code, 0);
+  ASSERT_EQ(Cli("sweep " + other + " -o " + P("r.sqlite") + " -q").code, 0);
+  const CliRun all = Cli("summarize " + P("r.sqlite") + " --by scheduler,quantum");
+  ASSERT_EQ(all.code, 0) << all.out;
+  EXPECT_NE(all.out.find("82 rows in 6 groups"), std::string::npos) << all.out;
+  const CliRun csv = Cli("summarize " + P("r.sqlite") + " --by scheduler --metrics total_s " +
+                         "--format csv --sweep " + "nonesuch");
+  EXPECT_EQ(csv.out,
+            "scheduler,n,failed,total_s_mean,total_s_sd,total_s_ci95_lo,total_s_ci95_hi\n");
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("r.csv") + " -q").code, 0);
+  const CliRun c = Cli("summarize " + P("r.csv") + " --by scheduler,quantum --format csv");
+  ASSERT_EQ(c.code, 0) << c.out;
+  EXPECT_NE(c.out.find("rr,40,20,0,"), std::string::npos) << c.out;
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no matplotlib";
+  const std::string script = kSrc + "/experiments/plot_sweep.py";
+  EXPECT_EQ(std::system(("/usr/bin/python3 " + script + " curves " + P("r.csv") + " " + P("c.png") +
+                         " --metric mean_flow_s > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  EXPECT_EQ(
+      std::system(("/usr/bin/python3 " + script + " heatmap " + P("r.sqlite") + " " + P("h.png") +
+                   " --x quantum_s --y switch_cost_factor --metric total_s > /dev/null 2>&1")
+                      .c_str()),
+      0);
+  EXPECT_GT(fs::file_size(P("c.png")), 1000u);
+  EXPECT_GT(fs::file_size(P("h.png")), 1000u);
+}
+
+}  // namespace
+}  // namespace robosched::sweep

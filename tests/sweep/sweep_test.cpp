@@ -1,0 +1,308 @@
+// Sweep files, point derivation, seeded randomization, results files and summaries.
+#include "sweep.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "robosched/behaviors/yaml_error.hpp"
+#include "sweep_io.hpp"
+#include "sweep_runner.hpp"
+#include "sweep_summary.hpp"
+
+namespace robosched::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSrc = ROBOSCHED_SOURCE_DIR;
+
+class SweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("robosched_sweep_{}_{}",
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+                       static_cast<long>(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string p = (dir_ / name).string();
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::string Read(const std::string& name) {
+    std::ifstream in(dir_ / name, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  fs::path dir_;
+};
+
+const std::string kJobsBase = kSrc + "/experiments/sweeps/base/paper_jobs.yaml";
+const std::string kGeoBase = kSrc + "/experiments/scenarios/paper_setting1.yaml";
+
+TEST(SweepRng, SplitMix64IsTheReferenceSequence) {
+  // splitmix64 seeded with 0: the first outputs of the reference implementation.
+  Rng r(0);
+  EXPECT_EQ(r.Next(), 0xe220a8397b1dcdafULL);
+  EXPECT_EQ(r.Next(), 0x6e789e6aa1b965f4ULL);
+  EXPECT_EQ(r.Next(), 0x06c45d188009454fULL);
+  EXPECT_EQ(PointRngSeed(1, 2), SplitMix64(SplitMix64(1) ^ 2));
+}
+
+TEST(SweepRng, UniformAndExponentialStayInRange) {
+  Rng r(42);
+  double sum = 0.0;
+  for (int i = 0; i < 10000; ++i) {
+    const double u = r.Uniform01();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    const double e = r.Exponential(0.5);
+    ASSERT_GE(e, 0.0);
+    sum += e;
+  }
+  EXPECT_NEAR(sum / 10000, 2.0, 0.1);  // mean 1 / rate
+}
+
+TEST_F(SweepTest, PointsFollowFromTheIndexSeedsFastest) {
+  const auto sw = Sweep::Load(Write("s.yaml", "base: " + kJobsBase + R"(
+axes:
+  scheduler: [sjf, rr]
+  quantum_s: [10, 20]
+  priorities: [[1, 1, 1, 2, 2, 2], [2, 2, 2, 1, 1, 1]]
+  arrival: [start, {every_s: 20}, {poisson_per_s: 0.1}]
+  switch_cost_factor: {from: 0, to: 1, step: 0.5}
+  instances: [1, 2]
+  seeds: {count: 4}
+)"));
+  // (sjf, rr10, rr20) x 2 x 3 x 3 x 2 x 4
+  EXPECT_EQ(sw->size(), 3u * 2 * 3 * 3 * 2 * 4);
+  const PointParams p0 = sw->Params(0);
+  EXPECT_EQ(p0.scheduler, "sjf");
+  EXPECT_EQ(p0.quantum_s, 0.0);
+  EXPECT_EQ(p0.seed, 0u);
+  EXPECT_EQ(sw->Params(1).seed, 1u);
+  EXPECT_EQ(sw->Params(4).instances, 2);
+  EXPECT_EQ(sw->Params(8).switch_cost_factor, 0.5);
+  const PointParams last = sw->Params(sw->size() - 1);
+  EXPECT_EQ(last.scheduler, "rr");
+  EXPECT_EQ(last.quantum_s, 20.0);
+  EXPECT_EQ(last.priorities, (std::vector<int>{2, 2, 2, 1, 1, 1}));
+  EXPECT_EQ(last.arrival.Label(), "poisson:0.1");
+  EXPECT_EQ(last.seed, 3u);
+  // Instances: six more jobs; the copies' processes belong to the same behaviors.
+  Episode ep;
+  sw->Build(sw->Params(4), ep);
+  EXPECT_EQ(ep.scenario.objects.size(), 12u);
+  EXPECT_EQ(ep.scenario.objects[6].resource.id, "red_1.2");
+  EXPECT_EQ(sw->Run(4).processes.size(), 12u);
+}
+
+TEST_F(SweepTest, PermutationsAreLexicographic) {
+  const auto sw =
+      Sweep::Load(Write("s.yaml", "base: " + kGeoBase + "\naxes: {priorities: permutations}\n"));
+  ASSERT_EQ(sw->size(), 6u);
+  std::set<std::vector<int>> seen;
+  for (std::uint64_t i = 0; i < 6; ++i) seen.insert(sw->Params(i).priorities);
+  EXPECT_EQ(seen.size(), 6u);
+  EXPECT_EQ(sw->Params(0).priorities, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(sw->Params(5).priorities, (std::vector<int>{3, 2, 1}));  // the paper's
+}
+
+TEST_F(SweepTest, TheDefaultPointIsTheBaseScenario) {
+  // No axes, no jitter: the one point is the base scenario, bit for bit.
+  const auto sw = Sweep::Load(Write("s.yaml", "base: " + kGeoBase + "\n"));
+  ASSERT_EQ(sw->size(), 1u);
+  const Scenario base = LoadScenario(kGeoBase);
+  const auto policy = MakePolicy(base.scheduler, base.quantum_s);
+  const RunResult a = Simulate(base, *policy);
+  const RunResult b = sw->Run(0);
+  EXPECT_EQ(a.total, b.total);
+  EXPECT_EQ(a.context_switches(), b.context_switches());
+  EXPECT_EQ(a.task_motion, b.task_motion);
+}
+
+TEST_F(SweepTest, ArrivalsAndJitterAreSeededAndDocumented) {
+  const auto sw = Sweep::Load(Write("s.yaml", "base: " + kGeoBase + R"(
+base_seed: 7
+task_objects: [cube_red_1, cylinder_green_1, box_blue_1, cube_red_2, cylinder_green_2, box_blue_2]
+jitter: {position_m: 0.01, arrival_s: 2}
+axes:
+  arrival: [{every_s: 20}]
+  seeds: [5, 6]
+)"));
+  Episode a, b, c;
+  sw->Build(sw->Params(0), a);
+  sw->Build(sw->Params(0), b);
+  sw->Build(sw->Params(1), c);
+  const Scenario base = LoadScenario(kGeoBase);
+  Rng rng(PointRngSeed(7, 5));
+  for (std::size_t k = 0; k < 6; ++k) {
+    const ScenarioObject& o = a.scenario.objects[3 + k];  // after the three bins
+    const double arrival = 20.0 * static_cast<double>(k) + rng.Uniform(0.0, 2.0);
+    EXPECT_EQ(o.arrival_s, arrival);
+    const double dx = rng.Uniform(-0.01, 0.01), dy = rng.Uniform(-0.01, 0.01);
+    EXPECT_EQ(o.resource.pose.position.x(), base.objects[3 + k].resource.pose.position.x() + dx);
+    EXPECT_EQ(o.resource.pose.position.y(), base.objects[3 + k].resource.pose.position.y() + dy);
+    EXPECT_EQ(o.arrival_s, b.scenario.objects[3 + k].arrival_s);
+    EXPECT_NE(o.arrival_s, c.scenario.objects[3 + k].arrival_s);
+  }
+  EXPECT_EQ(a.scenario.objects[0].arrival_s, 0.0);  // the bins are not task objects
+  EXPECT_EQ(a.scenario.objects[0].resource.pose.position, base.objects[0].resource.pose.position);
+}
+
+TEST_F(SweepTest, SwitchCostFactorScalesContextSwitchMoves) {
+  const auto sw = Sweep::Load(Write("s.yaml", "base: " + kGeoBase + R"(
+axes: {scheduler: [fcfs], switch_cost_factor: [0, 1, 2]}
+)"));
+  const RunResult r0 = sw->Run(0), r1 = sw->Run(1), r2 = sw->Run(2);
+  EXPECT_EQ(r1.context_switches(), 5);
+  EXPECT_LT(r0.switch_motion, r1.switch_motion);
+  EXPECT_LT(r1.switch_motion, r2.switch_motion);
+  EXPECT_LT(r1.total, r2.total);
+  // Jobs model: each dispatch costs jobs_switch_cost_s x factor.
+  const auto jobs = Sweep::Load(Write("j.yaml", "base: " + kJobsBase + R"(
+jobs_switch_cost_s: 10
+axes: {scheduler: [fcfs], switch_cost_factor: [0, 2]}
+)"));
+  const RunResult j0 = jobs->Run(0), j2 = jobs->Run(1);
+  EXPECT_EQ(j0.switch_motion, SimTime::Zero());
+  EXPECT_EQ(j2.switch_motion, SimTime::Seconds(6 * 20.0));  // six dispatches of 20 s
+  EXPECT_EQ(j2.total, j0.total + SimTime::Seconds(6 * 20.0));
+}
+
+TEST_F(SweepTest, SpeedFactorSpeedsUpTheRobotAndTheJobs) {
+  const auto geo =
+      Sweep::Load(Write("s.yaml", "base: " + kGeoBase + "\naxes: {speed_factor: [1, 2]}\n"));
+  EXPECT_LT(geo->Run(1).task_motion, geo->Run(0).task_motion);
+  const auto jobs = Sweep::Load(Write(
+      "j.yaml", "base: " + kJobsBase + "\naxes: {scheduler: [fcfs], speed_factor: [1, 2]}\n"));
+  EXPECT_NEAR(jobs->Run(1).task_motion.seconds() * 2, jobs->Run(0).task_motion.seconds(), 1e-6);
+}
+
+void ExpectError(const std::string& path, const std::string& what) {
+  try {
+    Sweep::Load(path);
+    ADD_FAILURE() << "no error for " << path << ", expected " << what;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path + ":"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SweepTest, BadInputIsRefusedWithFileLineAndField) {
+  const std::string b = "base: " + kJobsBase + "\n";
+  ExpectError(Write("a.yaml", b + "axes: {scheduler: [rr], quantum_s: [10], colour: [red]}\n"),
+              "field 'axes.colour': unknown field");
+  ExpectError(
+      Write("b.yaml", b + "axes: {scheduler: [rr], quantum_s: {from: 50, to: 10, step: 5}}\n"),
+      "field 'axes.quantum_s': empty range");
+  ExpectError(Write("c.yaml", b + "axes: {scheduler: [rr], quantum_s: [10, 0]}\n"),
+              "field 'axes.quantum_s[1]'");
+  ExpectError(Write("d.yaml", b + "axes: {scheduler: [rr], quantum_s: [-5]}\n"),
+              "field 'axes.quantum_s[0]'");
+  ExpectError(Write("e.yaml", b + "axes: {scheduler: [rr], quantum_s: []}\n"),
+              "expected at least one value");
+  ExpectError(Write("f.yaml", b + "axes: {seeds: {count: 0}}\n"), "empty range");
+  ExpectError(Write("g.yaml", b + "axes: {scheduler: [lottery]}\n"), "unknown scheduler 'lottery'");
+  ExpectError(Write("h.yaml", b + "axes: {scheduler: [rr]}\n"), "rr needs axes.quantum_s");
+  ExpectError(Write("i.yaml", b + "axes: {priorities: [[1, 2]]}\n"), "expected 6 priorities");
+  ExpectError(Write("j.yaml", b + "axes: {arrival: [sometimes]}\n"), "unknown arrival pattern");
+  ExpectError(Write("k.yaml", "base: nowhere.yaml\n"), "not found");
+  ExpectError(Write("l.yaml", b + "task_objects: [ghost]\n"), "no object 'ghost'");
+  ExpectError(Write("m.yaml", b + "axes: {quantum_s: [10]}\n"), "only rr does");
+}
+
+TEST(SweepSelection, CountsShardsAndRanges) {
+  Selection s{0, 10, 0, 1};
+  EXPECT_EQ(s.Count(), 10u);
+  s = {3, 10, 1, 3};  // 4, 7
+  EXPECT_EQ(s.Count(), 2u);
+  EXPECT_TRUE(s.Contains(7));
+  EXPECT_FALSE(s.Contains(1));
+  s = {0, 10, 2, 4};  // 2, 6
+  EXPECT_EQ(s.Count(), 2u);
+  EXPECT_EQ(RemainingPoints(s, {1, 2, 3}), 1u);
+}
+
+TEST_F(SweepTest, CsvResumeDropsAPartialLastLine) {
+  const std::string path = (dir_ / "r.csv").string();
+  const SweepIdentity id{"x-1", "x", ""};
+  std::vector<std::uint64_t> done;
+  {
+    auto sink = OpenResults(path, id, false, &done);
+    sink->Add("0,a\n");
+    sink->Add("1,b\n");
+    sink->Commit();
+  }
+  std::ofstream(path, std::ios::app) << "2,trunc";  // the run died mid-line
+  auto sink = OpenResults(path, id, true, &done);
+  EXPECT_EQ(done, (std::vector<std::uint64_t>{0, 1}));
+  sink->Add("2,c\n");
+  sink.reset();
+  EXPECT_EQ(Read("r.csv"), CsvHeader() + "0,a\n1,b\n2,c\n");
+}
+
+TEST_F(SweepTest, RunnerOrderIsIndependentOfThreads) {
+  const auto sw = Sweep::Load(Write("s.yaml", "base: " + kJobsBase + R"(
+jitter: {arrival_s: 3}
+axes: {scheduler: [sjf, rr], quantum_s: [20, 40], seeds: {count: 10}}
+)"));
+  std::string out[3];
+  for (int j : {1, 2, 3}) {
+    const std::string path = (dir_ / fmt::format("r{}.csv", j)).string();
+    std::vector<std::uint64_t> done;
+    auto sink = OpenResults(path, {sw->id(), sw->name(), sw->text()}, false, &done);
+    RunOptions opt;
+    opt.jobs = j;
+    opt.selection = {0, sw->size(), 0, 1};
+    opt.progress = false;
+    opt.commit_rows = 7;
+    MpiSession mpi;
+    EXPECT_EQ(RunSweep(*sw, opt, sink.get(), mpi).points, 30u);
+    sink.reset();
+    out[j - 1] = Read(fmt::format("r{}.csv", j));
+  }
+  EXPECT_EQ(out[0], out[1]);
+  EXPECT_EQ(out[0], out[2]);
+  std::string expected = CsvHeader();
+  for (std::uint64_t i = 0; i < 30; ++i) expected += sw->RunRow(i);
+  EXPECT_EQ(out[0], expected);
+}
+
+TEST_F(SweepTest, SummaryGroupsAndIntervals) {
+  EXPECT_DOUBLE_EQ(StudentT975(1), 12.706);
+  EXPECT_NEAR(StudentT975(60), 2.000, 1e-3);
+  EXPECT_NEAR(StudentT975(1000), 1.962, 1e-3);
+  std::string csv = CsvHeader();
+  const std::string tail = ",completed,6,{},5,0,0,10,1,1,1,1,0,1\n";
+  int i = 0;
+  for (const char* q : {"10", "10", "10", "20"}) {
+    csv += fmt::format("{},rr,{},1 2 3,start,1,1,1,{}", i, q, i) +
+           fmt::format(fmt::runtime(tail), 100 + 10 * i);
+    ++i;
+  }
+  const std::string path = Write("r.csv", csv);
+  SummaryOptions o;
+  o.by = {"scheduler", "quantum"};
+  o.metrics = {"total_s"};
+  o.format = "csv";
+  const std::string s = Summarize(path, o);
+  // Group rr/10: 100, 110, 120: mean 110, sd 10, half width 4.303 * 10 / sqrt(3).
+  EXPECT_NE(s.find("rr,10,3,0,110.000000,10.000000,85.156"), std::string::npos) << s;
+  EXPECT_NE(s.find("rr,20,1,0,130.000000,0.000000,130.000000,130.000000"), std::string::npos) << s;
+  o.by = {"colour"};
+  EXPECT_THROW(Summarize(path, o), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace robosched::sweep
