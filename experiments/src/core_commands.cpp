@@ -116,6 +116,7 @@ void RegisterCoreCommands(CLI::App& app) {
     double quantum = 0.0;
     std::string from_sweep;  // run --from-sweep SWEEP.yaml --point N (docs/sweeps.md)
     std::uint64_t point = 0;
+    bool physics = false;
   };
   auto ra = std::make_shared<RunArgs>();
   run->add_option("scenario", ra->scenario, "Scenario file (YAML; see docs/scenario-format.md)")
@@ -133,6 +134,10 @@ void RegisterCoreCommands(CLI::App& app) {
                   "Write the event trace as CSV (time_s,process,behavior,event,detail)");
   run->add_option("--gantt", ra->gantt,
                   "Draw a Gantt chart PNG of the schedule (needs python3-matplotlib)");
+  run->add_flag("--physics", ra->physics,
+                "Settle every released object with Bullet (docs/physics.md): the world takes the "
+                "settled pose, deploy slots are chosen where objects rest stably, unstable "
+                "placements are reported");
   run->add_option("--format", ra->format,
                   "Output: text, csv (one row per process), json, or row (with --from-sweep: the "
                   "point's sweep results row)")
@@ -157,11 +162,23 @@ void RegisterCoreCommands(CLI::App& app) {
     SimOptions opt;
     opt.record_trace = !ra->trace.empty() || !ra->gantt.empty();
     if (point) opt.motion = point->episode.motion.get();
+    const BulletPlacementModel bullet;
+    if (ra->physics) opt.placement = &bullet;
     const RunResult r = Simulate(sc, *policy, opt);
     if (point && ra->format == "row") {
       fmt::print("{}{}", sweep::CsvHeader(), sweep::Sweep::Row(point->params, r));
     } else {
       fmt::print("{}", PrintRun(r, ra->format));
+    }
+    if (ra->physics) {
+      fmt::print(stderr, "robosched: {} placements, {} unstable\n", r.placements.size(),
+                 r.unstable_placements());
+      for (const auto& p : r.placements) {
+        if (!p.stable) {
+          fmt::print(stderr, "robosched: unstable placement of {} by {} at {:.3f} s: {}\n",
+                     p.object, p.process, p.time.seconds(), p.reason);
+        }
+      }
     }
     std::string trace_path = ra->trace;
     if (!ra->trace.empty()) learning::WriteTextFile(ra->trace, TraceToCsv(r.trace));
@@ -191,8 +208,11 @@ void RegisterCoreCommands(CLI::App& app) {
                                    "SJF, RR(20..160)) beside its numbers.");
   struct TableArgs {
     std::string format = "text", dir;
+    bool physics = false;
   };
   auto ta = std::make_shared<TableArgs>();
+  table->add_flag("--physics", ta->physics,
+                  "Settle every released object with Bullet (docs/physics.md)");
   table->add_option("--format", ta->format, "Output: text or csv")
       ->check(CLI::IsMember({"text", "csv"}));
   table
@@ -203,7 +223,10 @@ void RegisterCoreCommands(CLI::App& app) {
     const std::string dir = ta->dir.empty() ? ExperimentsDir() + "/scenarios" : ta->dir;
     const Scenario s1 = LoadScenario(dir + "/paper_setting1.yaml");
     const Scenario s2 = LoadScenario(dir + "/paper_setting2.yaml");
-    const auto rows = experiments::RunPaperTable(s1, s2);
+    const BulletPlacementModel bullet;
+    SimOptions opt;
+    if (ta->physics) opt.placement = &bullet;
+    const auto rows = experiments::RunPaperTable(s1, s2, opt);
     fmt::print("{}",
                ta->format == "csv" ? experiments::TableCsv(rows) : experiments::TableText(rows));
   });

@@ -34,14 +34,15 @@ const std::vector<TableScheduler>& TableSchedulers() {
   return kRows;
 }
 
-std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& setting2) {
+std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& setting2,
+                                    const SimOptions& options) {
   std::vector<TableRow> rows;
   const Scenario* settings[2] = {&setting1, &setting2};
   for (int s = 0; s < 2; ++s) {
     for (std::size_t i = 0; i < TableSchedulers().size(); ++i) {
       const auto& ts = TableSchedulers()[i];
       const auto policy = MakePolicy(ts.policy, ts.quantum_s);
-      const RunResult r = Simulate(*settings[s], *policy);
+      const RunResult r = Simulate(*settings[s], *policy, options);
       TableRow row;
       row.setting = s + 1;
       row.scheduler = ts.label;

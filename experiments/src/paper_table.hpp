@@ -31,7 +31,8 @@ struct TableScheduler {
 const std::vector<TableScheduler>& TableSchedulers();
 
 /// Runs the experiment with the two scenarios (Setting 1, Setting 2).
-std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& setting2);
+std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& setting2,
+                                    const SimOptions& options = {});
 
 /// CSV with the documented header.
 std::string TableCsv(const std::vector<TableRow>& rows);

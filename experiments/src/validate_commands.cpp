@@ -69,6 +69,7 @@ void RegisterValidateCommands(CLI::App& app) {
     std::vector<std::string> obstacles;
     bool quiet = false;
     std::string motion = "robot";
+    bool physics = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (YAML; see docs/scenario-format.md)")
@@ -99,6 +100,9 @@ void RegisterValidateCommands(CLI::App& app) {
                   "Timing of the schedule: robot (TCP limits and the joints' velocity limits, "
                   "default) or line (TCP limits only, as `run`)")
       ->check(CLI::IsMember({"robot", "line"}));
+  cmd->add_flag("--physics", a->physics,
+                "Settle every released object with Bullet; an unstable placement fails validation "
+                "(docs/physics.md)");
   cmd->add_flag("--quiet", a->quiet, "Print only the summary and the motions that are not ok");
   cmd->callback([a] {
     Scenario sc = LoadScenario(a->scenario);
@@ -128,6 +132,8 @@ void RegisterValidateCommands(CLI::App& app) {
                                                  HomeJoints(sc, *robot));
       so.motion = timed.get();
     }
+    const BulletPlacementModel bullet;
+    if (a->physics) so.placement = &bullet;
     const RunResult run = Simulate(sc, *policy, so);
     if (run.outcome != RunOutcome::kCompleted) {
       for (const auto& line : run.report) fmt::print(stderr, "robosched: {}\n", line);
@@ -144,7 +150,14 @@ void RegisterValidateCommands(CLI::App& app) {
                  m.process.empty() ? "-" : m.process, m.start_s, m.end_s,
                  MotionStatusName(m.status), m.reason.empty() ? "" : ": " + m.reason);
     }
-    fmt::print("{} ok, {} replanned, {} failed: {}\n", report.ok, report.replanned, report.failed,
+    for (const auto& p : report.placements) {
+      if (!p.stable) {
+        fmt::print("unstable placement of {} by {} at {:.3f} s: {}\n", p.object, p.process,
+                   p.time.seconds(), p.reason);
+      }
+    }
+    fmt::print("{} ok, {} replanned, {} failed; {} placements, {} unstable: {}\n", report.ok,
+               report.replanned, report.failed, report.placements.size(), report.unstable,
                report.passed() ? "PASSED" : "FAILED");
     if (!a->report.empty()) learning::WriteTextFile(a->report, ValidationReportJson(report));
     if (!a->export_dir.empty()) {

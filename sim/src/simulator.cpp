@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <map>
+#include <tuple>
 
 #include "robosched/scheduler/kernel.hpp"
 #include "robosched/sim/event_queue.hpp"
@@ -16,6 +18,12 @@ double RunResult::mean_flow_s() const {
   double s = 0.0;
   for (const auto& p : processes) s += p.flow().seconds();
   return s / static_cast<double>(processes.size());
+}
+
+int RunResult::unstable_placements() const {
+  int n = 0;
+  for (const auto& p : placements) n += p.stable ? 0 : 1;
+  return n;
 }
 
 double RunResult::mean_wait_s() const {
@@ -389,7 +397,7 @@ class Engine {
       } else if (held_) {
         const ResourceIndex obj = *held_;
         NoteTool(tool.at, false, kernel_.resources()[obj].id);
-        kernel_.SetResourcePose(obj, tcp * grasp_offset_);
+        kernel_.SetResourcePose(obj, Settle(p, obj, tcp * grasp_offset_, std::nullopt, false));
         place_[obj] = Place::kScene;
         held_.reset();
         held_by_ = kNoProcess;
@@ -632,8 +640,11 @@ class Engine {
       const auto slot = FreeSlot();
       Demand(slot.has_value(), "no free deploy slot");
       const ProcessId owner = held_by_;
-      const DeployArea& area = sc_.deploy_areas[slot->first];
-      const Pose obj_pose = area.SlotPose(slot->second);
+      std::pair<std::size_t, int> chosen = *slot;
+      Pose obj_pose = sc_.deploy_areas[slot->first].SlotPose(slot->second);
+      std::optional<PlacementResult> settled;
+      if (opt_.placement) std::tie(chosen, obj_pose, settled) = ChooseSlot(*held_, *slot);
+      const DeployArea& area = sc_.deploy_areas[chosen.first];
       const Pose drop = obj_pose * grasp_offset_.Inverse();
       const SimTime move = motion_->MoveDuration(tcp, drop);
       sw.deploy = move + SimTime::Seconds(sc_.limits.release_s);
@@ -644,13 +655,14 @@ class Engine {
             {now_ + sw.deploy, 1, false, kernel_.resources()[*held_].id, grasp_offset_});
       }
       tcp = drop;
-      kernel_.SetResourcePose(*held_, obj_pose);
+      kernel_.SetResourcePose(*held_,
+                              Settle(owner, *held_, obj_pose, settled, true, now_ + sw.deploy));
       place_[*held_] = Place::kDeployed;
-      slots_[slot->first][static_cast<std::size_t>(slot->second)] = *held_;
-      Ctx(owner).deployed = ProcCtx::Deployed{*held_, slot->first, slot->second, grasp_offset_};
+      slots_[chosen.first][static_cast<std::size_t>(chosen.second)] = *held_;
+      Ctx(owner).deployed = ProcCtx::Deployed{*held_, chosen.first, chosen.second, grasp_offset_};
       Trace(owner, "deploy",
             fmt::format("{} -> {}[{}] ({} s)", kernel_.resources()[*held_].id, area.id,
-                        slot->second, FormatSeconds(sw.deploy)));
+                        chosen.second, FormatSeconds(sw.deploy)));
       held_.reset();
       held_by_ = kNoProcess;
     }
@@ -716,6 +728,190 @@ class Engine {
     } else {
       StartAction();
     }
+  }
+
+  // ---- placement (physics) ------------------------------------------------------------------
+  static Shape ShapeOf(const Resource& r) {
+    if (r.type.find("cylinder") != std::string::npos)
+      return Shape::Cylinder(std::min(r.size_m.x(), r.size_m.y()) / 2.0, r.size_m.z());
+    return Shape::Box(r.size_m);
+  }
+  static bool HasShape(const Resource& r) { return (r.size_m.array() > 0.0).all(); }
+
+  TableSpec Table() const {
+    TableSpec t;
+    if (!sc_.workcell.table) {
+      t.present = false;
+      return t;
+    }
+    const WorkcellBox& b = *sc_.workcell.table;
+    t.top_z_m = b.pose.position.z() + b.size_m.z() / 2.0;
+    t.center_xy_m = b.pose.position.head<2>();
+    t.size_xy_m = b.size_m.head<2>();
+    t.thickness_m = b.size_m.z();
+    return t;
+  }
+
+  /// Every object lying in the world except `skip`, as static bodies.
+  std::vector<PhysicsBody> WorldBodies(ResourceIndex skip) const {
+    std::vector<PhysicsBody> out;
+    const auto& res = kernel_.resources();
+    for (ResourceIndex r = 0; r < res.size(); ++r) {
+      if (r == skip || res[r].preemptive || r >= place_.size() || !HasShape(res[r])) continue;
+      if (place_[r] != Place::kScene && place_[r] != Place::kDeployed) continue;
+      // An object that fell off the table lies on the floor, out of this world's reach.
+      if (sc_.workcell.table && res[r].pose.position.z() < Table().top_z_m) continue;
+      if (IsContainer(res[r])) {
+        // An open box: a floor and four walls, 5 mm thick, within the bounding box.
+        const Eigen::Vector3d e = res[r].size_m;
+        constexpr double kWall = 0.005;
+        const std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 5> parts = {{
+            {{e.x(), e.y(), kWall}, {0, 0, (kWall - e.z()) / 2}},
+            {{kWall, e.y(), e.z()}, {(e.x() - kWall) / 2, 0, 0}},
+            {{kWall, e.y(), e.z()}, {(kWall - e.x()) / 2, 0, 0}},
+            {{e.x(), kWall, e.z()}, {0, (e.y() - kWall) / 2, 0}},
+            {{e.x(), kWall, e.z()}, {0, (kWall - e.y()) / 2, 0}},
+        }};
+        for (std::size_t k = 0; k < parts.size(); ++k) {
+          PhysicsBody b;
+          b.id = fmt::format("{}/{}", res[r].id, k == 0 ? "floor" : "wall");
+          b.shape = Shape::Box(parts[k].first);
+          b.pose = res[r].pose;
+          b.pose.position = res[r].pose.Apply(parts[k].second);
+          out.push_back(std::move(b));
+        }
+        continue;
+      }
+      PhysicsBody b;
+      b.id = res[r].id;
+      b.shape = ShapeOf(res[r]);
+      b.pose = res[r].pose;
+      out.push_back(std::move(b));
+    }
+    return out;
+  }
+
+  /// The pose a released object is meant to rest in: straight below the release, on the top
+  /// of the highest body under it (or the table).
+  Pose RestingTarget(const Resource& obj, const Pose& released,
+                     const std::vector<PhysicsBody>& world) const {
+    double support = sc_.workcell.table ? Table().top_z_m : -1e9;
+    const double bottom = released.position.z() - obj.size_m.z() / 2.0;
+    for (const auto& b : world) {
+      const Eigen::Vector3d half =
+          b.shape.kind == ShapeKind::kBox
+              ? Eigen::Vector3d(b.shape.box_extents_m / 2.0)
+              : Eigen::Vector3d(b.shape.radius_m, b.shape.radius_m, b.shape.height_m / 2.0);
+      const Eigen::Vector3d d =
+          b.pose.orientation.inverse() * (released.position - b.pose.position);
+      if (std::abs(d.x()) > half.x() || std::abs(d.y()) > half.y()) continue;
+      const double top = ShapeZRange(b.shape, b.pose).second;
+      if (top <= bottom + 1e-6) support = std::max(support, top);
+    }
+    Pose target = released;
+    if (support > -1e8) target.position.z() = support + obj.size_m.z() / 2.0;
+    return target;
+  }
+
+  /// Where a released object comes to rest; records the placement and reports instability.
+  Pose Settle(ProcessId p, ResourceIndex obj, const Pose& released,
+              std::optional<PlacementResult> known, bool deploy,
+              std::optional<SimTime> at = std::nullopt) {
+    const Resource& r = kernel_.resources()[obj];
+    PlacementRecord rec;
+    rec.process = p == kNoProcess ? "" : kernel_.process(p).name;
+    rec.object = r.id;
+    rec.time = at ? *at : now_;
+    rec.deploy = deploy;
+    rec.pose = released;
+    if (opt_.placement && HasShape(r)) {
+      PlacementResult res;
+      if (known) {
+        res = *known;
+      } else {
+        PlacementRequest req;
+        req.object.id = r.id;
+        req.object.shape = ShapeOf(r);
+        req.object.pose = released;
+        req.object.dynamic = true;
+        req.table = Table();
+        req.world = WorldBodies(obj);
+        req.target = RestingTarget(r, released, req.world);
+        res = opt_.placement->Settle(req);
+      }
+      rec.pose = res.settled;
+      rec.stable = res.stable();
+      rec.reason = res.reason;
+      if (!rec.stable && res.outcome != PlacementOutcome::kNotSettled) {
+        // Parts dropped into a container (a bin) may tumble and pile up: inside its footprint
+        // and above the table is where they belong, whatever their attitude.
+        if (const auto bin = ContainerUnder(obj, res.settled.position)) {
+          rec.stable = true;
+          rec.reason.clear();
+          Trace(p, "in_container", fmt::format("{} rests in {} ({})", r.id, *bin, res.reason));
+        }
+      }
+      if (!rec.stable) Trace(p, "unstable_placement", fmt::format("{}: {}", r.id, res.reason));
+    }
+    result_.placements.push_back(rec);
+    return rec.pose;
+  }
+
+  /// Containers (type `bin`, or feature container: "true") are open boxes that parts are
+  /// dropped into.
+  static bool IsContainer(const Resource& r) {
+    const auto f = r.features.find("container");
+    return r.type == "bin" || (f != r.features.end() && ToString(f->second) == "true");
+  }
+
+  /// A container whose footprint holds `at`.
+  std::optional<std::string> ContainerUnder(ResourceIndex skip, const Eigen::Vector3d& at) const {
+    const auto& res = kernel_.resources();
+    for (ResourceIndex r = 0; r < res.size(); ++r) {
+      if (r == skip || res[r].preemptive || r >= place_.size() || place_[r] != Place::kScene)
+        continue;
+      const auto f = res[r].features.find("container");
+      const bool container =
+          res[r].type == "bin" || (f != res[r].features.end() && ToString(f->second) == "true");
+      if (!container || !HasShape(res[r])) continue;
+      const Eigen::Vector3d d = res[r].pose.orientation.inverse() * (at - res[r].pose.position);
+      if (std::abs(d.x()) <= res[r].size_m.x() / 2 && std::abs(d.y()) <= res[r].size_m.y() / 2 &&
+          at.z() > (sc_.workcell.table ? Table().top_z_m : -1e9)) {
+        return res[r].id;
+      }
+    }
+    return std::nullopt;
+  }
+
+  /// With physics: the first free slot (in order) where the object rests stably, else the
+  /// first free slot. Returns the slot, the object's pose there and the settled result.
+  std::tuple<std::pair<std::size_t, int>, Pose, std::optional<PlacementResult>> ChooseSlot(
+      ResourceIndex obj, std::pair<std::size_t, int> first_free) {
+    const Resource& r = kernel_.resources()[obj];
+    if (!HasShape(r)) {
+      return {first_free, sc_.deploy_areas[first_free.first].SlotPose(first_free.second),
+              std::nullopt};
+    }
+    DeployRequest req;
+    std::vector<std::pair<std::size_t, int>> index;
+    for (std::size_t a = 0; a < slots_.size(); ++a) {
+      for (std::size_t k = 0; k < slots_[a].size(); ++k) {
+        if (slots_[a][k]) continue;
+        DeploySlot ds;
+        ds.pose = sc_.deploy_areas[a].SlotPose(static_cast<int>(k));
+        req.slots.push_back(ds);
+        index.emplace_back(a, static_cast<int>(k));
+      }
+    }
+    req.object.id = r.id;
+    req.object.shape = ShapeOf(r);
+    req.object.dynamic = true;
+    req.table = Table();
+    req.world = WorldBodies(obj);
+    const DeployChoice c = ChooseDeploySlot(*opt_.placement, req);
+    if (c.found) return {index[static_cast<std::size_t>(c.slot)], c.target, c.placement};
+    return {first_free, sc_.deploy_areas[first_free.first].SlotPose(first_free.second),
+            std::nullopt};
   }
 
   // ---- motion records (validation) ----------------------------------------------------------

@@ -147,7 +147,7 @@ struct Validator {
         const Eigen::Vector3d d =
             c.pose.orientation.inverse() * (o.pose.position - c.pose.position);
         if (std::abs(d.x()) <= c.size_m.x() / 2 && std::abs(d.y()) <= c.size_m.y() / 2 &&
-            d.z() > 0.0) {
+            d.z() > -c.size_m.z() / 2) {
           out.push_back(o.id);
         }
       }
@@ -436,7 +436,10 @@ ValidationReport ValidateSchedule(const Scenario& scenario, const RunResult& run
                                   std::shared_ptr<const planning::RobotModel> robot,
                                   const ValidationOptions& options) {
   Validator v(scenario, run, std::move(robot), options);
-  return v.Run();
+  ValidationReport report = v.Run();
+  report.placements = run.placements;
+  report.unstable = run.unstable_placements();
+  return report;
 }
 
 std::string ValidationReportJson(const ValidationReport& r) {
@@ -477,7 +480,22 @@ std::string ValidationReportJson(const ValidationReport& r) {
     }
     out += "}";
   }
-  out += r.motions.empty() ? "]\n}\n" : "\n  ]\n}\n";
+  out += r.motions.empty() ? "],\n" : "\n  ],\n";
+  out += fmt::format("  \"unstable_placements\": {},\n  \"placements\": [", r.unstable);
+  for (std::size_t i = 0; i < r.placements.size(); ++i) {
+    const PlacementRecord& p = r.placements[i];
+    out += i ? ",\n    " : "\n    ";
+    out += fmt::format(
+        "{{\"process\": {}, \"object\": {}, \"time_s\": {}, \"deploy\": {}, \"pose\": "
+        "{{\"position\": [{}, {}, {}], \"orientation\": [{}, {}, {}, {}]}}, \"stable\": {}",
+        JsonString(p.process), JsonString(p.object), Num(p.time.seconds()),
+        p.deploy ? "true" : "false", Num(p.pose.position.x()), Num(p.pose.position.y()),
+        Num(p.pose.position.z()), Num(p.pose.orientation.w()), Num(p.pose.orientation.x()),
+        Num(p.pose.orientation.y()), Num(p.pose.orientation.z()), p.stable ? "true" : "false");
+    if (!p.stable) out += ", \"reason\": " + JsonString(p.reason);
+    out += "}";
+  }
+  out += r.placements.empty() ? "]\n}\n" : "\n  ]\n}\n";
   return out;
 }
 

@@ -15,6 +15,7 @@
 
 #include "robosched/scheduler/policy.hpp"
 #include "robosched/sim/motion_model.hpp"
+#include "robosched/sim/placement.hpp"
 #include "robosched/sim/scenario.hpp"
 #include "robosched/sim/sim_time.hpp"
 
@@ -99,6 +100,17 @@ struct MotionRecord {
   std::vector<ObjectState> world;     ///< Every other object present at the start.
 };
 
+/// Where a released object came to rest (task releases and deploy-slot deposits).
+struct PlacementRecord {
+  std::string process;
+  std::string object;
+  SimTime time;
+  Pose pose;  ///< Settled world pose.
+  bool stable = true;
+  bool deploy = false;  ///< Deposited in a deploy slot during a context switch.
+  std::string reason;   ///< Why it is unstable, empty when stable.
+};
+
 /// Why the run ended.
 enum class RunOutcome { kCompleted, kStuck, kTimeLimit };
 
@@ -108,14 +120,16 @@ struct RunResult {
   RunOutcome outcome = RunOutcome::kCompleted;
   std::vector<ProcessMetrics> processes;  ///< In creation order.
   std::vector<ContextSwitch> switches;
-  std::vector<TraceEvent> trace;      ///< Empty unless SimOptions::record_trace.
-  std::vector<std::string> report;    ///< Stuck/time-limit report: who waits for what.
-  std::vector<MotionRecord> motions;  ///< Empty unless SimOptions::record_motions.
-  SimTime total;                      ///< First process ready -> last terminated.
-  SimTime end_time;                   ///< Simulated time when the run ended.
-  SimTime task_motion;                ///< Robot time spent in task actions.
-  SimTime switch_motion;              ///< Robot time spent in context-switch work.
-  std::size_t events = 0;             ///< Events processed.
+  std::vector<TraceEvent> trace;            ///< Empty unless SimOptions::record_trace.
+  std::vector<std::string> report;          ///< Stuck/time-limit report: who waits for what.
+  std::vector<MotionRecord> motions;        ///< Empty unless SimOptions::record_motions.
+  std::vector<PlacementRecord> placements;  ///< Every release, in time order.
+  int unstable_placements() const;
+  SimTime total;           ///< First process ready -> last terminated.
+  SimTime end_time;        ///< Simulated time when the run ended.
+  SimTime task_motion;     ///< Robot time spent in task actions.
+  SimTime switch_motion;   ///< Robot time spent in context-switch work.
+  std::size_t events = 0;  ///< Events processed.
 
   int context_switches() const { return static_cast<int>(switches.size()); }
   double mean_flow_s() const;
@@ -134,6 +148,8 @@ struct SimOptions {
   bool check_invariants = false;        ///< Throw InvariantViolation when an invariant breaks.
   bool record_motions = false;          ///< Fill RunResult::motions (for validation).
   const MotionModel* motion = nullptr;  ///< nullptr: straight-line model from the scenario.
+  /// Where released objects come to rest; nullptr keeps the released pose (no physics).
+  const PlacementModel* placement = nullptr;
 };
 
 /// Runs one episode of `scenario` under `policy`. Deterministic: the same inputs give the

@@ -74,7 +74,9 @@ struct ValidationReport {
   std::vector<std::string> joint_names;
   std::vector<MotionCheck> motions;
   int ok = 0, replanned = 0, failed = 0;
-  bool passed() const { return failed == 0; }
+  std::vector<PlacementRecord> placements;  ///< From the run (settled by physics if enabled).
+  int unstable = 0;                         ///< Unstable placements.
+  bool passed() const { return failed == 0 && unstable == 0; }
 };
 
 /// Thrown when validation cannot start: the home pose is unreachable, or the robot's start
