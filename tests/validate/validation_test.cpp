@@ -37,6 +37,18 @@ const MotionRecord* FirstOf(const RunResult& run, MotionKind kind) {
   return nullptr;
 }
 
+// The pose of `m` half-way in space: the one nearest the midpoint of its first and last poses.
+// (The middle sample is not: the replayed hand tremor puts many samples where the hand was slow,
+// near the object at the end of the reach.)
+Pose HalfWay(const MotionRecord& m) {
+  const Eigen::Vector3d mid = 0.5 * (m.poses.front().position + m.poses.back().position);
+  const Pose* best = &m.poses.front();
+  for (const auto& p : m.poses) {
+    if ((p.position - mid).norm() < (best->position - mid).norm()) best = &p;
+  }
+  return *best;
+}
+
 TEST(Validation, DefaultScenarioPasses) {
   const RunResult run = Schedule(Paper(), "ps", 0.0);
   const ValidationReport r = ValidateSchedule(Paper(), run, Robot());
@@ -62,8 +74,9 @@ TEST(Validation, ObstacleAcrossATransferIsReplannedAroundAndRechecked) {
   const RunResult run = Schedule(Paper(), "ps", 0.0);
   const MotionRecord* transfer = FirstOf(run, MotionKind::kTransfer);
   ASSERT_NE(transfer, nullptr);
-  // A box where the held object passes half-way through the first transfer.
-  const Pose mid = transfer->poses[transfer->poses.size() / 2];
+  // A box where the TCP passes half-way through the first transfer (the reach from home to the
+  // first object).
+  const Pose mid = HalfWay(*transfer);
   ValidationOptions o;
   WorkcellBox box;
   box.id = "obstacle_1";
@@ -135,15 +148,21 @@ TEST(Validation, ObjectOutOfReachIsReported) {
   const RunResult run = Schedule(sc, "ps", 0.0);
   const ValidationReport r = ValidateSchedule(sc, run, Robot());
   EXPECT_FALSE(r.passed());
-  bool unreachable = false;
+  bool unreachable = false, at_cube = false;
+  const Eigen::Vector3d shoulder(0.0, 0.0, 0.31);
   for (const auto& m : r.motions) {
     if (!m.unreachable) continue;
     unreachable = true;
     EXPECT_EQ(m.status, MotionStatus::kFailed);
     EXPECT_FALSE(m.unreachable->message.empty());
-    EXPECT_GT(m.unreachable->pose.position.norm(), 1.0);
+    // Out of the arm's reach (the wrist, 0.198 m above a downward TCP, is at most 0.79 m from
+    // the shoulder): at the moved cube, or where the reach towards it leaves the workspace.
+    const Eigen::Vector3d& p = m.unreachable->pose.position;
+    EXPECT_GT((p - shoulder).norm(), 0.79) << m.index << " " << m.reason;
+    if ((p.head<2>() - Eigen::Vector2d(1.6, 0.2)).norm() < 0.05) at_cube = true;
   }
   EXPECT_TRUE(unreachable);
+  EXPECT_TRUE(at_cube);
 }
 
 TEST(Validation, ObstacleOnTheRobotIsAnError) {

@@ -244,20 +244,21 @@ std::vector<DemoTask> DefaultDemoTasks() {
     tasks.push_back(std::move(t));
   };
   // Positions are object centres on the table (z = half height). The demonstration scenes are
-  // the paper workcell (experiments/scenarios/paper_setting1.yaml): each bin in a corner of the
-  // reachable table area, each object midway between the two objects of its behavior there.
+  // the paper workcell (experiments/scenarios/paper_setting1.yaml): the bins on an arc around
+  // the robot base (0.60-0.66 m), each object midway between the two objects of its behavior
+  // there (0.50-0.56 m from the base, well within the robot's reach).
   task("pick_red",
-       MakeObject("cube_red", "cube", {0.05, 0.05, 0.05}, {0.535, 0.20, 0.025}, 0.0, "red"),
-       MakeObject("bin_red", "bin", bin_size, {0.25, 0.55, 0.04}, 0.0, "red"),
+       MakeObject("cube_red", "cube", {0.05, 0.05, 0.05}, {0.437, 0.254, 0.025}, 0.0, "red"),
+       MakeObject("bin_red", "bin", bin_size, {0.155, 0.58, 0.04}, 0.0, "red"),
        TransferShape::kArched);
   task("pick_green",
-       MakeObject("cylinder_green", "cylinder", {0.05, 0.05, 0.08}, {0.66, 0.08, 0.04}, 0.0,
+       MakeObject("cylinder_green", "cylinder", {0.05, 0.05, 0.08}, {0.399, 0.387, 0.04}, 0.0,
                   "green"),
-       MakeObject("bin_green", "bin", bin_size, {0.75, 0.55, 0.04}, 0.0, "green"),
+       MakeObject("bin_green", "bin", bin_size, {0.65, 0.115, 0.04}, 0.0, "green"),
        TransferShape::kStraight);
   task("pick_blue",
-       MakeObject("box_blue", "box", {0.08, 0.05, 0.04}, {0.445, -0.23, 0.02}, 30.0, "blue"),
-       MakeObject("bin_blue", "bin", bin_size, {0.75, -0.55, 0.04}, 0.0, "blue"),
+       MakeObject("box_blue", "box", {0.08, 0.05, 0.04}, {0.382, -0.368, 0.02}, 30.0, "blue"),
+       MakeObject("bin_blue", "bin", bin_size, {0.155, -0.58, 0.04}, 0.0, "blue"),
        TransferShape::kSpiral);
   return tasks;
 }

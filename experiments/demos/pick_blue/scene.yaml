@@ -6,12 +6,12 @@ objects:
   - id: box_blue
     type: box
     size: [0.08, 0.05, 0.04]
-    pose: {position: [0.445, -0.23, 0.02], orientation: [0.9659258262890683, 0, 0, 0.25881904510252074]}
+    pose: {position: [0.382, -0.368, 0.02], orientation: [0.9659258262890683, 0, 0, 0.25881904510252074]}
     features: {color: blue}
     hull_radius_m: 0.10123475382979799
   - id: bin_blue
     type: bin
     size: [0.2, 0.2, 0.08]
-    pose: {position: [0.75, -0.55, 0.04], orientation: [1, 0, 0, 0]}
+    pose: {position: [0.155, -0.58, 0.04], orientation: [1, 0, 0, 0]}
     features: {color: blue}
     hull_radius_m: 0.1969693845669907

@@ -6,12 +6,12 @@ objects:
   - id: cylinder_green
     type: cylinder
     size: [0.05, 0.05, 0.08]
-    pose: {position: [0.66, 0.08, 0.04], orientation: [1, 0, 0, 0]}
+    pose: {position: [0.399, 0.387, 0.04], orientation: [1, 0, 0, 0]}
     features: {color: green}
     hull_radius_m: 0.10338539126015656
   - id: bin_green
     type: bin
     size: [0.2, 0.2, 0.08]
-    pose: {position: [0.75, 0.55, 0.04], orientation: [1, 0, 0, 0]}
+    pose: {position: [0.65, 0.115, 0.04], orientation: [1, 0, 0, 0]}
     features: {color: green}
     hull_radius_m: 0.1969693845669907

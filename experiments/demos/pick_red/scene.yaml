@@ -6,12 +6,12 @@ objects:
   - id: cube_red
     type: cube
     size: [0.05, 0.05, 0.05]
-    pose: {position: [0.535, 0.2, 0.025], orientation: [1, 0, 0, 0]}
+    pose: {position: [0.437, 0.254, 0.025], orientation: [1, 0, 0, 0]}
     features: {color: red}
     hull_radius_m: 0.09330127018922194
   - id: bin_red
     type: bin
     size: [0.2, 0.2, 0.08]
-    pose: {position: [0.25, 0.55, 0.04], orientation: [1, 0, 0, 0]}
+    pose: {position: [0.155, 0.58, 0.04], orientation: [1, 0, 0, 0]}
     features: {color: red}
     hull_radius_m: 0.1969693845669907
