@@ -157,7 +157,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     yaml::ExpectSequence(src, d, "deploy_areas");
     for (std::size_t i = 0; i < d.size(); ++i) {
       const std::string f = fmt::format("deploy_areas[{}]", i);
-      yaml::ExpectMap(src, d[i], f, {"id", "pose", "slots", "pitch_m"});
+      yaml::ExpectMap(src, d[i], f, {"id", "pose", "slots", "pitch_m", "stack"});
       DeployArea a;
       a.id = yaml::String(src, yaml::Required(src, d[i], "id", f + ".id"), f + ".id");
       a.pose = yaml::ReadPose(src, yaml::Required(src, d[i], "pose", f + ".pose"), f + ".pose");
@@ -166,6 +166,10 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
         if (a.slots < 1) yaml::Fail(src, d[i]["slots"], f + ".slots", "expected at least 1 slot");
       }
       if (d[i]["pitch_m"]) a.pitch_m = yaml::NonNegative(src, d[i]["pitch_m"], f + ".pitch_m");
+      if (d[i]["stack"]) {
+        a.stack = yaml::Integer(src, d[i]["stack"], f + ".stack");
+        if (a.stack < 1) yaml::Fail(src, d[i]["stack"], f + ".stack", "expected at least 1");
+      }
       s.deploy_areas.push_back(a);
     }
   }
@@ -175,9 +179,35 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     for (std::size_t i = 0; i < objs.size(); ++i) {
       const std::string f = fmt::format("objects[{}]", i);
       ScenarioObject o;
-      o.resource = ParseObject(objs[i], src, f, {"arrival_s"});
+      o.resource = ParseObject(objs[i], src, f, {"arrival_s", "physics"});
       if (objs[i]["arrival_s"])
         o.arrival_s = yaml::NonNegative(src, objs[i]["arrival_s"], f + ".arrival_s");
+      if (const YAML::Node ph = objs[i]["physics"]) {
+        const std::string pf = f + ".physics";
+        yaml::ExpectMap(src, ph, pf, {"shape", "mass_kg", "friction", "restitution"});
+        if (ph["shape"]) {
+          const std::string shape = yaml::String(src, ph["shape"], pf + ".shape");
+          using K = PhysicalProperties::ShapeKind;
+          if (shape == "box") {
+            o.physics.shape = K::kBox;
+          } else if (shape == "cylinder") {
+            o.physics.shape = K::kCylinder;
+          } else if (shape == "sphere") {
+            o.physics.shape = K::kSphere;
+          } else {
+            yaml::Fail(src, ph["shape"], pf + ".shape",
+                       fmt::format("expected box, cylinder or sphere, got '{}'", shape));
+          }
+        }
+        if (ph["mass_kg"]) o.physics.mass_kg = yaml::Positive(src, ph["mass_kg"], pf + ".mass_kg");
+        if (ph["friction"])
+          o.physics.friction = yaml::NonNegative(src, ph["friction"], pf + ".friction");
+        if (ph["restitution"]) {
+          o.physics.restitution = yaml::NonNegative(src, ph["restitution"], pf + ".restitution");
+          if (o.physics.restitution > 1.0)
+            yaml::Fail(src, ph["restitution"], pf + ".restitution", "expected a value in [0, 1]");
+        }
+      }
       if (!ids.insert(o.resource.id).second) {
         yaml::Fail(src, objs[i]["id"], f + ".id",
                    fmt::format("resource id '{}' used twice", o.resource.id));

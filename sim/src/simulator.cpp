@@ -154,6 +154,7 @@ class Engine {
     for (const auto& a : sc.deploy_areas)
       slots_.emplace_back(static_cast<std::size_t>(a.slots), std::nullopt);
     tcp_ = sc.home;
+    for (const auto& o : sc.objects) physics_[o.resource.id] = o.physics;
   }
 
   RunResult Run() {
@@ -731,10 +732,29 @@ class Engine {
   }
 
   // ---- placement (physics) ------------------------------------------------------------------
-  static Shape ShapeOf(const Resource& r) {
-    if (r.type.find("cylinder") != std::string::npos)
+  const PhysicalProperties& PhysicsOf(const Resource& r) const {
+    static const PhysicalProperties kDefault;
+    const auto it = physics_.find(r.id);
+    return it == physics_.end() ? kDefault : it->second;
+  }
+  Shape ShapeOf(const Resource& r) const {
+    using K = PhysicalProperties::ShapeKind;
+    const K k = PhysicsOf(r).shape;
+    if (k == K::kSphere) return Shape::Sphere(r.size_m.minCoeff() / 2.0);
+    if (k == K::kCylinder || (k == K::kAuto && r.type.find("cylinder") != std::string::npos))
       return Shape::Cylinder(std::min(r.size_m.x(), r.size_m.y()) / 2.0, r.size_m.z());
     return Shape::Box(r.size_m);
+  }
+  PhysicsBody BodyOf(const Resource& r, bool dynamic) const {
+    PhysicsBody b;
+    b.id = r.id;
+    b.shape = ShapeOf(r);
+    b.pose = r.pose;
+    b.mass_kg = PhysicsOf(r).mass_kg;
+    b.friction = PhysicsOf(r).friction;
+    b.restitution = PhysicsOf(r).restitution;
+    b.dynamic = dynamic;
+    return b;
   }
   static bool HasShape(const Resource& r) { return (r.size_m.array() > 0.0).all(); }
 
@@ -782,11 +802,7 @@ class Engine {
         }
         continue;
       }
-      PhysicsBody b;
-      b.id = res[r].id;
-      b.shape = ShapeOf(res[r]);
-      b.pose = res[r].pose;
-      out.push_back(std::move(b));
+      out.push_back(BodyOf(res[r], false));
     }
     return out;
   }
@@ -830,10 +846,8 @@ class Engine {
         res = *known;
       } else {
         PlacementRequest req;
-        req.object.id = r.id;
-        req.object.shape = ShapeOf(r);
+        req.object = BodyOf(r, true);
         req.object.pose = released;
-        req.object.dynamic = true;
         req.table = Table();
         req.world = WorldBodies(obj);
         req.target = RestingTarget(r, released, req.world);
@@ -903,9 +917,7 @@ class Engine {
         index.emplace_back(a, static_cast<int>(k));
       }
     }
-    req.object.id = r.id;
-    req.object.shape = ShapeOf(r);
-    req.object.dynamic = true;
+    req.object = BodyOf(r, true);
     req.table = Table();
     req.world = WorldBodies(obj);
     const DeployChoice c = ChooseDeploySlot(*opt_.placement, req);
@@ -1118,6 +1130,7 @@ class Engine {
   std::uint64_t next_stamp_ = 0;
   bool slice_running_ = false;
   bool slice_expired_ = false;
+  std::map<std::string, PhysicalProperties> physics_;  ///< Per object id.
   std::int64_t piece_from_ = 0;  ///< Path progress (ns) where the recorded task piece began.
   bool piece_open_ = false;
 };

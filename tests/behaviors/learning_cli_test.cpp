@@ -1,6 +1,7 @@
 // The learn / generalize / demo-generate subcommands, driven as a user would.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -22,7 +23,9 @@ struct CliRun {
 };
 
 CliRun Cli(const std::string& args, const std::string& env = "") {
-  const fs::path log = fs::temp_directory_path() / "robosched_learn_cli_test.log";
+  // Per process: CTest runs the tests of this file in parallel.
+  const fs::path log = fs::temp_directory_path() /
+                       ("robosched_learn_cli_test." + std::to_string(::getpid()) + ".log");
   const std::string cmd =
       env + " " + ROBOSCHED_LEARN_CLI + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());

@@ -2,6 +2,7 @@
 // driven through the built executable.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -32,8 +33,10 @@ std::string Slurp(const fs::path& p) {
 }
 
 CliRun Robot(const std::string& args) {
-  const fs::path out = fs::temp_directory_path() / "robosched_robot_cli_test.out";
-  const fs::path err = fs::temp_directory_path() / "robosched_robot_cli_test.err";
+  // Per process: CTest runs the tests of this file in parallel.
+  const std::string tag = std::to_string(::getpid());
+  const fs::path out = fs::temp_directory_path() / ("robosched_robot_cli_test." + tag + ".out");
+  const fs::path err = fs::temp_directory_path() / ("robosched_robot_cli_test." + tag + ".err");
   const std::string cmd =
       std::string(ROBOSCHED_CLI) + " robot " + args + " > " + out.string() + " 2> " + err.string();
   const int status = std::system(cmd.c_str());

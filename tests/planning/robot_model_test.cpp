@@ -3,6 +3,7 @@
 #include "robosched/planning/robot_model.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -450,7 +451,8 @@ TEST(BadUrdf, UnknownChildLinkAndMissingFile) {
 }
 
 TEST(Meshes, RelativePackageAndScaledMeshesResolveAgainstTheUrdfFolder) {
-  const fs::path dir = fs::temp_directory_path() / "robosched_robot_model_test";
+  const fs::path dir =
+      fs::temp_directory_path() / ("robosched_robot_model_test." + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "urdf");
   fs::create_directories(dir / "mypkg" / "meshes");

@@ -1,6 +1,7 @@
 // `robosched validate` through the built executable: exit codes, the report and the export.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -19,8 +20,12 @@ struct CliRun {
 
 CliRun Validate(const std::string& args) {
   // Not a TempDir: the caller's TempDir of the same test would be wiped by a second one.
-  const auto out = std::filesystem::temp_directory_path() / "robosched_validate_cli.out";
-  const auto err = std::filesystem::temp_directory_path() / "robosched_validate_cli.err";
+  // Per process: CTest runs the tests of this file in parallel.
+  const std::string tag = std::to_string(::getpid());
+  const auto out =
+      std::filesystem::temp_directory_path() / ("robosched_validate_cli." + tag + ".out");
+  const auto err =
+      std::filesystem::temp_directory_path() / ("robosched_validate_cli." + tag + ".err");
   const std::string cmd = std::string(ROBOSCHED_CLI) + " validate " + args + " > " + out.string() +
                           " 2> " + err.string();
   const int status = std::system(cmd.c_str());

@@ -19,14 +19,26 @@ struct DeployArea {
   Pose pose;  ///< Pose of slot 0 (object pose when deposited there).
   int slots = 1;
   double pitch_m = 0.1;  ///< Distance between neighbouring slots along local x.
+  int stack = 1;         ///< Objects one slot may hold on top of each other (physics only).
   /// World pose of an object deposited in slot i.
   Pose SlotPose(int i) const;
+};
+
+/// How an object behaves when it is released (docs/physics.md). Defaults: a 100 g part with
+/// rubber-like friction that does not bounce.
+struct PhysicalProperties {
+  enum class ShapeKind { kAuto, kBox, kCylinder, kSphere };
+  ShapeKind shape = ShapeKind::kAuto;  ///< kAuto: cylinder when the type says so, else box.
+  double mass_kg = 0.1;
+  double friction = 0.7;
+  double restitution = 0.0;
 };
 
 /// An object with the time an observer reports it.
 struct ScenarioObject {
   Resource resource;
   double arrival_s = 0.0;
+  PhysicalProperties physics;
 };
 
 /// A behavior with its scheduling parameters.
