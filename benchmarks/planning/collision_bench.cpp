@@ -109,6 +109,11 @@ void BM_ReplanTransfer(benchmark::State& state) {
   state.counters["waypoints"] = static_cast<double>(waypoints);
 }
 BENCHMARK(BM_ReplanTransfer)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly();
+// The same workload without the fixed repetition count, so --benchmark_repetitions=N applies
+// (the target is judged on the median of --benchmark_repetitions=10).
+BENCHMARK(BM_ReplanTransfer)
+    ->Name("BM_ReplanTransfer_cli_repetitions")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace robosched::planning

@@ -34,6 +34,10 @@ struct Part {
   Eigen::Vector3d box_center = Eigen::Vector3d::Zero();  ///< Bounding box in the shape frame.
   Eigen::Vector3d box_half = Eigen::Vector3d::Zero();
   double radius = 0.0;  ///< Largest distance of a shape point from the driving frame's origin.
+  /// Enclosing capsule (cylinders, spheres): every shape point lies within `cap_radius` of
+  /// the segment from -cap_half to +cap_half along the shape frame's z axis.
+  bool capsule = false;
+  double cap_half = 0.0, cap_radius = 0.0;
   // World state, updated per query (scratch of the const queries).
   mutable fcl::Transform3d world = fcl::Transform3d::Identity();
   mutable Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
@@ -100,6 +104,167 @@ bool BoxesOverlap(const A& a, const B& b) {
          b.lo.y() <= a.hi.y() && a.lo.z() <= b.hi.z() && b.lo.z() <= a.hi.z();
 }
 
+/// Safety margin subtracted from the analytic lower bounds below: covers floating-point
+/// rounding of their few dozen operations (relative error ~1e-15 on metre-sized inputs).
+constexpr double kBoundSlackM = 1e-9;
+
+/// Distance of point p from segment [a, b].
+double PointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                            const Eigen::Vector3d& b) {
+  const Eigen::Vector3d d = b - a;
+  const double len2 = d.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).norm();
+}
+
+/// Lower bound (exact up to rounding) of the distance between segments [p0, p1], [q0, q1].
+/// |p(s) - q(t)|^2 is a convex quadratic on [0, 1]^2: its minimum is at the interior critical
+/// point, where it equals the distance of the two lines (|r . n| / |n|, n = d1 x d2), or on
+/// the boundary, where it is the smallest endpoint-to-segment distance. The line distance
+/// never exceeds the segment distance, so where the critical point cannot be located
+/// reliably (nearly parallel segments) the smaller of the two is returned.
+double SegmentSegmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                              const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
+  const double boundary =
+      std::min(std::min(PointSegmentDistance(p0, q0, q1), PointSegmentDistance(p1, q0, q1)),
+               std::min(PointSegmentDistance(q0, p0, p1), PointSegmentDistance(q1, p0, p1)));
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm();
+  const Eigen::Vector3d n = d1.cross(d2);
+  const double n2 = n.squaredNorm();  // = a e - (d1 . d2)^2.
+  if (!(n2 > 0.0)) return boundary;   // Parallel (or a point): the boundary holds the minimum.
+  const double line = std::abs(r.dot(n)) / std::sqrt(n2);
+  if (n2 < 1e-6 * a * e) return std::min(line, boundary);  // Nearly parallel.
+  const double b = d1.dot(d2), c = d1.dot(r), f = d2.dot(r);
+  const double s = (b * f - c * e) / n2, t = (a * f - b * c) / n2;
+  const bool inside = s > 0.0 && s < 1.0 && t > 0.0 && t < 1.0;
+  return inside ? std::min(line, boundary) : boundary;
+}
+
+/// Distance between segment [p0, p1] and the box of half sizes `h` centred at `c` with axes
+/// the columns of `rot`. In the box frame g(t) = sum_i max(0, |x_i(t)| - h_i)^2 with
+/// x(t) = u0 + t (u1 - u0) is convex and quadratic between the (at most 6) parameters where
+/// some x_i(t) = +-h_i; the minimum is found exactly piece by piece.
+double SegmentBoxDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                          const Eigen::Vector3d& c, const Eigen::Matrix3d& rot,
+                          const Eigen::Vector3d& h) {
+  const Eigen::Vector3d u0 = rot.transpose() * (p0 - c);
+  const Eigen::Vector3d e = rot.transpose() * (p1 - p0);
+  double ts[8];
+  int n = 0;
+  ts[n++] = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (e[i] == 0.0) continue;
+    for (const double side : {h[i], -h[i]}) {
+      const double t = (side - u0[i]) / e[i];
+      if (t > 0.0 && t < 1.0) ts[n++] = t;
+    }
+  }
+  ts[n++] = 1.0;
+  for (int k = 2; k + 1 < n; ++k) {  // Insertion sort of the breakpoints ts[1 .. n-2].
+    for (int m = k; m > 1 && ts[m - 1] > ts[m]; --m) std::swap(ts[m - 1], ts[m]);
+  }
+  double best = kInf;
+  for (int k = 0; k + 1 < n; ++k) {
+    const double ta = ts[k], tb = ts[k + 1];
+    const double tm = 0.5 * (ta + tb);
+    double qa = 0.0, qb = 0.0;  // g = qa t^2 + qb t + const on [ta, tb].
+    double off[3];
+    bool active[3];
+    for (int i = 0; i < 3; ++i) {
+      const double x = u0[i] + tm * e[i];
+      active[i] = x > h[i] || x < -h[i];
+      off[i] = u0[i] - (x > h[i] ? h[i] : -h[i]);
+      if (!active[i]) continue;
+      qa += e[i] * e[i];
+      qb += 2.0 * off[i] * e[i];
+    }
+    const double t = qa > 0.0 ? std::clamp(-qb / (2.0 * qa), ta, tb) : ta;
+    double g = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      if (!active[i]) continue;
+      const double v = off[i] + t * e[i];
+      g += v * v;
+    }
+    best = std::min(best, g);
+    if (best == 0.0) break;
+  }
+  return std::sqrt(best);
+}
+
+/// Largest gap of the two oriented boxes' projections on the 15 separating-axis candidates
+/// (3 + 3 face normals, 9 edge cross products): <= their distance, since projecting on a
+/// unit vector never lengthens x - y. <= 0 when no axis separates them.
+double ObbGap(const Eigen::Vector3d& ca, const Eigen::Matrix3d& ra, const Eigen::Vector3d& ha,
+              const Eigen::Vector3d& cb, const Eigen::Matrix3d& rb, const Eigen::Vector3d& hb,
+              bool edge_axes) {
+  const Eigen::Vector3d d = cb - ca;
+  double best = -kInf;
+  const auto axis = [&](const Eigen::Vector3d& l) {
+    const double pa = ha[0] * std::abs(l.dot(ra.col(0))) + ha[1] * std::abs(l.dot(ra.col(1))) +
+                      ha[2] * std::abs(l.dot(ra.col(2)));
+    const double pb = hb[0] * std::abs(l.dot(rb.col(0))) + hb[1] * std::abs(l.dot(rb.col(1))) +
+                      hb[2] * std::abs(l.dot(rb.col(2)));
+    best = std::max(best, std::abs(l.dot(d)) - pa - pb);
+  };
+  for (int i = 0; i < 3; ++i) axis(ra.col(i));
+  for (int i = 0; i < 3; ++i) axis(rb.col(i));
+  if (!edge_axes) return best;  // Any subset of axes still gives a lower bound.
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector3d l = ra.col(i).cross(rb.col(j));
+      const double norm = l.norm();
+      if (norm > 1e-6) axis(l / norm);
+    }
+  }
+  return best;
+}
+
+/// Lower bound of the distance of two placed parts: the largest of the bounds of the header
+/// comment (oriented bounding boxes; capsule against bounding box; capsule against capsule).
+double PartLowerBound(const Part& a, const Part& b) {
+  const Eigen::Matrix3d ra = a.world.linear(), rb = b.world.linear();
+  const Eigen::Vector3d ca = a.world * a.box_center, cb = b.world * b.box_center;
+  // A sphere's box adds nothing to its exact centre-to-box bound below; next to a capsule the
+  // face axes suffice (the edge axes mostly duplicate the capsule bounds).
+  const bool sphere = (a.capsule && a.cap_half == 0.0) || (b.capsule && b.cap_half == 0.0);
+  double best =
+      sphere ? -kInf : ObbGap(ca, ra, a.box_half, cb, rb, b.box_half, !a.capsule && !b.capsule);
+  Eigen::Vector3d a0, a1, b0, b1;
+  if (a.capsule) {
+    a0 = a.world.translation() + a.cap_half * ra.col(2);
+    a1 = a.world.translation() - a.cap_half * ra.col(2);
+    best = std::max(best, SegmentBoxDistance(a0, a1, cb, rb, b.box_half) - a.cap_radius);
+  }
+  if (b.capsule) {
+    b0 = b.world.translation() + b.cap_half * rb.col(2);
+    b1 = b.world.translation() - b.cap_half * rb.col(2);
+    best = std::max(best, SegmentBoxDistance(b0, b1, ca, ra, a.box_half) - b.cap_radius);
+  }
+  if (a.capsule && b.capsule) {
+    best = std::max(best, SegmentSegmentDistance(a0, a1, b0, b1) - a.cap_radius - b.cap_radius);
+  }
+  return best - kBoundSlackM;
+}
+
+/// Exact distance of two parts (<= 0 when touching).
+double ExactDistance(const Part& a, const Part& b) {
+  fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;
+  const double d =
+      fcl::distance(a.geometry.get(), a.world, b.geometry.get(), b.world, request, result);
+  if (d <= 0.0) return d;
+  // GJK can report a small positive distance for shallow contacts; confirm.
+  if (d < 1e-6) {
+    fcl::CollisionRequestd crequest;
+    fcl::CollisionResultd cresult;
+    if (fcl::collide(a.geometry.get(), a.world, b.geometry.get(), b.world, crequest, cresult) > 0) {
+      return 0.0;
+    }
+  }
+  return d;
+}
+
 void CheckFinite(const Eigen::Isometry3d& pose, const std::string& what) {
   if (!pose.matrix().allFinite()) throw CollisionSceneError(what + ": pose is not finite");
 }
@@ -126,6 +291,9 @@ Part MakePart(const Geometry& g, const Eigen::Isometry3d& origin, const std::str
       }
       part.geometry = std::make_shared<fcl::Cylinderd>(g.radius, g.length);
       part.box_half = Eigen::Vector3d(g.radius, g.radius, g.length / 2.0);
+      part.capsule = true;
+      part.cap_half = g.length / 2.0;
+      part.cap_radius = g.radius;
       break;
     }
     case Geometry::Kind::kSphere: {
@@ -134,6 +302,8 @@ Part MakePart(const Geometry& g, const Eigen::Isometry3d& origin, const std::str
       }
       part.geometry = std::make_shared<fcl::Sphered>(g.radius);
       part.box_half = Eigen::Vector3d::Constant(g.radius);
+      part.capsule = true;
+      part.cap_radius = g.radius;
       break;
     }
     case Geometry::Kind::kMesh: {
@@ -584,34 +754,22 @@ struct CollisionScene::Impl {
     return report;
   }
 
-  /// Exact distance of two parts (<= 0 when touching).
-  static double Distance(const Part& a, const Part& b) {
-    fcl::DistanceRequestd request;
-    fcl::DistanceResultd result;
-    const double d =
-        fcl::distance(a.geometry.get(), a.world, b.geometry.get(), b.world, request, result);
-    if (d <= 0.0) return d;
-    // GJK can report a small positive distance for shallow contacts; confirm.
-    if (d < 1e-6) {
-      fcl::CollisionRequestd crequest;
-      fcl::CollisionResultd cresult;
-      if (fcl::collide(a.geometry.get(), a.world, b.geometry.get(), b.world, crequest, cresult) >
-          0) {
-        return 0.0;
-      }
-    }
-    return d;
-  }
+  static double Distance(const Part& a, const Part& b) { return ExactDistance(a, b); }
 
-  /// Lower bound of the distance of two bodies: box gaps for far parts, exact otherwise.
-  static double ClearanceBound(const Body& a, const Body& b) {
+  /// Lower bound of the distance of two bodies: box gaps for far parts, the analytic bound
+  /// (PartLowerBound) for near ones, and the exact FCL distance where that bound is below
+  /// the resolution (so a pair is reported closer than it only on an exact distance).
+  double ClearanceBound(const Body& a, const Body& b) const {
     const double body_gap = BoxGap(a, b);
     if (body_gap > kExactDistanceBelowM) return body_gap;
+    const double eps = options.motion_clearance_m;
     double best = kInf;
     for (const Part& pa : a.parts) {
       for (const Part& pb : b.parts) {
         const double gap = BoxGap(pa, pb);
-        best = std::min(best, gap > kExactDistanceBelowM ? gap : Distance(pa, pb));
+        double d = gap > kExactDistanceBelowM ? gap : std::max(gap, PartLowerBound(pa, pb));
+        if (d < eps) d = Distance(pa, pb);
+        best = std::min(best, d);
         if (best <= 0.0) return best;
       }
     }
@@ -781,6 +939,20 @@ Geometry SphereShape(double radius_m, const Eigen::Isometry3d& pose) {
   g.radius = radius_m;
   g.origin = pose;
   return g;
+}
+
+double ShapeDistanceLowerBound(const Geometry& a, const Geometry& b) {
+  const Part pa = MakePart(a, a.origin, "shape a"), pb = MakePart(b, b.origin, "shape b");
+  pa.Place(Eigen::Isometry3d::Identity());
+  pb.Place(Eigen::Isometry3d::Identity());
+  return PartLowerBound(pa, pb);
+}
+
+double ShapeDistance(const Geometry& a, const Geometry& b) {
+  const Part pa = MakePart(a, a.origin, "shape a"), pb = MakePart(b, b.origin, "shape b");
+  pa.Place(Eigen::Isometry3d::Identity());
+  pb.Place(Eigen::Isometry3d::Identity());
+  return ExactDistance(pa, pb);
 }
 
 Geometry MeshShape(std::shared_ptr<const TriangleMesh> mesh, const Eigen::Isometry3d& pose) {

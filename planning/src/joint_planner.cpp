@@ -27,6 +27,7 @@
 #include <bit>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <sstream>
 
 namespace robosched::planning {
@@ -72,21 +73,57 @@ class SceneValidityChecker final : public ob::StateValidityChecker {
   int dof_;
 };
 
+/// Answers of CollisionScene::CheckMotion during one plan, by the exact bits of both ends.
+/// The check is a deterministic function of (scene, q0, q1), so a repeated query (the
+/// simplifier retries the same vertex pairs; the final path check repeats the planner's and
+/// simplifier's edges) takes the stored answer: the same result as recomputing it. A free
+/// answer holds for the whole straight segment, so it also answers the reversed segment.
+class MotionMemo {
+ public:
+  struct Answer {
+    bool collision = false;
+    double last_free_fraction = 1.0;
+  };
+  explicit MotionMemo(const CollisionScene& scene) : scene_(scene) {}
+
+  Answer Check(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    std::vector<double> key = Key(a, b);
+    if (const auto it = answers_.find(key); it != answers_.end()) return it->second;
+    if (const auto it = answers_.find(Key(b, a)); it != answers_.end() && !it->second.collision) {
+      return it->second;
+    }
+    const MotionReport r = scene_.CheckMotion(a, b);
+    const Answer answer{r.collision, r.collision ? r.last_free_fraction : 1.0};
+    answers_.emplace(std::move(key), answer);
+    return answer;
+  }
+
+ private:
+  static std::vector<double> Key(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    std::vector<double> key(a.data(), a.data() + a.size());
+    key.insert(key.end(), b.data(), b.data() + b.size());
+    return key;
+  }
+  const CollisionScene& scene_;
+  std::map<std::vector<double>, Answer> answers_;  // No NaNs in valid states: a strict order.
+};
+
 /// CollisionScene::CheckMotion: continuous, the same check the final path gets.
 class SceneMotionValidator final : public ob::MotionValidator {
  public:
-  SceneMotionValidator(const ob::SpaceInformationPtr& si, const CollisionScene& scene)
-      : ob::MotionValidator(si), scene_(scene), dof_(scene.robot().dof()) {}
+  SceneMotionValidator(const ob::SpaceInformationPtr& si, const CollisionScene& scene,
+                       MotionMemo* memo)
+      : ob::MotionValidator(si), dof_(scene.robot().dof()), memo_(memo) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = !scene_.CheckMotion(ToVector(s1, dof_), ToVector(s2, dof_)).collision;
+    const bool ok = !memo_->Check(ToVector(s1, dof_), ToVector(s2, dof_)).collision;
     (ok ? valid_ : invalid_)++;
     return ok;
   }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& last_valid) const override {
-    const MotionReport r = scene_.CheckMotion(ToVector(s1, dof_), ToVector(s2, dof_));
+    const MotionMemo::Answer r = memo_->Check(ToVector(s1, dof_), ToVector(s2, dof_));
     if (!r.collision) {
       valid_++;
       return true;
@@ -100,8 +137,8 @@ class SceneMotionValidator final : public ob::MotionValidator {
   }
 
  private:
-  const CollisionScene& scene_;
   int dof_;
+  MotionMemo* memo_;
 };
 
 /// PRM whose solve() runs in the calling thread (OMPL's PRM::solve starts a second thread
@@ -428,7 +465,8 @@ PlanResult JointPlanner::PlanUncached(const Eigen::VectorXd& start,
   space->setBounds(bounds);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<SceneValidityChecker>(si, scene_));
-  si->setMotionValidator(std::make_shared<SceneMotionValidator>(si, scene_));
+  MotionMemo memo(scene_);
+  si->setMotionValidator(std::make_shared<SceneMotionValidator>(si, scene_, &memo));
   si->setup();
 
   ob::ScopedState<> s(space), g(space);
@@ -482,9 +520,21 @@ PlanResult JointPlanner::PlanUncached(const Eigen::VectorXd& start,
     }
     simplifier.reduceVertices(path);
   }
+  // The final check: every segment continuous-checked (CheckMotion), taking the answers of
+  // the identical checks made while planning and simplifying.
+  const auto path_free = [&](const std::vector<Eigen::VectorXd>& p) {
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+      if (memo.Check(p[i], p[i + 1]).collision) return false;
+    }
+    return true;
+  };
   std::vector<Eigen::VectorXd> waypoints = to_waypoints(path);
-  if (scene_.CheckPath(waypoints).collision) waypoints = raw;  // Never expected; be safe.
-  if (scene_.CheckPath(waypoints).collision) {
+  bool free = path_free(waypoints);
+  if (!free) {  // Never expected; be safe.
+    waypoints = raw;
+    free = path_free(waypoints);
+  }
+  if (!free) {
     result.status = PlanStatus::kFailed;
     result.message = "planned path fails the continuous check";
     return result;

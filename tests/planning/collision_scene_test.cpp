@@ -288,5 +288,88 @@ TEST(CollisionSceneTest, ThirdPartyRobotsLoadWithMeshes) {
   EXPECT_EQ(loaded, 2);
 }
 
+TEST(CollisionSceneTest, AnalyticDistanceBoundNeverExceedsTheExactDistance) {
+  // The continuous check's cheap bound (capsules, oriented boxes, segment-box) against FCL's
+  // exact distance, for random boxes, cylinders and spheres in random poses.
+  std::mt19937_64 rng(11);
+  const auto uniform = [&rng](double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  };
+  const auto random_shape = [&]() {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    Eigen::Quaterniond rot(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+    if (rot.norm() < 1e-3) rot = Eigen::Quaterniond::Identity();
+    pose.linear() = rot.normalized().toRotationMatrix();
+    pose.translation() =
+        Eigen::Vector3d(uniform(-0.3, 0.3), uniform(-0.3, 0.3), uniform(-0.3, 0.3));
+    switch (rng() % 3) {
+      case 0:
+        return BoxShape(Eigen::Vector3d(uniform(0.01, 0.3), uniform(0.01, 0.3), uniform(0.01, 0.3)),
+                        pose);
+      case 1:
+        return CylinderShape(uniform(0.01, 0.15), uniform(0.01, 0.4), pose);
+      default:
+        return SphereShape(uniform(0.01, 0.15), pose);
+    }
+  };
+  int separated = 0, tight = 0, sphere_pairs = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const Geometry a = random_shape(), b = random_shape();
+    const double exact = ShapeDistance(a, b);
+    const double bound = ShapeDistanceLowerBound(a, b);
+    ASSERT_LE(bound, std::max(exact, 0.0) + 1e-7) << "trial " << trial;
+    if (exact > 0.0) {
+      ++separated;
+      if (bound > exact - 0.005) ++tight;
+      // Sphere against a sphere or a box: the bound is exact.
+      const bool sphere_a = a.kind == Geometry::Kind::kSphere;
+      const bool sphere_b = b.kind == Geometry::Kind::kSphere;
+      const bool box_or_sphere = [](const Geometry& g) {
+        return g.kind == Geometry::Kind::kBox || g.kind == Geometry::Kind::kSphere;
+      }(sphere_a ? b : a);
+      if ((sphere_a || sphere_b) && box_or_sphere) {
+        ++sphere_pairs;
+        EXPECT_NEAR(bound, exact, 1e-5) << "trial " << trial;
+      }
+    }
+  }
+  EXPECT_GT(separated, 1000);
+  EXPECT_GT(sphere_pairs, 100);
+  EXPECT_GT(tight, separated * 7 / 10);  // Useful, not only valid.
+}
+
+TEST(CollisionSceneTest, ContinuousCheckNearCylindersIsExactOnDenseSamples) {
+  // Obstacles the analytic bounds handle (cylinders, boxes, a sphere) close to the motions.
+  CollisionScene scene = TableScene();
+  scene.AddObstacle("post", CylinderShape(0.03, 0.5, At(0.45, 0.0, 0.25)));
+  scene.AddObstacle("ball", SphereShape(0.06, At(0.3, 0.3, 0.35)));
+  scene.AddObstacle("crate", BoxShape(Eigen::Vector3d(0.1, 0.1, 0.1), At(0.35, -0.35, 0.05)));
+  std::mt19937_64 rng(3);
+  const auto uniform = [&rng](double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  };
+  int free_motions = 0, colliding = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Eigen::VectorXd a = AboveTable(uniform(-1.5, 1.5)), b = AboveTable(uniform(-1.5, 1.5));
+    for (int j = 1; j < 7; ++j) {
+      a[j] += uniform(-0.4, 0.4);
+      b[j] += uniform(-0.4, 0.4);
+    }
+    if (scene.InCollision(a) || scene.InCollision(b)) continue;
+    const MotionReport r = scene.CheckMotion(a, b);
+    if (r.collision) {
+      ++colliding;
+      EXPECT_LT(r.clearance_m, scene.options().motion_clearance_m);
+      continue;
+    }
+    ++free_motions;
+    for (int k = 0; k <= 1000; ++k) {
+      ASSERT_FALSE(scene.InCollision(a + (k / 1000.0) * (b - a))) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(free_motions, 5);
+  EXPECT_GT(colliding, 5);
+}
+
 }  // namespace
 }  // namespace robosched::planning

@@ -40,14 +40,44 @@
 /// rigidly, which keeps their distance; so their distance changes by at most D_ab |s' - s|,
 /// D_ab summing |q1_j - q0_j| R_aj over the joints that move a but not b, and R_bj over those
 /// that move b but not a (the claim, applied in the common ancestor's frame).
-/// Hence if at sample s every checked pair has distance d, no pair can touch before
-/// s + d / D (D = D_b against an obstacle, D_ab for a self pair). The check steps to the smallest
-/// such s over all pairs, using exact FCL distances for close pairs and the gap between
-/// axis-aligned bounding boxes (a lower bound of the distance) for far ones. It reports a collision
-/// at the first sample where some pair is closer than `motion_clearance_m` (the resolution), so
-/// every step is at least motion_clearance_m / max D and the check ends. A free result is therefore
-/// exact (no penetration anywhere on the segment, not only at samples); a collision result is
+/// Hence if at sample s every checked pair has distance >= d, no pair can touch before
+/// s + d / D (D = D_b against an obstacle, D_ab for a self pair); any lower bound d of the
+/// distance will do. The check steps to the smallest such s over all pairs. Per pair of
+/// shapes it uses the gap between axis-aligned bounding boxes for far pairs (> 5 cm), the
+/// analytic bound below for near ones, and the exact FCL distance where that bound is below
+/// `motion_clearance_m` (the resolution). It reports a collision at the first sample where
+/// some pair's exact distance is below the resolution, so every step is at least
+/// motion_clearance_m / max D and the check ends. A free result is therefore exact (no
+/// penetration anywhere on the segment, not only at samples); a collision result is
 /// conservative: the robot came within motion_clearance_m of something.
+///
+/// Analytic lower bound (ShapeDistanceLowerBound). Claim: for shapes A, B the value
+///     L = max(L_obb, L_capA, L_capB, L_cap2) - 1e-9 m
+/// never exceeds dist(A, B) = min |x - y| over x in A, y in B. The terms:
+/// * L_obb: each shape lies in its oriented bounding box O_A, O_B (the box itself; a
+///   cylinder's box 2r x 2r x l; a mesh's local bounding box). For a unit vector u,
+///     L_u = |u . (c_B - c_A)| - sum_i hA_i |u . a_i| - sum_i hB_i |u . b_i|
+///   (box centres c, half sizes h, axes a_i, b_i) is the gap between the intervals that O_A
+///   and O_B project to on u. Projection is 1-Lipschitz (|u . (x - y)| <= |x - y|), so every
+///   x in O_A, y in O_B has |x - y| >= L_u. L_obb is the largest L_u over the face normals
+///   of both boxes and (box against box) the 9 normalized edge cross products; a subset of
+///   axes still gives a lower bound. Skipped next to a sphere (dominated by L_cap).
+/// * L_capA (A a cylinder of radius r and length l, or a sphere, l = 0): every point of A is
+///   within r of its axis segment S_A (length l; a cylinder point at height z in [-l/2, l/2]
+///   is at radial distance <= r from the axis point at z), so A lies in the capsule
+///   S_A + ball(r). For x in A pick p in S_A with |x - p| <= r; then for y in O_B,
+///   |x - y| >= |p - y| - r >= dist(S_A, O_B) - r. dist(S_A, O_B) is computed exactly: in the
+///   box frame the squared distance of the segment point u(t) = u0 + t e, t in [0, 1], is
+///   g(t) = sum_i max(0, |u_i(t)| - h_i)^2, convex and a fixed quadratic between the at most
+///   6 parameters where u_i(t) = +-h_i; its minimum is the smallest of the minima of these
+///   quadratics on their intervals. L_capB likewise.
+/// * L_cap2 (both capsules): |x - y| >= |p - q| - rA - rB >= dist(S_A, S_B) - rA - rB, with
+///   the exact segment-segment distance (minimum of a convex quadratic over [0, 1]^2,
+///   Ericson, Real-Time Collision Detection 5.1.9).
+/// The 1e-9 m margin covers floating-point rounding of these few dozen operations (the
+/// inputs are metre-sized; FCL's own GJK tolerance is 1e-6 m). Each term is a lower bound, so
+/// their maximum is one. For sphere-sphere and sphere-box pairs L is the exact distance; a
+/// unit test checks L <= the FCL distance on thousands of random shape pairs.
 ///
 /// Broadphase: world-frame axis-aligned boxes of every shape, from its local bounding box;
 /// FCL narrowphase only for pairs whose boxes overlap.
@@ -80,6 +110,12 @@ Geometry SphereShape(double radius_m,
                      const Eigen::Isometry3d& pose = Eigen::Isometry3d::Identity());
 Geometry MeshShape(std::shared_ptr<const TriangleMesh> mesh,
                    const Eigen::Isometry3d& pose = Eigen::Isometry3d::Identity());
+
+/// Exact distance (FCL) of two shapes, each placed at its `origin`; <= 0 when touching.
+double ShapeDistance(const Geometry& a, const Geometry& b);
+/// The analytic lower bound of ShapeDistance(a, b) used by the continuous check (see the
+/// file comment; meshes count as their bounding box). Never larger than the true distance.
+double ShapeDistanceLowerBound(const Geometry& a, const Geometry& b);
 
 /// Options fixed at construction.
 struct CollisionSceneOptions {
