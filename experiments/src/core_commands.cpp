@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "paper_table.hpp"
 #include "plot_script.hpp"
+#include "robosched/behaviors/json_text.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/sim/simulator.hpp"
 #include "sweep.hpp"
@@ -14,20 +15,7 @@
 namespace robosched::cli {
 namespace {
 
-std::string Json(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += fmt::format("\\u{:04x}", c);
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+std::string Json(const std::string& s) { return JsonString(s); }
 
 const char* OutcomeName(RunOutcome o) {
   switch (o) {

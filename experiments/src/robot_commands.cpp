@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "robosched/behaviors/json_text.hpp"
 #include "robosched/planning/robot_model.hpp"
 
 namespace robosched::cli {
@@ -42,33 +43,6 @@ const char* TypeName(JointType t) {
       return "fixed";
   }
   return "?";
-}
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
 }
 
 /// Joint values in radians (metres for prismatic joints), comma-separated, exactly dof().

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "robosched/behaviors/json_text.hpp"
 #include "robosched/planning/collision_scene.hpp"
 #include "robosched/planning/joint_planner.hpp"
 
@@ -387,30 +388,6 @@ struct Validator {
 };
 
 std::string Num(double v) { return fmt::format("{:.6f}", v); }
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    switch (ch) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      default:
-        if (static_cast<unsigned char>(ch) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<int>(ch));
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 }  // namespace
 
