@@ -209,7 +209,7 @@ class Engine {
   void Trace(ProcessId p, const char* event, std::string detail = {}) {
     if (!opt_.record_trace) return;
     TraceEvent e;
-    e.time = now_;
+    e.time = trace_at_ ? *trace_at_ : now_;
     if (p != kNoProcess) {
       e.process = kernel_.process(p).name;
       e.behavior = kernel_.behavior_of(p).name();
@@ -386,6 +386,10 @@ class Engine {
     while (c.next_tool < c.path->tools.size() && c.path->tools[c.next_tool].at <= upto) {
       const auto& tool = c.path->tools[c.next_tool++];
       const Pose tcp = c.path->PoseAt(tool.at);
+      // Tool commands are applied lazily; their trace events and placements carry the time
+      // the gripper really acted.
+      const SimTime when = action_start_ + SimTime::Nanoseconds(tool.at - run_from_);
+      trace_at_ = when;
       if (tool.kind == ToolCommand::Kind::kClose) {
         if (tool.object && !held_) {
           held_ = *tool.object;
@@ -398,12 +402,14 @@ class Engine {
       } else if (held_) {
         const ResourceIndex obj = *held_;
         NoteTool(tool.at, false, kernel_.resources()[obj].id);
-        kernel_.SetResourcePose(obj, Settle(p, obj, tcp * grasp_offset_, std::nullopt, false));
+        kernel_.SetResourcePose(obj,
+                                Settle(p, obj, tcp * grasp_offset_, std::nullopt, false, when));
         place_[obj] = Place::kScene;
         held_.reset();
         held_by_ = kNoProcess;
         Trace(p, "release", kernel_.resources()[obj].id);
       }
+      trace_at_.reset();
     }
   }
 
@@ -413,6 +419,7 @@ class Engine {
     Demand(c.path.has_value(), "an action starts without a path");
     mode_ = Mode::kRunning;
     action_start_ = now_;
+    run_from_ = c.progress;
     if (opt_.record_motions) BeginPiece(active_);
     Trace(active_, c.progress > 0 ? "resume" : "transition_start",
           fmt::format("transition {} at {} s of {} s", *kernel_.process(active_).current_transition,
@@ -1068,6 +1075,9 @@ class Engine {
   }
 
   void Finish() {
+    // Lazily applied tool events were written with their own (earlier) times.
+    std::stable_sort(result_.trace.begin(), result_.trace.end(),
+                     [](const TraceEvent& a, const TraceEvent& b) { return a.time < b.time; });
     result_.end_time = now_;
     SimTime last = SimTime::Zero();
     bool all_done = true;
@@ -1131,7 +1141,9 @@ class Engine {
   bool slice_running_ = false;
   bool slice_expired_ = false;
   std::map<std::string, PhysicalProperties> physics_;  ///< Per object id.
-  std::int64_t piece_from_ = 0;  ///< Path progress (ns) where the recorded task piece began.
+  std::int64_t piece_from_ = 0;      ///< Path progress (ns) where the recorded task piece began.
+  std::int64_t run_from_ = 0;        ///< Path progress (ns) when the running action (re)started.
+  std::optional<SimTime> trace_at_;  ///< Time of the trace events being written, if not now.
   bool piece_open_ = false;
 };
 

@@ -108,6 +108,31 @@ TEST(MotionRecords, TaskPiecesGraspAndReleaseTheirObject) {
   EXPECT_EQ(releases, 6);
 }
 
+TEST(MotionRecords, TraceShowsGraspsAndReleasesWhenTheGripperActed) {
+  static const Scenario sc =
+      LoadScenario((testing::SourceDir() / "experiments/scenarios/paper_setting1.yaml").string());
+  const auto policy = MakePolicy("rr", 40.0);
+  SimOptions o;
+  o.record_motions = true;
+  o.record_trace = true;
+  const RunResult r = Simulate(sc, *policy, o);
+  std::vector<std::pair<SimTime, std::string>> from_motions, from_trace;
+  for (const auto& m : r.motions) {
+    if (m.kind != MotionKind::kTask && m.kind != MotionKind::kTransfer) continue;
+    for (const auto& t : m.tools)
+      from_motions.emplace_back(t.time, (t.close ? "grasp " : "release ") + t.object);
+  }
+  SimTime last = SimTime::Zero();
+  for (const auto& e : r.trace) {
+    EXPECT_GE(e.time, last) << "trace out of time order at " << e.event;
+    last = e.time;
+    if (e.event == "grasp" || e.event == "release")
+      from_trace.emplace_back(e.time, e.event + " " + e.detail);
+  }
+  ASSERT_FALSE(from_trace.empty());
+  EXPECT_EQ(from_trace, from_motions);
+}
+
 TEST(MotionRecords, RecordingDoesNotChangeTheSchedule) {
   const RunResult a = RunPaper("rr", 40.0, false);
   const RunResult b = RunPaper("rr", 40.0, true);
