@@ -1,12 +1,25 @@
 include(GoogleTest)
 
+# The workplace's shared folder with third-party robot descriptions (never copied into the
+# repository): next to the checkout, or where this machine keeps it. Tests that need it skip
+# with a message when it is absent.
+set(ROBOSCHED_SHARED_DIR "" CACHE PATH "Folder holding robots/ (third-party URDFs for tests)")
+if(NOT ROBOSCHED_SHARED_DIR)
+  foreach(candidate "${PROJECT_SOURCE_DIR}/../shared" "/work/shared")
+    if(EXISTS "${candidate}/robots")
+      get_filename_component(ROBOSCHED_SHARED_DIR "${candidate}" ABSOLUTE)
+      break()
+    endif()
+  endforeach()
+endif()
+
 # robosched_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable registered with CTest.
 function(robosched_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main robosched_options)
   target_compile_definitions(${name} PRIVATE ROBOSCHED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             ROBOSCHED_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+                                             ROBOSCHED_SHARED_DIR="${ROBOSCHED_SHARED_DIR}")
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -134,6 +134,9 @@ TEST(Obj, TruncatedOrMalformedIsAnError) {
 }
 
 TEST(LoadMesh, ByExtensionAndRealFiles) {
+  if (!std::filesystem::exists(std::string(ROBOSCHED_SHARED_DIR) + "/robots"))
+    GTEST_SKIP() << "third-party robots not found (configure with -DROBOSCHED_SHARED_DIR=...)";
+
   const std::string kuka = std::string(ROBOSCHED_SHARED_DIR) +
                            "/robots/kuka_lwr4_bullet3/meshes_arm/convex/arm_base_convex.stl";
   const TriangleMesh stl = LoadMesh(kuka);

@@ -196,6 +196,9 @@ TEST(RobotCli, NamedLinkAndNegativeValues) {
 }
 
 TEST(RobotCli, ThirdPartyRobotWarningsGoToStderr) {
+  if (!std::filesystem::exists(std::string(ROBOSCHED_SHARED_DIR) + "/robots"))
+    GTEST_SKIP() << "third-party robots not found (configure with -DROBOSCHED_SHARED_DIR=...)";
+
   const CliRun r = Robot(std::string(ROBOSCHED_SHARED_DIR) +
                          "/robots/franka_panda_pybullet/panda.urdf --format json");
   ASSERT_EQ(r.code, 0) << r.err;

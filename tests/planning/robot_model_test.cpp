@@ -252,6 +252,9 @@ TEST(DefaultRobot, ExplicitToolAndUnknownAttachLink) {
 // ---------------------------------------------------------------- third-party robots
 
 TEST(ThirdPartyRobots, KukaLwrBullet3LoadsWithBinaryStlMeshes) {
+  if (!std::filesystem::exists(std::string(ROBOSCHED_SHARED_DIR) + "/robots"))
+    GTEST_SKIP() << "third-party robots not found (configure with -DROBOSCHED_SHARED_DIR=...)";
+
   const RobotModel r = RobotModel::LoadUrdf(SharedRobots() + "/kuka_lwr4_bullet3/kuka.urdf");
   ASSERT_EQ(r.dof(), 7);
   EXPECT_EQ(r.links().front().name, "calib_kuka_arm_base_link");
@@ -313,6 +316,9 @@ Eigen::Isometry3d PandaChainFromText(const std::string& path, const std::string&
 }
 
 TEST(ThirdPartyRobots, FrankaPandaLoadsWithObjMeshesAndPackagePaths) {
+  if (!std::filesystem::exists(std::string(ROBOSCHED_SHARED_DIR) + "/robots"))
+    GTEST_SKIP() << "third-party robots not found (configure with -DROBOSCHED_SHARED_DIR=...)";
+
   const std::string path = SharedRobots() + "/franka_panda_pybullet/panda.urdf";
   const RobotModel r = RobotModel::LoadUrdf(path);
   ASSERT_EQ(r.dof(), 9);  // 7 arm joints and two prismatic fingers (independent dofs).
