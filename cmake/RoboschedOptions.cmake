@@ -2,8 +2,11 @@
 add_library(robosched_options INTERFACE)
 target_compile_options(robosched_options INTERFACE -Wall -Wextra -Werror -Wpedantic)
 if(ROBOSCHED_SANITIZE)
+  # GCC's flow analysis under the sanitizers reports uninitialized reads inside libstdc++'s
+  # std::function/std::regex that do not exist (a known false positive of -O2 with ASan);
+  # only this build drops that one warning.
   target_compile_options(robosched_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                                     -fno-sanitize-recover=all)
+                                                     -fno-sanitize-recover=all -Wno-maybe-uninitialized)
   target_link_options(robosched_options INTERFACE -fsanitize=address,undefined)
 endif()
 
