@@ -6,13 +6,6 @@
 namespace robosched {
 namespace {
 
-Eigen::Isometry3d ToIso(const Pose& p) {
-  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
-  iso.translate(p.position);
-  iso.rotate(p.orientation);
-  return iso;
-}
-
 std::array<double, 14> Key(const Pose& a, const Pose& b) {
   return {a.position.x(),    a.position.y(),    a.position.z(),    a.orientation.w(),
           a.orientation.x(), a.orientation.y(), a.orientation.z(), b.position.x(),
@@ -39,9 +32,10 @@ double RobotMotionModel::JointTime(const Pose& from, const Pose& to) const {
   // Both ends solved from fixed seeds (the posture, then the start), so the answer does not
   // depend on which moves were asked before.
   double time = -1.0;
-  const planning::IkResult a = planning::SolveIk(*robot_, ToIso(base_inverse_ * from), posture_);
+  const planning::IkResult a =
+      planning::SolveIk(*robot_, (base_inverse_ * from).ToIsometry(), posture_);
   if (a.ok) {
-    const planning::IkResult b = planning::SolveIk(*robot_, ToIso(base_inverse_ * to), a.q);
+    const planning::IkResult b = planning::SolveIk(*robot_, (base_inverse_ * to).ToIsometry(), a.q);
     if (b.ok) {
       const Eigen::VectorXd v = robot_->velocity_limits();
       time = 0.0;

@@ -28,13 +28,6 @@ namespace {
 using planning::CollisionScene;
 using planning::Geometry;
 
-Eigen::Isometry3d ToIso(const Pose& p) {
-  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
-  iso.translate(p.position);
-  iso.rotate(p.orientation);
-  return iso;
-}
-
 /// 0.1 mm and 1 mrad: well inside what a real controller tracks.
 planning::IkOptions IkSettings() {
   planning::IkOptions o;
@@ -81,7 +74,7 @@ std::vector<std::string> GripperBodies(const planning::RobotModel& robot) {
   return out;
 }
 
-Geometry BoxOf(const WorkcellBox& b) { return planning::BoxShape(b.size_m, ToIso(b.pose)); }
+Geometry BoxOf(const WorkcellBox& b) { return planning::BoxShape(b.size_m, b.pose.ToIsometry()); }
 
 /// TCP samples of a recorded motion with their times; free moves are straight lines sampled
 /// finely enough for IK to follow them.
@@ -125,7 +118,7 @@ struct Validator {
         run(r),
         robot(std::move(rb)),
         opt(o),
-        base(ToIso(s.workcell.robot_base)),
+        base(s.workcell.robot_base.ToIsometry()),
         fixed(robot, base),
         gripper(GripperBodies(*robot)) {
     if (sc.workcell.table) {
@@ -165,7 +158,7 @@ struct Validator {
     return out;
   }
 
-  Eigen::Isometry3d ToRoot(const Pose& world) const { return base.inverse() * ToIso(world); }
+  Eigen::Isometry3d ToRoot(const Pose& world) const { return base.inverse() * world.ToIsometry(); }
 
   Eigen::VectorXd HomeConfiguration() const {
     const Eigen::VectorXd q = HomeJoints(sc, *robot);
@@ -181,7 +174,8 @@ struct Validator {
   CollisionScene SceneFor(const MotionRecord& m) const {
     CollisionScene scene = fixed;
     for (const auto& o : m.world) {
-      scene.AddObstacle(o.id, ObjectShape(o.type, o.size_m, opt.resting_contact_m, ToIso(o.pose)));
+      scene.AddObstacle(o.id,
+                        ObjectShape(o.type, o.size_m, opt.resting_contact_m, o.pose.ToIsometry()));
     }
     for (const auto& c : Contacts(m)) {
       for (const auto& g : gripper) scene.AllowCollision(g, c);
@@ -196,7 +190,7 @@ struct Validator {
         }
       }
       scene.AttachObject(m.held,
-                         ObjectShape(type, size, opt.resting_contact_m, ToIso(m.held_offset)),
+                         ObjectShape(type, size, opt.resting_contact_m, m.held_offset.ToIsometry()),
                          HeldIgnores(Contacts(m)));
     }
     return scene;
@@ -403,7 +397,8 @@ Eigen::VectorXd HomeJoints(const Scenario& sc, const planning::RobotModel& robot
   } else {
     seed = (robot.lower_limits() + robot.upper_limits()) / 2.0;
   }
-  const Eigen::Isometry3d target = ToIso(sc.workcell.robot_base).inverse() * ToIso(sc.home);
+  const Eigen::Isometry3d target =
+      sc.workcell.robot_base.ToIsometry().inverse() * sc.home.ToIsometry();
   const planning::IkResult ik = planning::SolveIk(robot, target, seed, IkSettings());
   if (!ik.ok) throw ValidationError(fmt::format("the home pose is not reachable: {}", ik.message));
   return ik.q;

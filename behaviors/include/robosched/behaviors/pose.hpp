@@ -21,6 +21,13 @@ struct Pose {
   Pose operator*(const Pose& other) const;
   /// The inverse transform.
   Pose Inverse() const;
+  /// The same transform as an Eigen isometry (for kinematics and collision libraries).
+  Eigen::Isometry3d ToIsometry() const {
+    Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
+    iso.translate(position);
+    iso.rotate(orientation);
+    return iso;
+  }
   /// Maps a point given in this frame to the parent frame.
   Eigen::Vector3d Apply(const Eigen::Vector3d& p) const { return position + orientation * p; }
 };
