@@ -15,6 +15,6 @@ target_compile_definitions(robosched PRIVATE ROBOSCHED_EXPERIMENTS_DIR="${CMAKE_
 target_link_libraries(robosched PRIVATE robosched::experiments CLI11::CLI11 robosched_options)
 
 # Command groups of later capabilities add their sources and links here.
-foreach(part robot sweep validate executor)
+foreach(part robot sweep validate executor drivers)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
 endforeach()

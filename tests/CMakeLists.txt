@@ -26,6 +26,6 @@ endfunction()
 include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/learning.cmake)
 # Each capability keeps its own list; a capability that is not built yet has no file.
-foreach(part robot collision physics sweep validate executor)
+foreach(part robot collision physics sweep validate executor drivers)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
 endforeach()
