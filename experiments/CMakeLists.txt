@@ -10,6 +10,7 @@ add_executable(robosched
   src/learn_commands.cpp
   src/main.cpp
   src/plot_script.cpp
+  src/cli_shared.cpp
 )
 target_compile_definitions(robosched PRIVATE ROBOSCHED_EXPERIMENTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(robosched PRIVATE robosched::experiments CLI11::CLI11 robosched_options)

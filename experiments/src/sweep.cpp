@@ -592,9 +592,7 @@ RunResult Sweep::Run(std::uint64_t index, const SimOptions& options) const {
 }
 
 std::string Sweep::Row(const PointParams& p, const RunResult& r) {
-  const char* outcome = r.outcome == RunOutcome::kCompleted ? "completed"
-                        : r.outcome == RunOutcome::kStuck   ? "stuck"
-                                                            : "time_limit";
+  const char* outcome = ToString(r.outcome);
   double active = 0.0, pre = 0.0;
   SimTime max_flow = SimTime::Zero();
   for (const auto& m : r.processes) {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "cli_shared.hpp"
 #include "commands.hpp"
 #include "plot_script.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
@@ -14,41 +15,6 @@
 
 namespace robosched::cli {
 namespace {
-
-/// "x,y,z,sx,sy,sz" (metres): an axis-aligned obstacle box centred at (x, y, z).
-WorkcellBox ParseObstacle(const std::string& text, std::size_t index) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("--add-obstacle",
-                                 fmt::format("'{}': '{}' is not a number", text, item));
-    }
-  }
-  if (v.size() != 6) {
-    throw CLI::ValidationError(
-        "--add-obstacle",
-        fmt::format("'{}': expected x,y,z,sx,sy,sz (6 numbers, metres), got {}", text, v.size()));
-  }
-  for (double x : v) {
-    if (!std::isfinite(x))
-      throw CLI::ValidationError("--add-obstacle", fmt::format("'{}': not finite", text));
-  }
-  if (!(v[3] > 0 && v[4] > 0 && v[5] > 0)) {
-    throw CLI::ValidationError("--add-obstacle",
-                               fmt::format("'{}': sizes sx,sy,sz must be > 0 metres", text));
-  }
-  WorkcellBox b;
-  b.id = fmt::format("obstacle_{}", index + 1);
-  b.pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
-  b.size_m = Eigen::Vector3d(v[3], v[4], v[5]);
-  return b;
-}
 
 std::string DefaultRobot() { return ExperimentsDir() + "/robots/kuka_lwr4/kuka_lwr4.urdf"; }
 

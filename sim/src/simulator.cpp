@@ -40,6 +40,20 @@ double RunResult::mean_ready_total_s() const {
   return s / static_cast<double>(processes.size());
 }
 
+const char* ToString(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::kCompleted:
+      return "completed";
+    case RunOutcome::kStuck:
+      return "stuck";
+    case RunOutcome::kTimeLimit:
+      return "time_limit";
+    case RunOutcome::kFault:
+      return "fault";
+  }
+  return "?";
+}
+
 const char* MotionKindName(MotionKind kind) {
   switch (kind) {
     case MotionKind::kTask:
@@ -89,7 +103,8 @@ struct TimedPath {
   std::vector<std::int64_t> arrive;  ///< ns from the action start when sample k is reached
   std::vector<std::int64_t> depart;  ///< ns when the robot leaves sample k (after tool dwell)
   struct Tool {
-    std::int64_t at = 0;  ///< Effect time (end of the dwell).
+    std::int64_t at = 0;     ///< Effect time (end of the dwell).
+    std::size_t sample = 0;  ///< The sample the TCP rests at meanwhile.
     ToolCommand::Kind kind = ToolCommand::Kind::kOpen;
     std::optional<ResourceIndex> object;
   };
@@ -109,7 +124,7 @@ struct TimedPath {
   }
 };
 
-enum class Place { kAbsent, kScene, kGripper, kDeployed };
+enum class Place { kAbsent, kScene, kGripper, kDeployed, kUnknown };
 
 struct ProcCtx {
   std::optional<TimedPath> path;
@@ -134,22 +149,27 @@ struct ProcCtx {
 
 enum class Mode { kIdle, kSwitching, kRunning };
 
-enum class EventKind { kArrival = 0, kRobotDone = 1, kSliceExpiry = 2 };
+/// Timers of the coordinator; robot events come from the RobotPort and are handled between
+/// arrivals and slice expiries of the same instant.
+enum class EventKind { kArrival = 0, kSliceExpiry = 2 };
 struct SimEvent {
   EventKind kind = EventKind::kArrival;
   std::size_t object = 0;        ///< kArrival: index into scenario objects.
-  std::uint64_t generation = 0;  ///< kRobotDone / kSliceExpiry: stale if it differs.
+  std::uint64_t generation = 0;  ///< kSliceExpiry: stale if it differs.
 };
 
 class Engine {
  public:
-  Engine(const Scenario& sc, const SchedulingPolicy& policy, const SimOptions& opt)
+  Engine(const Scenario& sc, const SchedulingPolicy& policy, RobotPort& robot,
+         const SimOptions& opt)
       : sc_(sc),
         policy_(policy),
         opt_(opt),
         default_motion_(sc.limits),
         motion_(opt.motion ? opt.motion : &default_motion_),
-        kernel_(MakeEntries(sc), RobotResources(sc)) {
+        kernel_(MakeEntries(sc), RobotResources(sc)),
+        robot_(robot),
+        trajectories_(robot.wants_trajectories()) {
     result_.scheduler = policy.name();
     for (const auto& a : sc.deploy_areas)
       slots_.emplace_back(static_cast<std::size_t>(a.slots), std::nullopt);
@@ -164,21 +184,35 @@ class Engine {
     const SimTime limit = SimTime::Seconds(sc_.max_time_s);
     constexpr std::size_t kMaxEvents = 50'000'000;
     std::vector<EventQueue<SimEvent>::Entry> batch;
-    while (!queue_.empty()) {
-      if (queue_.Top().time > limit || result_.events > kMaxEvents) {
+    while (true) {
+      std::optional<SimTime> timer;
+      if (!queue_.empty()) timer = queue_.Top().time;
+      // The robot's next event no later than the next timer (a real robot: wait for it).
+      const std::optional<TimedRobotEvent> robot = robot_.Next(timer);
+      if (!robot && !timer) break;
+      const SimTime t = robot ? std::max(robot->time, now_) : *timer;
+      if (t > limit || result_.events > kMaxEvents) {
         result_.outcome = RunOutcome::kTimeLimit;
         break;
       }
-      now_ = queue_.Top().time;
+      now_ = t;
       batch.clear();
       while (!queue_.empty() && queue_.Top().time == now_) batch.push_back(queue_.Pop());
       std::stable_sort(batch.begin(), batch.end(), [](const auto& a, const auto& b) {
         return static_cast<int>(a.payload.kind) < static_cast<int>(b.payload.kind);
       });
-      for (const auto& e : batch) {
+      // Phase order: arrivals, the robot's event, slice expiries.
+      std::size_t k = 0;
+      for (; k < batch.size() && batch[k].payload.kind == EventKind::kArrival; ++k) {
         ++result_.events;
-        Handle(e.payload);
+        Handle(batch[k].payload);
       }
+      if (robot) HandleRobot(robot->event);
+      for (; k < batch.size(); ++k) {
+        ++result_.events;
+        Handle(batch[k].payload);
+      }
+      if (stopped_) break;
       Dispatch();
       if (opt_.check_invariants) CheckInvariants();
     }
@@ -217,6 +251,7 @@ class Engine {
     e.event = event;
     e.detail = std::move(detail);
     result_.trace.push_back(std::move(e));
+    if (opt_.on_trace) opt_.on_trace(result_.trace.back());
   }
 
   ProcCtx& Ctx(ProcessId p) { return ctx_.at(static_cast<std::size_t>(p)); }
@@ -290,7 +325,7 @@ class Engine {
         t_ns += SimTime::Seconds(tc.kind == ToolCommand::Kind::kClose ? sc_.limits.grasp_s
                                                                       : sc_.limits.release_s)
                     .ns();
-        TimedPath::Tool tool{t_ns, tc.kind, std::nullopt};
+        TimedPath::Tool tool{t_ns, k, tc.kind, std::nullopt};
         if (refs && !tc.object.empty()) {
           auto it = refs->find(tc.object);
           if (it != refs->end()) tool.object = it->second;
@@ -361,17 +396,10 @@ class Engine {
           t.event = "arrival";
           t.detail = o.resource.id;
           result_.trace.push_back(t);
+          if (opt_.on_trace) opt_.on_trace(result_.trace.back());
         }
         break;
       }
-      case EventKind::kRobotDone:
-        if (e.generation != robot_gen_) break;
-        if (mode_ == Mode::kSwitching) {
-          StartAction();
-        } else if (mode_ == Mode::kRunning) {
-          FinishAction();
-        }
-        break;
       case EventKind::kSliceExpiry:
         if (e.generation != slice_gen_ || active_ == kNoProcess) break;
         slice_expired_ = true;
@@ -380,10 +408,27 @@ class Engine {
     }
   }
 
+  /// Applies the tool commands of the process's action that took effect by `upto` ns.
   void ApplyTools(ProcessId p, std::int64_t upto) {
     ProcCtx& c = Ctx(p);
     if (!c.path) return;
     while (c.next_tool < c.path->tools.size() && c.path->tools[c.next_tool].at <= upto) {
+      ApplyTool(p);
+    }
+  }
+
+  /// Applies the tool commands of the running command that the robot reports done.
+  void ApplyToolSteps(ProcessId p, std::size_t done) {
+    ProcCtx& c = Ctx(p);
+    if (!c.path) return;
+    while (c.next_tool < c.path->tools.size() && c.next_tool < cmd_first_tool_ + done) {
+      ApplyTool(p);
+    }
+  }
+
+  void ApplyTool(ProcessId p) {
+    ProcCtx& c = Ctx(p);
+    {
       const auto& tool = c.path->tools[c.next_tool++];
       const Pose tcp = c.path->PoseAt(tool.at);
       // Tool commands are applied lazily; their trace events and placements carry the time
@@ -413,6 +458,185 @@ class Engine {
     }
   }
 
+  // ---- the robot: commands and events -------------------------------------------------------
+  RobotCommand NewCommand(std::int64_t duration_ns) {
+    RobotCommand cmd;
+    cmd.id = next_command_++;
+    cmd.duration_ns = duration_ns;
+    return cmd;
+  }
+
+  void BeginCommand(RobotCommand cmd,
+                    std::vector<std::pair<ResourceIndex, std::string>> notes = {}) {
+    robot_cmd_ = cmd.id;
+    switch_notes_ = std::move(notes);
+    robot_.Begin(cmd, now_);
+  }
+
+  /// The rest of a task action from `from` ns as a trajectory: the TCP's samples (holding
+  /// still through each tool dwell) and the tool commands not yet applied.
+  void FillTaskCommand(RobotCommand& cmd, const TimedPath& path, std::int64_t from,
+                       std::size_t next_tool) {
+    cmd_first_tool_ = next_tool;
+    if (path.abstract) {
+      cmd.samples = {{0, tcp_}, {cmd.duration_ns, tcp_}};
+      return;
+    }
+    constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+    std::vector<std::size_t> index(path.poses.size(), kNone);
+    cmd.samples.push_back({0, path.PoseAt(from)});
+    for (std::size_t k = 0; k < path.poses.size(); ++k) {
+      if (path.arrive[k] > from) {
+        cmd.samples.push_back({path.arrive[k] - from, path.poses[k]});
+        index[k] = cmd.samples.size() - 1;
+      } else if (path.depart[k] > from) {
+        index[k] = 0;  // resting at sample k when the command starts
+      }
+      if (index[k] != kNone && path.depart[k] > std::max(path.arrive[k], from))
+        cmd.samples.push_back({path.depart[k] - from, path.poses[k]});
+    }
+    // The object each step grasps or lets go of (a release names the object then held).
+    constexpr ResourceIndex kEmpty = static_cast<ResourceIndex>(-1);
+    ResourceIndex holding = held_ && held_by_ == active_ ? *held_ : kEmpty;
+    for (std::size_t t = next_tool; t < path.tools.size(); ++t) {
+      const auto& tool = path.tools[t];
+      GripperStep step;
+      step.t_ns = std::max<std::int64_t>(0, tool.at - from);
+      step.after_sample = index[tool.sample] == kNone ? 0 : index[tool.sample];
+      step.close = tool.kind == ToolCommand::Kind::kClose;
+      if (step.close) {
+        if (tool.object && holding == kEmpty) holding = *tool.object;
+        if (tool.object) step.object = kernel_.resources()[*tool.object].id;
+      } else if (holding != kEmpty) {
+        step.object = kernel_.resources()[holding].id;
+        holding = kEmpty;
+      }
+      cmd.gripper.push_back(std::move(step));
+    }
+  }
+
+  void HandleRobot(const RobotEvent& e) {
+    ++result_.events;
+    using K = RobotEvent::Kind;
+    switch (e.kind) {
+      case K::kDone:
+        if (robot_cmd_ == 0 || e.command != robot_cmd_) break;  // stale
+        robot_cmd_ = 0;
+        if (mode_ == Mode::kSwitching) {
+          StartAction();
+        } else if (mode_ == Mode::kRunning) {
+          FinishAction();
+        }
+        break;
+      case K::kFailed:
+      case K::kStopped:
+        Fault(e);
+        break;
+      case K::kObjectSeen:
+      case K::kObjectGone:
+        Perceive(e);
+        break;
+      case K::kStarted:
+      case K::kProgress:
+        break;
+    }
+  }
+
+  /// The robot failed or stopped on its own: the run stops at a consistent point and reports
+  /// where every object is. A journal replay continues from here (RealTimeRobot).
+  void Fault(const RobotEvent& e) {
+    stopped_ = true;
+    result_.outcome = RunOutcome::kFault;
+    auto& rep = result_.report;
+    const char* what = e.kind == RobotEvent::Kind::kStopped ? "stopped" : ToString(e.fault);
+    rep.push_back(fmt::format("fault at {} s: {}: {} (robot command {}, after {} s of it)",
+                              FormatSeconds(now_), what, e.reason.empty() ? "-" : e.reason,
+                              e.command, FormatSeconds(SimTime::Nanoseconds(e.progress_ns))));
+    std::map<ResourceIndex, std::string> override_line;
+    if (active_ != kNoProcess && mode_ == Mode::kRunning) {
+      ProcCtx& c = Ctx(active_);
+      ApplyToolSteps(active_, e.gripper_done);
+      if (e.fault == FaultKind::kGrasp && c.next_tool < c.path->tools.size() &&
+          c.path->tools[c.next_tool].object) {
+        const ResourceIndex obj = *c.path->tools[c.next_tool].object;
+        if (place_[obj] == Place::kScene) place_[obj] = Place::kUnknown;
+      }
+      const std::int64_t at = std::min(c.path->duration, run_from_ + e.progress_ns);
+      rep.push_back(
+          fmt::format("{} suspended at {} s of transition {} ({} s long); the arm is stopped",
+                      kernel_.process(active_).name, FormatSeconds(SimTime::Nanoseconds(at)),
+                      *kernel_.process(active_).current_transition,
+                      FormatSeconds(SimTime::Nanoseconds(c.path->duration))));
+    } else if (active_ != kNoProcess) {
+      rep.push_back(
+          fmt::format("{}: robot moves before its next action were interrupted; the "
+                      "arm is stopped",
+                      kernel_.process(active_).name));
+      for (std::size_t i = e.gripper_done; i < switch_notes_.size(); ++i)
+        override_line[switch_notes_[i].first] = switch_notes_[i].second;
+    }
+    const auto& res = kernel_.resources();
+    for (ResourceIndex r = 0; r < res.size(); ++r) {
+      if (res[r].preemptive) continue;
+      if (auto it = override_line.find(r); it != override_line.end()) {
+        rep.push_back(it->second);
+        continue;
+      }
+      rep.push_back(Whereabouts(r));
+    }
+    for (const auto& line : rep) Trace(kNoProcess, "fault", line);
+  }
+
+  /// Where object `r` is, as the world model knows it.
+  std::string Whereabouts(ResourceIndex r) const {
+    const Resource& o = kernel_.resources()[r];
+    const Place place = r < place_.size() ? place_[r] : Place::kAbsent;
+    switch (place) {
+      case Place::kScene:
+        return fmt::format("{}: in the scene at ({:.4f}, {:.4f}, {:.4f}) m", o.id,
+                           o.pose.position.x(), o.pose.position.y(), o.pose.position.z());
+      case Place::kGripper:
+        return fmt::format("{}: in the gripper (held for {})", o.id,
+                           held_by_ == kNoProcess ? "-" : kernel_.process(held_by_).name);
+      case Place::kDeployed:
+        for (const auto& c : ctx_) {
+          if (c.deployed && c.deployed->object == r) {
+            return fmt::format("{}: in deploy slot {}[{}] (for {})", o.id,
+                               sc_.deploy_areas[c.deployed->area].id, c.deployed->slot,
+                               c.m.process);
+          }
+        }
+        return fmt::format("{}: in a deploy slot", o.id);
+      case Place::kUnknown:
+        return fmt::format(
+            "{}: unknown, needs perception (last seen at ({:.4f}, {:.4f}, "
+            "{:.4f}) m)",
+            o.id, o.pose.position.x(), o.pose.position.y(), o.pose.position.z());
+      case Place::kAbsent:
+        break;
+    }
+    return fmt::format("{}: not in the world", o.id);
+  }
+
+  /// Perception: an object was seen (at a pose) or vanished from view.
+  void Perceive(const RobotEvent& e) {
+    const auto& res = kernel_.resources();
+    for (ResourceIndex r = 0; r < res.size(); ++r) {
+      if (res[r].preemptive || res[r].id != e.object || r >= place_.size()) continue;
+      if (e.kind == RobotEvent::Kind::kObjectSeen &&
+          (place_[r] == Place::kScene || place_[r] == Place::kUnknown)) {
+        kernel_.SetResourcePose(r, e.pose);
+        place_[r] = Place::kScene;
+        Trace(kNoProcess, "seen", e.object);
+      } else if (e.kind == RobotEvent::Kind::kObjectGone && place_[r] == Place::kScene) {
+        place_[r] = Place::kUnknown;
+        Trace(kNoProcess, "gone", e.object);
+      }
+      return;
+    }
+    Trace(kNoProcess, "perception", fmt::format("{}: not an object of the scenario", e.object));
+  }
+
   void StartAction() {
     Demand(active_ != kNoProcess, "an action starts without an active process");
     ProcCtx& c = Ctx(active_);
@@ -425,8 +649,13 @@ class Engine {
           fmt::format("transition {} at {} s of {} s", *kernel_.process(active_).current_transition,
                       FormatSeconds(SimTime::Nanoseconds(c.progress)),
                       FormatSeconds(SimTime::Nanoseconds(c.path->duration))));
-    queue_.Push(now_ + SimTime::Nanoseconds(c.path->duration - c.progress),
-                SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
+    RobotCommand cmd = NewCommand(c.path->duration - c.progress);
+    if (trajectories_) {
+      cmd.label = fmt::format("task {} transition {}", kernel_.process(active_).name,
+                              *kernel_.process(active_).current_transition);
+      FillTaskCommand(cmd, *c.path, c.progress, c.next_tool);
+    }
+    BeginCommand(std::move(cmd));
     if (auto q = policy_.quantum_ns(); q && !slice_running_) {
       slice_running_ = true;
       queue_.Push(now_ + SimTime::Nanoseconds(*q),
@@ -573,6 +802,7 @@ class Engine {
     PreparePath(p);
     const Pose start = Ctx(p).path->abstract ? tcp_ : Ctx(p).path->poses.front();
     const SimTime connect = motion_->MoveDuration(tcp_, start);
+    const Pose from = tcp_;
     if (opt_.record_motions && connect > SimTime::Zero())
       RecordMove(p, MotionKind::kConnect, tcp_, start, now_, connect, SimTime::Zero(), {});
     tcp_ = start;
@@ -580,7 +810,12 @@ class Engine {
       // A gap between consecutive segments is bridged as task motion.
       result_.task_motion += connect;
       mode_ = Mode::kSwitching;
-      queue_.Push(now_ + connect, SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
+      RobotCommand cmd = NewCommand(connect.ns());
+      if (trajectories_) {
+        cmd.label = fmt::format("connect {}", kernel_.process(p).name);
+        cmd.samples = {{0, from}, {connect.ns(), start}};
+      }
+      BeginCommand(std::move(cmd));
       return;
     }
     StartAction();
@@ -606,12 +841,21 @@ class Engine {
   void Suspend(ProcessId p, bool could_continue) {
     ProcCtx& c = Ctx(p);
     if (mode_ == Mode::kRunning) {
-      c.progress += (now_ - action_start_).ns();
-      ApplyTools(p, c.progress);
+      // Stop at the next safe point; the robot says how far it got.
+      const TimedRobotEvent halted = robot_.Halt(now_);
+      robot_cmd_ = 0;
+      now_ = std::max(now_, halted.time);
+      c.progress = halted.event.kind == RobotEvent::Kind::kDone
+                       ? c.path->duration
+                       : std::min(c.path->duration, run_from_ + halted.event.progress_ns);
+      if (trajectories_ && halted.event.kind != RobotEvent::Kind::kDone) {
+        ApplyToolSteps(p, halted.event.gripper_done);
+      } else {
+        ApplyTools(p, c.progress);
+      }
       if (opt_.record_motions) EndPiece(p, c.progress);
       if (!c.path->abstract) tcp_ = c.path->PoseAt(c.progress);
       result_.task_motion += now_ - action_start_;
-      ++robot_gen_;  // cancels the pending completion
       mode_ = Mode::kIdle;
     }
     if (could_continue) {
@@ -643,6 +887,12 @@ class Engine {
     sw.from = last_dispatched_ == kNoProcess ? "" : kernel_.process(last_dispatched_).name;
     sw.to = kernel_.process(q).name;
     Pose tcp = tcp_;
+    // The whole switch is one robot command: its samples, gripper steps, and what each step
+    // leaves behind if the robot does not get to it (for a fault report).
+    std::vector<CommandSample> switch_samples;
+    std::vector<GripperStep> switch_steps;
+    std::vector<std::pair<ResourceIndex, std::string>> notes;
+    if (trajectories_) switch_samples.push_back({0, tcp_});
     // 1. Deposit an object held for another process in a free deploy slot.
     if (held_ && held_by_ != q) {
       const auto slot = FreeSlot();
@@ -661,6 +911,16 @@ class Engine {
                    SimTime::Seconds(sc_.limits.release_s), {});
         result_.motions.back().tools.push_back(
             {now_ + sw.deploy, 1, false, kernel_.resources()[*held_].id, grasp_offset_});
+      }
+      if (trajectories_) {
+        const std::string& id = kernel_.resources()[*held_].id;
+        switch_samples.push_back({move.ns(), drop});
+        switch_samples.push_back({sw.deploy.ns(), drop});
+        switch_steps.push_back({sw.deploy.ns(), switch_samples.size() - 2, false, id});
+        notes.emplace_back(*held_,
+                           fmt::format("{}: in the gripper (held for {}; its deposit in "
+                                       "{}[{}] was not done)",
+                                       id, kernel_.process(owner).name, area.id, chosen.second));
       }
       tcp = drop;
       kernel_.SetResourcePose(*held_,
@@ -693,6 +953,16 @@ class Engine {
         result_.motions.back().tools.push_back(
             {now_ + sw.deploy + sw.regrasp, 1, true, id, d.offset});
       }
+      if (trajectories_) {
+        const std::string& id = kernel_.resources()[d.object].id;
+        switch_samples.push_back({(sw.deploy + move).ns(), grasp});
+        switch_samples.push_back({(sw.deploy + sw.regrasp).ns(), grasp});
+        switch_steps.push_back(
+            {(sw.deploy + sw.regrasp).ns(), switch_samples.size() - 2, true, id});
+        notes.emplace_back(
+            d.object, fmt::format("{}: in deploy slot {}[{}] (its regrasp for {} was not done)", id,
+                                  sc_.deploy_areas[d.area].id, d.slot, sw.to));
+      }
       tcp = grasp;
       held_ = d.object;
       held_by_ = q;
@@ -722,6 +992,7 @@ class Engine {
       Trace(q, "restore", fmt::format("{} s", FormatSeconds(sw.restore)));
     c.saved_pose.reset();
     const SimTime total = sw.deploy + sw.regrasp + sw.restore;
+    if (trajectories_) switch_samples.push_back({total.ns(), target});
     result_.switch_motion += total;
     if (last_dispatched_ != kNoProcess && last_dispatched_ != q) {
       Trace(q, "switch", fmt::format("from {} ({} s)", sw.from, FormatSeconds(total)));
@@ -732,7 +1003,13 @@ class Engine {
     ++slice_gen_;
     if (total > SimTime::Zero()) {
       mode_ = Mode::kSwitching;
-      queue_.Push(now_ + total, SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
+      RobotCommand cmd = NewCommand(total.ns());
+      if (trajectories_) {
+        cmd.label = fmt::format("switch {} -> {}", sw.from.empty() ? "(none)" : sw.from, sw.to);
+        cmd.samples = std::move(switch_samples);
+        cmd.gripper = std::move(switch_steps);
+      }
+      BeginCommand(std::move(cmd), std::move(notes));
     } else {
       StartAction();
     }
@@ -1096,7 +1373,7 @@ class Engine {
     result_.total = first_ready_ < SimTime::Zero() ? SimTime::Zero() : last - first_ready_;
     if (!all_done && result_.outcome == RunOutcome::kCompleted)
       result_.outcome = RunOutcome::kStuck;
-    if (result_.outcome != RunOutcome::kCompleted) {
+    if (result_.outcome == RunOutcome::kStuck || result_.outcome == RunOutcome::kTimeLimit) {
       result_.report.push_back(
           result_.outcome == RunOutcome::kStuck
               ? fmt::format("stuck at {} s: no process can ever run again", FormatSeconds(now_))
@@ -1135,7 +1412,14 @@ class Engine {
   ProcessId held_by_ = kNoProcess;
   Pose grasp_offset_;
   Pose tcp_;
-  std::uint64_t robot_gen_ = 0;
+  RobotPort& robot_;
+  const bool trajectories_;  ///< The robot wants samples and gripper steps with commands.
+  std::uint64_t next_command_ = 1;
+  std::uint64_t robot_cmd_ = 0;     ///< The command running on the robot (0: none).
+  std::size_t cmd_first_tool_ = 0;  ///< Running task command: its first path tool.
+  /// Running switch command: what each gripper step means if it is not done.
+  std::vector<std::pair<ResourceIndex, std::string>> switch_notes_;
+  bool stopped_ = false;  ///< A fault stopped the run.
   std::uint64_t slice_gen_ = 0;
   std::uint64_t next_stamp_ = 0;
   bool slice_running_ = false;
@@ -1151,7 +1435,13 @@ class Engine {
 
 RunResult Simulate(const Scenario& scenario, const SchedulingPolicy& policy,
                    const SimOptions& options) {
-  Engine engine(scenario, policy, options);
+  SimulatedRobot robot;
+  return RunEpisode(scenario, policy, robot, options);
+}
+
+RunResult RunEpisode(const Scenario& scenario, const SchedulingPolicy& policy, RobotPort& robot,
+                     const SimOptions& options) {
+  Engine engine(scenario, policy, robot, options);
   return engine.Run();
 }
 

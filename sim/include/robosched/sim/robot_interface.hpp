@@ -26,7 +26,7 @@
 namespace robosched {
 
 /// One waypoint of a commanded TCP trajectory.
-struct TrajectorySample {
+struct CommandSample {
   std::int64_t t_ns = 0;  ///< When the TCP must reach `pose`, from the command's start.
   Pose pose;              ///< TCP pose, world frame.
 };
@@ -48,11 +48,11 @@ struct RobotCommand {
     kStop,    ///< Stop the running command at the next safe point and report stopped.
   };
   Kind kind = Kind::kFollow;
-  std::uint64_t id = 0;   ///< Unique within a run, increasing from 1; kStop: the command to stop.
-  std::string label;      ///< What it is for ("task pick#1 t0", "switch to place#2"), for logs.
+  std::uint64_t id = 0;  ///< Unique within a run, increasing from 1; kStop: the command to stop.
+  std::string label;     ///< What it is for ("task pick#1 t0", "switch to place#2"), for logs.
   std::int64_t duration_ns = 0;  ///< kFollow: samples.back().t_ns (>= every gripper step's end).
-  std::vector<TrajectorySample> samples;  ///< kFollow: at least one, times non-decreasing.
-  std::vector<GripperStep> gripper;       ///< kFollow: in time order.
+  std::vector<CommandSample> samples;  ///< kFollow: at least one, times non-decreasing.
+  std::vector<GripperStep> gripper;    ///< kFollow: in time order.
 };
 
 /// Why a command or the connection failed.
@@ -71,13 +71,13 @@ const char* ToString(FaultKind kind);
 /// What the robot reports. Copyable value.
 struct RobotEvent {
   enum class Kind {
-    kStarted,    ///< The command began moving.
-    kProgress,   ///< The TCP reached `sample` (sent at most once per sample; optional).
-    kDone,       ///< The command completed, every gripper step done.
-    kStopped,    ///< Stopped on request (or on disconnect) after `progress_ns`.
-    kFailed,     ///< The command failed after `progress_ns`: `fault`, `reason`.
-    kObjectSeen,    ///< Perception: `object` appeared or moved to `pose`.
-    kObjectGone,    ///< Perception: `object` vanished from view.
+    kStarted,     ///< The command began moving.
+    kProgress,    ///< The TCP reached `sample` (sent at most once per sample; optional).
+    kDone,        ///< The command completed, every gripper step done.
+    kStopped,     ///< Stopped on request (or on disconnect) after `progress_ns`.
+    kFailed,      ///< The command failed after `progress_ns`: `fault`, `reason`.
+    kObjectSeen,  ///< Perception: `object` appeared or moved to `pose`.
+    kObjectGone,  ///< Perception: `object` vanished from view.
   };
   Kind kind = Kind::kDone;
   std::uint64_t command = 0;     ///< The command this is about (0 for perception events).
@@ -94,8 +94,8 @@ struct RobotEvent {
 /// What the robot says when a connection opens: its protocol and where it stands, so that a
 /// restarted coordinator neither repeats nor skips a command.
 struct RobotHello {
-  int protocol = 0;           ///< Protocol version the robot speaks.
-  std::string robot;          ///< Free-form robot name.
+  int protocol = 0;             ///< Protocol version the robot speaks.
+  std::string robot;            ///< Free-form robot name.
   std::uint64_t last_done = 0;  ///< Highest command id that completed (0: none).
   /// A command that was accepted and not completed (stopped or still moving), if any.
   std::optional<std::uint64_t> active;
@@ -129,6 +129,13 @@ class RobotDriver {
   /// Closes the connection (idempotent, never throws).
   virtual void Close() noexcept = 0;
 };
+
+/// What is left of `command` after `progress_ns` of it, with its first `gripper_done` gripper
+/// steps done: the TCP pose reached then (interpolated between samples) as the first sample,
+/// the later samples and the remaining steps shifted to start at 0. Used to resume a command
+/// after a disconnect or a restart. The id and label are kept.
+RobotCommand RemainderOf(const RobotCommand& command, std::int64_t progress_ns,
+                         std::size_t gripper_done);
 
 /// The version of the command/event protocol this build speaks (docs/protocol.md).
 inline constexpr int kRobotProtocolVersion = 1;

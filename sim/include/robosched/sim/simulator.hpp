@@ -16,6 +16,7 @@
 #include "robosched/scheduler/policy.hpp"
 #include "robosched/sim/motion_model.hpp"
 #include "robosched/sim/placement.hpp"
+#include "robosched/sim/robot_port.hpp"
 #include "robosched/sim/scenario.hpp"
 #include "robosched/sim/sim_time.hpp"
 
@@ -112,7 +113,14 @@ struct PlacementRecord {
 };
 
 /// Why the run ended.
-enum class RunOutcome { kCompleted, kStuck, kTimeLimit };
+enum class RunOutcome {
+  kCompleted,
+  kStuck,
+  kTimeLimit,
+  kFault,  ///< The robot failed (or was lost); the report says where everything is.
+};
+/// "completed", "stuck", "time_limit", "fault".
+const char* ToString(RunOutcome outcome);
 
 /// The result of one episode.
 struct RunResult {
@@ -150,12 +158,21 @@ struct SimOptions {
   const MotionModel* motion = nullptr;  ///< nullptr: straight-line model from the scenario.
   /// Where released objects come to rest; nullptr keeps the released pose (no physics).
   const PlacementModel* placement = nullptr;
+  /// With record_trace: called with every trace event as it is written (live progress of an
+  /// executed run). Grasp and release events may come after later events; the final trace is
+  /// in time order.
+  std::function<void(const TraceEvent&)> on_trace;
 };
 
 /// Runs one episode of `scenario` under `policy`. Deterministic: the same inputs give the
 /// same result, bit for bit.
 RunResult Simulate(const Scenario& scenario, const SchedulingPolicy& policy,
                    const SimOptions& options = {});
+
+/// Runs one episode on `robot`: the simulated robot (Simulate) or a real one (Execute). The
+/// engine is the same; only the robot side of the event interface differs.
+RunResult RunEpisode(const Scenario& scenario, const SchedulingPolicy& policy, RobotPort& robot,
+                     const SimOptions& options = {});
 
 /// Renders the trace as CSV with header time_s,process,behavior,event,detail.
 std::string TraceToCsv(const std::vector<TraceEvent>& trace);

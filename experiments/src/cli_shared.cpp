@@ -1,0 +1,117 @@
+#include "cli_shared.hpp"
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <sstream>
+
+#include "robosched/behaviors/json_text.hpp"
+
+namespace robosched::cli {
+namespace {
+
+std::string Json(const std::string& s) { return JsonString(s); }
+const char* OutcomeName(RunOutcome o) { return ToString(o); }
+
+}  // namespace
+
+std::string PrintRun(const RunResult& r, const std::string& format) {
+  std::string out;
+  if (format == "csv") {
+    out =
+        "process,behavior,ready_s,first_active_s,terminated_s,flow_s,wait_s,ready_total_s,active_s,"
+        "preemptions\n";
+    for (const auto& p : r.processes) {
+      out += fmt::format(
+          "{},{},{},{},{},{},{},{},{},{}\n", p.process, p.behavior, FormatSeconds(p.ready),
+          FormatSeconds(p.first_active), p.finished ? FormatSeconds(p.terminated) : "",
+          p.finished ? FormatSeconds(p.flow()) : "", FormatSeconds(p.wait()),
+          FormatSeconds(p.ready_total), FormatSeconds(p.active_total), p.preemptions);
+    }
+    return out;
+  }
+  if (format == "json") {
+    out = fmt::format(
+        "{{\"scheduler\": {}, \"outcome\": \"{}\", \"total_s\": {}, \"context_switches\": {}, ",
+        Json(r.scheduler), OutcomeName(r.outcome), FormatSeconds(r.total), r.context_switches());
+    out += fmt::format(
+        "\"mean_flow_s\": {:.9f}, \"mean_wait_s\": {:.9f}, \"task_motion_s\": {}, "
+        "\"switch_motion_s\": {}, ",
+        r.mean_flow_s(), r.mean_wait_s(), FormatSeconds(r.task_motion),
+        FormatSeconds(r.switch_motion));
+    out += "\"processes\": [";
+    for (std::size_t i = 0; i < r.processes.size(); ++i) {
+      const auto& p = r.processes[i];
+      out += fmt::format(
+          "{}{{\"process\": {}, \"behavior\": {}, \"ready_s\": {}, \"first_active_s\": {}, "
+          "\"terminated_s\": {}, "
+          "\"flow_s\": {}, \"wait_s\": {}, \"ready_total_s\": {}, \"active_s\": {}, "
+          "\"preemptions\": {}, "
+          "\"finished\": {}}}",
+          i ? ", " : "", Json(p.process), Json(p.behavior), FormatSeconds(p.ready),
+          FormatSeconds(p.first_active), FormatSeconds(p.terminated), FormatSeconds(p.flow()),
+          FormatSeconds(p.wait()), FormatSeconds(p.ready_total), FormatSeconds(p.active_total),
+          p.preemptions, p.finished ? "true" : "false");
+    }
+    out += "], \"report\": [";
+    for (std::size_t i = 0; i < r.report.size(); ++i) out += (i ? ", " : "") + Json(r.report[i]);
+    out += "]}\n";
+    return out;
+  }
+  out += fmt::format("scheduler {}  outcome {}\n", r.scheduler, OutcomeName(r.outcome));
+  out += fmt::format("{:<16} {:<12} {:>10} {:>10} {:>11} {:>10} {:>10} {:>10} {:>10} {:>5}\n",
+                     "process", "behavior", "ready_s", "active1_s", "terminated", "flow_s",
+                     "wait_s", "ready_tot", "active_s", "pre");
+  for (const auto& p : r.processes) {
+    out += fmt::format(
+        "{:<16} {:<12} {:>10.3f} {:>10.3f} {:>11} {:>10} {:>10.3f} {:>10.3f} {:>10.3f} {:>5}\n",
+        p.process, p.behavior, p.ready.seconds(), p.first_active.seconds(),
+        p.finished ? fmt::format("{:.3f}", p.terminated.seconds()) : "-",
+        p.finished ? fmt::format("{:.3f}", p.flow().seconds()) : "-", p.wait().seconds(),
+        p.ready_total.seconds(), p.active_total.seconds(), p.preemptions);
+  }
+  out += fmt::format(
+      "total {:.3f} s, {} context switches, mean flow {:.3f} s, mean wait {:.3f} s, mean ready "
+      "{:.3f} s\n"
+      "robot time: task motion {:.3f} s, context-switch motion {:.3f} s\n",
+      r.total.seconds(), r.context_switches(), r.mean_flow_s(), r.mean_wait_s(),
+      r.mean_ready_total_s(), r.task_motion.seconds(), r.switch_motion.seconds());
+  return out;
+}
+
+WorkcellBox ParseObstacle(const std::string& text, std::size_t index) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw CLI::ValidationError("--add-obstacle",
+                                 fmt::format("'{}': '{}' is not a number", text, item));
+    }
+  }
+  if (v.size() != 6) {
+    throw CLI::ValidationError(
+        "--add-obstacle",
+        fmt::format("'{}': expected x,y,z,sx,sy,sz (6 numbers, metres), got {}", text, v.size()));
+  }
+  for (double x : v) {
+    if (!std::isfinite(x))
+      throw CLI::ValidationError("--add-obstacle", fmt::format("'{}': not finite", text));
+  }
+  if (!(v[3] > 0 && v[4] > 0 && v[5] > 0)) {
+    throw CLI::ValidationError("--add-obstacle",
+                               fmt::format("'{}': sizes sx,sy,sz must be > 0 metres", text));
+  }
+  WorkcellBox b;
+  b.id = fmt::format("obstacle_{}", index + 1);
+  b.pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
+  b.size_m = Eigen::Vector3d(v[3], v[4], v[5]);
+  return b;
+}
+
+}  // namespace robosched::cli
