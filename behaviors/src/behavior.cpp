@@ -32,8 +32,25 @@ const std::vector<Condition>& Behavior::StartConditions() const {
   return kNone;
 }
 
+const char* ToString(UnstablePlacementPolicy policy) {
+  switch (policy) {
+    case UnstablePlacementPolicy::kFail:
+      return "fail";
+    case UnstablePlacementPolicy::kRetry:
+      return "retry";
+    case UnstablePlacementPolicy::kContinue:
+      return "continue";
+  }
+  return "?";
+}
+
 std::string Behavior::Validate() const {
   if (name_.empty()) return "behavior has no name";
+  if (placement_policy_.on_unstable == UnstablePlacementPolicy::kRetry
+          ? placement_policy_.max_retries < 1
+          : placement_policy_.max_retries != 0) {
+    return "max_retries must be >= 1 with on_unstable_placement retry and 0 otherwise";
+  }
   if (states_.empty()) return "behavior has no states";
   if (initial_ >= states_.size()) return "initial state out of range";
   bool any_final = false;
@@ -104,6 +121,8 @@ std::size_t BehaviorBuilder::AddState(const std::string& name, bool is_final) {
 void BehaviorBuilder::SetInitial(std::size_t state) { b_.initial_ = state; }
 
 void BehaviorBuilder::AddTransition(Transition t) { b_.transitions_.push_back(std::move(t)); }
+
+void BehaviorBuilder::SetPlacementPolicy(PlacementPolicy policy) { b_.placement_policy_ = policy; }
 
 Behavior BehaviorBuilder::Build() && {
   const std::string problem = b_.Validate();

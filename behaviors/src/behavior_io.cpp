@@ -233,7 +233,9 @@ Condition ParseCondition(const YAML::Node& n, const std::string& src, const std:
 }
 
 Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
-  yaml::ExpectMap(src, root, "", {"behavior", "states", "initial", "final", "transitions"});
+  yaml::ExpectMap(src, root, "",
+                  {"behavior", "states", "initial", "final", "transitions", "on_unstable_placement",
+                   "max_retries"});
   const std::string name =
       yaml::String(src, yaml::Required(src, root, "behavior", "behavior"), "behavior");
   BehaviorBuilder builder(name);
@@ -272,6 +274,28 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
   if (finals[initial])
     yaml::Fail(src, root["initial"], "initial", "the initial state must not be final");
   builder.SetInitial(initial);
+  PlacementPolicy policy;
+  if (const YAML::Node n = root["on_unstable_placement"]) {
+    const std::string v = yaml::String(src, n, "on_unstable_placement");
+    if (v == "fail") {
+      policy.on_unstable = UnstablePlacementPolicy::kFail;
+    } else if (v == "retry") {
+      policy.on_unstable = UnstablePlacementPolicy::kRetry;
+      policy.max_retries = 1;
+    } else if (v == "continue") {
+      policy.on_unstable = UnstablePlacementPolicy::kContinue;
+    } else {
+      yaml::Fail(src, n, "on_unstable_placement",
+                 fmt::format("expected fail, retry or continue, got '{}'", v));
+    }
+  }
+  if (const YAML::Node n = root["max_retries"]) {
+    if (policy.on_unstable != UnstablePlacementPolicy::kRetry)
+      yaml::Fail(src, n, "max_retries", "only allowed with on_unstable_placement: retry");
+    policy.max_retries = yaml::Integer(src, n, "max_retries");
+    if (policy.max_retries < 1) yaml::Fail(src, n, "max_retries", "expected at least 1");
+  }
+  builder.SetPlacementPolicy(policy);
   const YAML::Node ts = yaml::Required(src, root, "transitions", "transitions");
   yaml::ExpectSequence(src, ts, "transitions");
   for (std::size_t i = 0; i < ts.size(); ++i) {
@@ -351,6 +375,12 @@ std::string SaveBehavior(const Behavior& b) {
     if (b.IsFinal(i)) finals.push_back(b.states()[i]);
   }
   out << YAML::Key << "final" << YAML::Value << YAML::Flow << finals;
+  const PlacementPolicy& policy = b.placement_policy();
+  if (policy.on_unstable != UnstablePlacementPolicy::kFail) {
+    out << YAML::Key << "on_unstable_placement" << YAML::Value << ToString(policy.on_unstable);
+    if (policy.on_unstable == UnstablePlacementPolicy::kRetry)
+      out << YAML::Key << "max_retries" << YAML::Value << policy.max_retries;
+  }
   out << YAML::Key << "transitions" << YAML::Value << YAML::BeginSeq;
   for (const auto& t : b.transitions()) {
     out << YAML::BeginMap;

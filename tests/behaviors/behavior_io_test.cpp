@@ -105,6 +105,39 @@ void ExpectSameBehavior(const Behavior& a, const Behavior& b) {
   }
 }
 
+TEST(BehaviorIo, UnstablePlacementPolicyParsesDefaultsAndRoundTrips) {
+  const Behavior plain = ParseBehavior(kSmall, "small.yaml");
+  EXPECT_EQ(plain.placement_policy().on_unstable, UnstablePlacementPolicy::kFail);
+  EXPECT_EQ(plain.placement_policy().max_retries, 0);
+  EXPECT_EQ(SaveBehavior(plain).find("on_unstable_placement"), std::string::npos);
+  const std::string body = std::string(kSmall).substr(std::string("behavior: small\n").size());
+  const Behavior retry1 =
+      ParseBehavior("behavior: r\non_unstable_placement: retry\n" + body, "r.yaml");
+  EXPECT_EQ(retry1.placement_policy().on_unstable, UnstablePlacementPolicy::kRetry);
+  EXPECT_EQ(retry1.placement_policy().max_retries, 1);
+  const Behavior retry3 =
+      ParseBehavior("behavior: r\non_unstable_placement: retry\nmax_retries: 3\n" + body, "r.yaml");
+  EXPECT_EQ(retry3.placement_policy().max_retries, 3);
+  const Behavior again = ParseBehavior(SaveBehavior(retry3), "saved.yaml");
+  EXPECT_EQ(again.placement_policy().on_unstable, UnstablePlacementPolicy::kRetry);
+  EXPECT_EQ(again.placement_policy().max_retries, 3);
+  const Behavior cont =
+      ParseBehavior("behavior: c\non_unstable_placement: continue\n" + body, "c.yaml");
+  EXPECT_EQ(cont.placement_policy().on_unstable, UnstablePlacementPolicy::kContinue);
+  EXPECT_EQ(ParseBehavior(SaveBehavior(cont), "saved.yaml").placement_policy().on_unstable,
+            UnstablePlacementPolicy::kContinue);
+  // Built in code, the policy is checked too.
+  BehaviorBuilder b("bad");
+  b.AddState("a");
+  b.AddState("b", true);
+  Transition t;
+  t.to = 1;
+  t.action.fixed_duration_s = 1.0;
+  b.AddTransition(t);
+  b.SetPlacementPolicy({UnstablePlacementPolicy::kRetry, 0});
+  EXPECT_THROW((void)std::move(b).Build(), std::invalid_argument);
+}
+
 TEST(BehaviorIo, SaveThenParseReproducesTheBehavior) {
   const Behavior a = ParseBehavior(kSmall, "small.yaml");
   ExpectSameBehavior(a, ParseBehavior(SaveBehavior(a), "saved.yaml"));
@@ -210,6 +243,22 @@ TEST(BehaviorIo, BadInputNamesFileLineAndField) {
        12, "transitions[0].action.samples[0] (t, x, y, z, qw, qx, qy, qz, gripper)[1]", "finite"},
       {"missing required field", "behavior: x\nstates: [a, b]\nfinal: b\ntransitions: []\n", 1,
        "initial", "missing required field"},
+      {"unknown unstable-placement policy",
+       "behavior: x\nstates: [a, b]\ninitial: a\nfinal: b\non_unstable_placement: ignore\n"
+       "transitions: []\n",
+       5, "on_unstable_placement", "expected fail, retry or continue, got 'ignore'"},
+      {"max_retries without retry",
+       "behavior: x\nstates: [a, b]\ninitial: a\nfinal: b\non_unstable_placement: fail\n"
+       "max_retries: 2\ntransitions: []\n",
+       6, "max_retries", "only allowed with on_unstable_placement: retry"},
+      {"max_retries below 1",
+       "behavior: x\nstates: [a, b]\ninitial: a\nfinal: b\non_unstable_placement: retry\n"
+       "max_retries: 0\ntransitions: []\n",
+       6, "max_retries", "expected at least 1"},
+      {"max_retries not an integer",
+       "behavior: x\nstates: [a, b]\ninitial: a\nfinal: b\non_unstable_placement: retry\n"
+       "max_retries: often\ntransitions: []\n",
+       6, "max_retries", "expected a number"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.what);

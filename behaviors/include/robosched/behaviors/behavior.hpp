@@ -40,6 +40,18 @@ struct Transition {
   Action action;
 };
 
+/// What a process does when an object it releases does not come to rest stably (physics only,
+/// docs/physics.md): end as failed, roll the transition back and run it again, or carry on.
+enum class UnstablePlacementPolicy { kFail, kRetry, kContinue };
+/// "fail", "retry", "continue".
+const char* ToString(UnstablePlacementPolicy policy);
+
+/// A behavior's reaction to an unstable placement. Copyable value.
+struct PlacementPolicy {
+  UnstablePlacementPolicy on_unstable = UnstablePlacementPolicy::kFail;
+  int max_retries = 0;  ///< kRetry: runs of the transition after the first (>= 1); else 0.
+};
+
 /// An immutable Mealy machine. Build with BehaviorBuilder or LoadBehavior; then const.
 class Behavior {
  public:
@@ -50,6 +62,8 @@ class Behavior {
   std::size_t initial_state() const { return initial_; }
   bool IsFinal(std::size_t state) const;
   const std::vector<Transition>& transitions() const { return transitions_; }
+  /// What a process of this behavior does when a release it makes is unstable.
+  const PlacementPolicy& placement_policy() const { return placement_policy_; }
   /// Outgoing transitions of a state in declared order (indices into transitions()).
   std::vector<std::size_t> Outgoing(std::size_t state) const;
   /// Index of a state by name, or nullopt.
@@ -69,6 +83,7 @@ class Behavior {
   std::size_t initial_ = 0;
   std::vector<bool> final_;
   std::vector<Transition> transitions_;
+  PlacementPolicy placement_policy_;
 };
 
 /// Assembles a Behavior; Build() validates and throws std::invalid_argument on a bad machine.
@@ -79,6 +94,7 @@ class BehaviorBuilder {
   std::size_t AddState(const std::string& name, bool is_final = false);
   void SetInitial(std::size_t state);
   void AddTransition(Transition t);
+  void SetPlacementPolicy(PlacementPolicy policy);
   Behavior Build() &&;
 
  private:
