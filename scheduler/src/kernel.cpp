@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cstdlib>
+#include <limits>
 
 namespace robosched {
 
@@ -40,6 +41,18 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
   for (std::size_t b = 0; b < behaviors_.size(); ++b) {
     const Behavior& beh = *behaviors_[b].behavior;
     const auto& start = beh.StartConditions();
+    // Objects a process of this behavior failed on look taken to it (a process id no live
+    // process has), so it is not started on them again.
+    constexpr ProcessId kMask = std::numeric_limits<ProcessId>::max();
+    std::vector<ResourceIndex> masked;
+    if (b < failed_on_.size()) {
+      for (ResourceIndex r = 0; r < failed_on_[b].size() && r < owners_.size(); ++r) {
+        if (failed_on_[b][r] && owners_[r] == kNoProcess) {
+          owners_[r] = kMask;
+          masked.push_back(r);
+        }
+      }
+    }
     while (behaviors_[b].instance_limit < 0 || LiveInstances(b) < behaviors_[b].instance_limit) {
       const ConditionCheck check = CheckConditions(start, kNoBindings, kNoProcess, View(), ws_);
       if (!check.ready) break;
@@ -66,6 +79,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       processes_.push_back(std::move(p));
       created.push_back(processes_.back().id);
     }
+    for (ResourceIndex r : masked) owners_[r] = kNoProcess;
   }
   return created;
 }
@@ -138,6 +152,29 @@ bool Kernel::CompleteTransition(ProcessId id) {
   }
   p.status = ProcessStatus::kTerminated;
   return true;
+}
+
+void Kernel::AbortTransition(ProcessId id) {
+  Process& p = processes_.at(static_cast<std::size_t>(id));
+  Demand(p.status != ProcessStatus::kTerminated && p.current_transition.has_value());
+  p.current_transition.reset();
+}
+
+void Kernel::FailProcess(ProcessId id, const std::vector<ResourceIndex>& not_again) {
+  Process& p = processes_.at(static_cast<std::size_t>(id));
+  Demand(p.status != ProcessStatus::kTerminated);
+  if (failed_on_.size() < behaviors_.size()) failed_on_.resize(behaviors_.size());
+  auto& failed = failed_on_[p.behavior];
+  if (failed.size() < resources_.size()) failed.resize(resources_.size(), false);
+  for (ResourceIndex r : not_again) {
+    if (r < resources_.size() && !resources_[r].preemptive) failed[r] = true;
+  }
+  for (ResourceIndex r = 0; r < resources_.size(); ++r) {
+    if (owners_[r] == id) owners_[r] = kNoProcess;
+  }
+  p.current_transition.reset();
+  p.status = ProcessStatus::kTerminated;
+  p.failed = true;
 }
 
 void Kernel::WithdrawPreemptive(ProcessId id) {

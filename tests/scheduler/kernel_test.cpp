@@ -109,6 +109,61 @@ TEST(Kernel, TerminationReleasesAndCountsApplications) {
   EXPECT_FALSE(k.AllTerminated());
 }
 
+TEST(Kernel, AbortTransitionKeepsStateAndResources) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, 1}}, Scene());
+  ASSERT_EQ(k.SpawnProcesses().size(), 1u);
+  const ProcessId p = 0;
+  k.SetStatus(p, ProcessStatus::kActive);
+  EXPECT_EQ(k.BeginTransition(p), 0u);
+  EXPECT_FALSE(k.CompleteTransition(p));
+  EXPECT_EQ(k.BeginTransition(p), 1u);  // acquires the bin
+  const std::size_t state = k.process(p).state;
+  k.AbortTransition(p);
+  EXPECT_FALSE(k.process(p).current_transition.has_value());
+  EXPECT_EQ(k.process(p).state, state);
+  EXPECT_EQ(k.owner(3), p);  // still holds the bin and its cube
+  EXPECT_EQ(k.owner(*k.Bound(p, "part")), p);
+  // The same transition begins again and completes.
+  EXPECT_EQ(k.BeginTransition(p), 1u);
+  EXPECT_TRUE(k.CompleteTransition(p));
+}
+
+TEST(Kernel, FailProcessReleasesWithoutCountingAndDoesNotRestartOnTheFailedObject) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, 1}}, Scene());
+  ASSERT_EQ(k.SpawnProcesses().size(), 1u);
+  const ProcessId p = 0;
+  const ResourceIndex part = *k.Bound(p, "part");
+  k.SetStatus(p, ProcessStatus::kActive);
+  EXPECT_EQ(k.BeginTransition(p), 0u);
+  EXPECT_FALSE(k.CompleteTransition(p));
+  EXPECT_EQ(k.BeginTransition(p), 1u);
+  k.FailProcess(p, {part});
+  EXPECT_EQ(k.process(p).status, ProcessStatus::kTerminated);
+  EXPECT_TRUE(k.process(p).failed);
+  EXPECT_FALSE(k.process(p).current_transition.has_value());
+  for (ResourceIndex r = 0; r < k.resources().size(); ++r) {
+    EXPECT_EQ(k.owner(r), kNoProcess) << k.resources()[r].id;
+    EXPECT_EQ(k.resources()[r].applied.count("pick"), 0u) << k.resources()[r].id;
+  }
+  // The next pick process takes the other red cube, never the failed one; once that one is
+  // done, nothing is left for pick.
+  const auto next = k.SpawnProcesses();
+  ASSERT_EQ(next.size(), 1u);
+  const ResourceIndex other = *k.Bound(next[0], "part");
+  EXPECT_NE(other, part);
+  EXPECT_EQ(k.owner(part), kNoProcess);  // free for other behaviors
+  k.SetStatus(next[0], ProcessStatus::kActive);
+  k.BeginTransition(next[0]);
+  k.CompleteTransition(next[0]);
+  k.BeginTransition(next[0]);
+  EXPECT_TRUE(k.CompleteTransition(next[0]));
+  EXPECT_TRUE(k.SpawnProcesses().empty());
+  EXPECT_EQ(k.owner(part), kNoProcess);
+  EXPECT_TRUE(k.AllTerminated());
+}
+
 TEST(Kernel, StatusFollowsWhoHoldsWhat) {
   const Behavior pick = Pick("pick", "red");
   Kernel k({{&pick, 0, -1}}, Scene());

@@ -31,6 +31,7 @@ struct Process {
   /// The transition whose action has begun and is not complete (running or interrupted).
   std::optional<std::size_t> current_transition;
   std::map<std::string, ResourceIndex> bindings;  ///< Condition ref -> resource.
+  bool failed = false;  ///< Terminated by FailProcess, not by reaching a final state.
 };
 
 /// The process table and resource ownership. Not copyable (behaviors are referenced).
@@ -80,6 +81,14 @@ class Kernel {
   /// it holds and the applied-behavior count of its objects is incremented. Returns true when
   /// the process terminated.
   bool CompleteTransition(ProcessId id);
+  /// Rolls the current transition back: the process stays in its state with no transition
+  /// begun and keeps what it holds, so that the next BeginTransition starts an action afresh.
+  void AbortTransition(ProcessId id);
+  /// Ends a live process as failed: it releases everything it holds without counting its
+  /// behavior as applied to its objects. Its behavior is not started again on the objects in
+  /// `not_again` (SpawnProcesses skips them for that behavior; other behaviors may use them),
+  /// so a failure that would repeat does not restart without end.
+  void FailProcess(ProcessId id, const std::vector<ResourceIndex>& not_again = {});
   /// Withdraws the preemptive resources (arm, gripper) of a process.
   void WithdrawPreemptive(ProcessId id);
   /// Resources a process holds, in index order.
@@ -101,6 +110,7 @@ class Kernel {
   std::vector<ProcessId> owners_;
   std::vector<Process> processes_;
   std::vector<int> instances_created_;
+  std::vector<std::vector<bool>> failed_on_;  ///< [behavior][resource]: a process of it failed.
   mutable StatusWorkspace ws_;
 };
 
