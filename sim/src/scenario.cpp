@@ -157,7 +157,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     yaml::ExpectSequence(src, d, "deploy_areas");
     for (std::size_t i = 0; i < d.size(); ++i) {
       const std::string f = fmt::format("deploy_areas[{}]", i);
-      yaml::ExpectMap(src, d[i], f, {"id", "pose", "slots", "pitch_m", "stack"});
+      yaml::ExpectMap(src, d[i], f, {"id", "pose", "slots", "pitch_m", "stack", "surface_z_m"});
       DeployArea a;
       a.id = yaml::String(src, yaml::Required(src, d[i], "id", f + ".id"), f + ".id");
       a.pose = yaml::ReadPose(src, yaml::Required(src, d[i], "pose", f + ".pose"), f + ".pose");
@@ -170,6 +170,8 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
         a.stack = yaml::Integer(src, d[i]["stack"], f + ".stack");
         if (a.stack < 1) yaml::Fail(src, d[i]["stack"], f + ".stack", "expected at least 1");
       }
+      if (d[i]["surface_z_m"])
+        a.surface_z_m = yaml::Number(src, d[i]["surface_z_m"], f + ".surface_z_m");
       s.deploy_areas.push_back(a);
     }
   }

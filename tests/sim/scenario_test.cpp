@@ -44,6 +44,18 @@ TEST(Scenario, LoadsThePaperSetting) {
   EXPECT_NEAR(std::abs(s.home.orientation.x()), 1.0, 1e-12);
 }
 
+TEST(Scenario, DeployAreaStackAndSurface) {
+  const Scenario s = testing::ScenarioFromText(
+      "jobs:\n  - {id: A, burst_s: 1}\ndeploy_areas:\n  - {id: d, pose: {position: [0, 0, 0.04]}, "
+      "stack: 3, surface_z_m: 0.01}\n  - {id: e, pose: {position: [0, 0, 0.04]}}\n");
+  ASSERT_EQ(s.deploy_areas.size(), 2u);
+  EXPECT_EQ(s.deploy_areas[0].stack, 3);
+  ASSERT_TRUE(s.deploy_areas[0].surface_z_m.has_value());
+  EXPECT_DOUBLE_EQ(*s.deploy_areas[0].surface_z_m, 0.01);
+  EXPECT_EQ(s.deploy_areas[1].stack, 1);
+  EXPECT_FALSE(s.deploy_areas[1].surface_z_m.has_value());
+}
+
 TEST(Scenario, DeploySlotsAlongLocalX) {
   DeployArea a;
   a.pose = Pose::FromWxyz({1, 0, 0}, std::cos(M_PI / 4), 0, 0, std::sin(M_PI / 4));  // x -> world y
@@ -118,6 +130,12 @@ TEST(Scenario, BadInputNamesFileLineAndField) {
       {"behavior file not found", "behaviors:\n  - {file: missing.yaml}\n", 2, "behaviors[0].file",
        "not found"},
       {"NaN burst", "jobs:\n  - {id: A, burst_s: .nan}\n", 2, "jobs[0].burst_s", "finite"},
+      {"NaN deploy surface",
+       jobs + "deploy_areas:\n  - {id: d, pose: {position: [0, 0, 0]}, surface_z_m: .nan}\n", 4,
+       "deploy_areas[0].surface_z_m", "finite"},
+      {"deploy stack below 1",
+       jobs + "deploy_areas:\n  - {id: d, pose: {position: [0, 0, 0]}, stack: 0}\n", 4,
+       "deploy_areas[0].stack", "at least 1"},
       {"negative burst", "jobs:\n  - {id: A, burst_s: -3}\n", 2, "jobs[0].burst_s", ">= 0"},
       {"negative arrival", "jobs:\n  - {id: A, arrival_s: -1, burst_s: 3}\n", 2,
        "jobs[0].arrival_s", ">= 0"},

@@ -19,7 +19,11 @@ struct DeployArea {
   Pose pose;  ///< Pose of slot 0 (object pose when deposited there).
   int slots = 1;
   double pitch_m = 0.1;  ///< Distance between neighbouring slots along local x.
-  int stack = 1;         ///< Objects one slot may hold on top of each other (physics only).
+  int stack = 1;         ///< Objects one slot may hold on top of each other.
+  /// Height of the surface the slots lie on (metres). When set, an object deposited in an
+  /// empty slot rests with its lowest point there, whatever its height; unset, it goes to the
+  /// slot pose (with a placement model: onto the table top when there is a table).
+  std::optional<double> surface_z_m;
   /// World pose of an object deposited in slot i.
   Pose SlotPose(int i) const;
 };
