@@ -2,3 +2,8 @@
 robosched_add_test(physics_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/physics/placement_test.cpp
   LIBS robosched::sim)
+# Unstable placements as scheduler events (fail, retry, continue) and stacking in deploy slots.
+robosched_add_test(placement_policy_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/physics/placement_policy_test.cpp
+  LIBS robosched::sim)
+target_include_directories(placement_policy_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})

@@ -20,6 +20,12 @@ double RunResult::mean_flow_s() const {
   return s / static_cast<double>(processes.size());
 }
 
+int RunResult::failed_processes() const {
+  int n = 0;
+  for (const auto& p : processes) n += p.failed ? 1 : 0;
+  return n;
+}
+
 int RunResult::unstable_placements() const {
   int n = 0;
   for (const auto& p : placements) n += p.stable ? 0 : 1;
@@ -119,10 +125,18 @@ struct ProcCtx {
   struct Deployed {
     ResourceIndex object = 0;
     std::size_t area = 0;
-    int slot = 0;
-    Pose offset;  ///< Object pose relative to the TCP while grasped.
+    int slot = 0;  ///< Slot of the area; the object's level is its index in the slot's stack.
+    Pose offset;   ///< Object pose relative to the TCP while grasped.
   };
   std::optional<Deployed> deployed;
+  bool buried_noted = false;  ///< The "buried" trace event was written for this deposit.
+  /// Releases of the current transition that did not come to rest stably (object, reason).
+  std::vector<std::pair<ResourceIndex, std::string>> unstable;
+  /// The object this process held when its current transition started, and its grasp offset.
+  std::optional<std::pair<ResourceIndex, Pose>> held_at_start;
+  /// After a rollback: grasp this object again (at its settled pose) before the action.
+  std::optional<std::pair<ResourceIndex, Pose>> grasp_back;
+  int retries = 0;                          ///< Rollbacks of the current transition.
   std::map<std::string, Pose> frame_poses;  ///< Pose of each bound ref when it was first bound.
   std::vector<std::int64_t> nominal;        ///< Nominal duration of each transition (ns).
   std::uint64_t stamp = 0;
@@ -151,8 +165,7 @@ class Engine {
         motion_(opt.motion ? opt.motion : &default_motion_),
         kernel_(MakeEntries(sc), RobotResources(sc)) {
     result_.scheduler = policy.name();
-    for (const auto& a : sc.deploy_areas)
-      slots_.emplace_back(static_cast<std::size_t>(a.slots), std::nullopt);
+    for (const auto& a : sc.deploy_areas) slots_.emplace_back(static_cast<std::size_t>(a.slots));
     tcp_ = sc.home;
     for (const auto& o : sc.objects) physics_[o.resource.id] = o.physics;
   }
@@ -420,6 +433,10 @@ class Engine {
     mode_ = Mode::kRunning;
     action_start_ = now_;
     run_from_ = c.progress;
+    if (c.progress == 0) {
+      c.held_at_start.reset();
+      if (held_ && held_by_ == active_) c.held_at_start = std::make_pair(*held_, grasp_offset_);
+    }
     if (opt_.record_motions) BeginPiece(active_);
     Trace(active_, c.progress > 0 ? "resume" : "transition_start",
           fmt::format("transition {} at {} s of {} s", *kernel_.process(active_).current_transition,
@@ -447,6 +464,12 @@ class Engine {
     c.saved_pose.reset();
     mode_ = Mode::kIdle;
     const std::size_t t = *kernel_.process(p).current_transition;
+    // Unstable releases of this action are acted on now that it has ended.
+    if (!c.unstable.empty()) {
+      if (HandleUnstable(p)) return;                       // failed
+      if (!kernel_.process(p).current_transition) return;  // rolled back: runs again
+    }
+    c.retries = 0;
     if (kernel_.CompleteTransition(p)) {
       SetStatus(p, ProcessStatus::kTerminated);
       c.m.terminated = now_;
@@ -461,6 +484,120 @@ class Engine {
     } else {
       Trace(p, "transition_done", fmt::format("transition {}", t));
     }
+  }
+
+  // ---- unstable placements ----------------------------------------------------------------
+  /// Acts on the unstable releases of p's current transition per its behavior's policy (the
+  /// action has ended or p was just suspended). Returns true when p failed.
+  bool HandleUnstable(ProcessId p) {
+    ProcCtx& c = Ctx(p);
+    const auto unstable = std::move(c.unstable);
+    c.unstable.clear();
+    if (unstable.empty()) return false;
+    const PlacementPolicy& policy = kernel_.behavior_of(p).placement_policy();
+    if (policy.on_unstable == UnstablePlacementPolicy::kContinue) return false;
+    std::vector<std::string> what;
+    std::vector<ResourceIndex> objects;
+    for (const auto& [obj, reason] : unstable) {
+      what.push_back(fmt::format("{}: {}", kernel_.resources()[obj].id, reason));
+      objects.push_back(obj);
+    }
+    const std::size_t t = *kernel_.process(p).current_transition;
+    std::string why =
+        fmt::format("unstable placement in transition {}: {}", t, fmt::join(what, "; "));
+    if (policy.on_unstable == UnstablePlacementPolicy::kRetry) {
+      if (c.retries >= policy.max_retries) {
+        why += fmt::format(" (after {} {})", c.retries, c.retries == 1 ? "retry" : "retries");
+      } else if (const std::string blocker = RollBack(p); !blocker.empty()) {
+        why += " (" + blocker + ")";
+      } else {
+        ++c.retries;
+        ++c.m.retries;
+        Trace(p, "retry",
+              fmt::format("transition {} again ({} of {}): {}", t, c.retries, policy.max_retries,
+                          fmt::join(what, "; ")));
+        return false;
+      }
+    }
+    FailProcess(p, why, objects);
+    return true;
+  }
+
+  /// Rolls p's current transition back (retry): the process keeps its state, the frames of
+  /// objects that moved are re-bound to where they are now, and the object it held when the
+  /// transition started is grasped again before the action runs from its start. Returns why
+  /// that is impossible (nothing is changed then), or an empty string.
+  std::string RollBack(ProcessId p) {
+    ProcCtx& c = Ctx(p);
+    const bool holds = held_ && held_by_ == p;
+    if (holds && (!c.held_at_start || c.held_at_start->first != *held_))
+      return "the gripper holds an object grasped after the release: no rollback";
+    kernel_.AbortTransition(p);
+    c.path.reset();
+    c.progress = 0;
+    c.next_tool = 0;
+    c.saved_pose.reset();
+    for (const auto& [ref, r] : kernel_.process(p).bindings) {
+      const auto it = c.frame_poses.find(ref);
+      if (it != c.frame_poses.end() && !kernel_.resources()[r].preemptive)
+        it->second = kernel_.resources()[r].pose;
+    }
+    if (c.held_at_start && !holds) c.grasp_back = c.held_at_start;
+    return {};
+  }
+
+  /// Ends p as failed: an object still in the gripper for it is set down where the gripper is,
+  /// everything it holds is released (not counted as applied) and its behavior will not start
+  /// again on `objects` (the ones whose placement failed).
+  void FailProcess(ProcessId p, const std::string& why, const std::vector<ResourceIndex>& objects) {
+    ProcCtx& c = Ctx(p);
+    Demand(!c.deployed, "a failing process has a deployed object");
+    if (held_ && held_by_ == p) {
+      const ResourceIndex obj = *held_;
+      kernel_.SetResourcePose(obj, Settle(p, obj, tcp_ * grasp_offset_, std::nullopt, false));
+      place_[obj] = Place::kScene;
+      held_.reset();
+      held_by_ = kNoProcess;
+      Trace(p, "release", kernel_.resources()[obj].id);
+      c.unstable.clear();
+    }
+    SetStatus(p, ProcessStatus::kTerminated);
+    kernel_.FailProcess(p, objects);
+    c.path.reset();
+    c.progress = 0;
+    c.next_tool = 0;
+    c.saved_pose.reset();
+    c.grasp_back.reset();
+    c.m.terminated = now_;
+    c.m.failed = true;
+    c.m.failure = why;
+    Trace(p, "failed", why);
+    if (active_ == p) {
+      active_ = kNoProcess;
+      mode_ = Mode::kIdle;
+      slice_running_ = false;
+      ++slice_gen_;
+    }
+  }
+
+  /// Moves from `tcp` to `obj` and grasps it with `offset` for q (a regrasp from a deploy slot
+  /// or after a rollback), starting at `at`. Returns the time it takes; `tcp` ends at the grasp.
+  SimTime GraspAgain(ProcessId q, ResourceIndex obj, const Pose& offset, Pose& tcp, SimTime at) {
+    const Pose grasp = kernel_.resources()[obj].pose * offset.Inverse();
+    const SimTime move = motion_->MoveDuration(tcp, grasp);
+    const SimTime total = move + SimTime::Seconds(sc_.limits.grasp_s);
+    if (opt_.record_motions) {
+      const std::string& id = kernel_.resources()[obj].id;
+      RecordMove(q, MotionKind::kRegrasp, tcp, grasp, at, move,
+                 SimTime::Seconds(sc_.limits.grasp_s), {id});
+      result_.motions.back().tools.push_back({at + total, 1, true, id, offset});
+    }
+    tcp = grasp;
+    held_ = obj;
+    held_by_ = q;
+    grasp_offset_ = offset;
+    place_[obj] = Place::kGripper;
+    return total;
   }
 
   // ---- dispatch -----------------------------------------------------------------------------
@@ -494,7 +631,14 @@ class Engine {
       if (proc.status == ProcessStatus::kTerminated || proc.id == active_) continue;
       const ProcessStatus s = kernel_.EvaluateStatus(proc.id);
       if (s != Ctx(proc.id).last_status) SetStatus(proc.id, s);
-      if (s == ProcessStatus::kReady) cands.push_back(MakeCandidate(proc.id));
+      if (s != ProcessStatus::kReady) continue;
+      if (Buried(proc.id)) {
+        // Its deployed object has others on top: not dispatchable until it is on top again.
+        if (!Ctx(proc.id).buried_noted) Trace(proc.id, "buried", DescribeBuried(proc.id));
+        Ctx(proc.id).buried_noted = true;
+        continue;
+      }
+      cands.push_back(MakeCandidate(proc.id));
     }
     bool active_can_continue = false;
     if (active_ != kNoProcess) {
@@ -527,7 +671,7 @@ class Engine {
     if (chosen != kNoProcess && active_ != kNoProcess && mode_ == Mode::kRunning) {
       ApplyTools(active_, Ctx(active_).progress + (now_ - action_start_).ns());
     }
-    if (chosen != kNoProcess && held_ && held_by_ != chosen && FreeSlot() == std::nullopt) {
+    if (chosen != kNoProcess && held_ && held_by_ != chosen && FreeSlot(chosen) == std::nullopt) {
       // Nowhere to set the held object down: only its holder may use the robot.
       const ProcessId holder = held_by_;
       const bool holder_runnable = std::any_of(cands.begin(), cands.end(),
@@ -570,17 +714,28 @@ class Engine {
 
   /// The active process continues with its next transition (robot idle, no switch).
   void BeginNext(ProcessId p) {
+    ProcCtx& c = Ctx(p);
+    SimTime again = SimTime::Zero();
+    if (c.grasp_back) {
+      // A rolled-back transition: first grasp the object again where it came to rest.
+      const auto [obj, offset] = *c.grasp_back;
+      c.grasp_back.reset();
+      again = GraspAgain(p, obj, offset, tcp_, now_);
+      Trace(p, "regrasp",
+            fmt::format("{} where it came to rest ({} s)", kernel_.resources()[obj].id,
+                        FormatSeconds(again)));
+    }
     PreparePath(p);
-    const Pose start = Ctx(p).path->abstract ? tcp_ : Ctx(p).path->poses.front();
+    const Pose start = c.path->abstract ? tcp_ : c.path->poses.front();
     const SimTime connect = motion_->MoveDuration(tcp_, start);
     if (opt_.record_motions && connect > SimTime::Zero())
-      RecordMove(p, MotionKind::kConnect, tcp_, start, now_, connect, SimTime::Zero(), {});
+      RecordMove(p, MotionKind::kConnect, tcp_, start, now_ + again, connect, SimTime::Zero(), {});
     tcp_ = start;
-    if (connect > SimTime::Zero()) {
-      // A gap between consecutive segments is bridged as task motion.
-      result_.task_motion += connect;
+    if (connect + again > SimTime::Zero()) {
+      // A gap between consecutive segments (and a grasp after a rollback) is task motion.
+      result_.task_motion += connect + again;
       mode_ = Mode::kSwitching;
-      queue_.Push(now_ + connect, SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
+      queue_.Push(now_ + connect + again, SimEvent{EventKind::kRobotDone, 0, ++robot_gen_});
       return;
     }
     StartAction();
@@ -624,16 +779,104 @@ class Engine {
     slice_running_ = false;
     ++slice_gen_;
     active_ = kNoProcess;
+    // An unstable release of the interrupted action is acted on at suspension.
+    if (!c.unstable.empty() && HandleUnstable(p)) return;
     const ProcessStatus s = kernel_.EvaluateStatus(p);
     SetStatus(p, s);
   }
 
-  std::optional<std::pair<std::size_t, int>> FreeSlot() const {
+  /// Every deploy slot in the order deposits try them: empty slots first, then slots with room
+  /// on top (stacking), then full ones, each group in area and slot order. The slot holding the
+  /// deployed object of `for_process` (about to be regrasped) has no room for it.
+  std::vector<std::pair<std::size_t, int>> SlotOrder(ProcessId for_process) const {
+    std::array<std::vector<std::pair<std::size_t, int>>, 3> groups;
+    std::optional<std::pair<std::size_t, int>> own;
+    if (for_process != kNoProcess) {
+      if (const auto& d = ctx_.at(static_cast<std::size_t>(for_process)).deployed)
+        own = std::make_pair(d->area, d->slot);
+    }
     for (std::size_t a = 0; a < slots_.size(); ++a) {
-      for (std::size_t s = 0; s < slots_[a].size(); ++s) {
-        if (!slots_[a][s]) return std::make_pair(a, static_cast<int>(s));
+      const std::size_t cap = static_cast<std::size_t>(sc_.deploy_areas[a].stack);
+      for (std::size_t k = 0; k < slots_[a].size(); ++k) {
+        const auto key = std::make_pair(a, static_cast<int>(k));
+        const std::size_t n = slots_[a][k].size();
+        groups[n == 0 ? 0 : (n < cap && key != own) ? 1 : 2].push_back(key);
       }
     }
+    std::vector<std::pair<std::size_t, int>> out = groups[0];
+    out.insert(out.end(), groups[1].begin(), groups[1].end());
+    out.insert(out.end(), groups[2].begin(), groups[2].end());
+    return out;
+  }
+  bool HasRoom(std::pair<std::size_t, int> slot, ProcessId for_process) const {
+    const auto& stack = slots_[slot.first][static_cast<std::size_t>(slot.second)];
+    if (stack.empty()) return true;
+    if (for_process != kNoProcess) {
+      const auto& d = ctx_.at(static_cast<std::size_t>(for_process)).deployed;
+      if (d && d->area == slot.first && d->slot == slot.second) return false;
+    }
+    return stack.size() < static_cast<std::size_t>(sc_.deploy_areas[slot.first].stack);
+  }
+  /// The slot a deposit for a switch to `for_process` goes to without physics: the first of
+  /// SlotOrder with room.
+  std::optional<std::pair<std::size_t, int>> FreeSlot(ProcessId for_process = kNoProcess) const {
+    for (const auto& k : SlotOrder(for_process)) {
+      if (HasRoom(k, for_process)) return k;
+    }
+    return std::nullopt;
+  }
+  /// True when p's deployed object has others on top of it (it cannot be regrasped yet).
+  bool Buried(ProcessId p) const {
+    const auto& d = ctx_.at(static_cast<std::size_t>(p)).deployed;
+    if (!d) return false;
+    const auto& stack = slots_[d->area][static_cast<std::size_t>(d->slot)];
+    return !stack.empty() && stack.back() != d->object;
+  }
+  /// "X waits for its cube in deploy[0] under cube_b (deployed by Y)".
+  std::string DescribeBuried(ProcessId p) const {
+    const auto& d = *ctx_.at(static_cast<std::size_t>(p)).deployed;
+    const auto& stack = slots_[d.area][static_cast<std::size_t>(d.slot)];
+    std::vector<std::string> above;
+    bool seen = false;
+    for (ResourceIndex r : stack) {
+      if (seen) {
+        std::string owner = "nobody";
+        for (std::size_t q = 0; q < ctx_.size(); ++q) {
+          if (ctx_[q].deployed && ctx_[q].deployed->object == r)
+            owner = kernel_.process(static_cast<ProcessId>(q)).name;
+        }
+        above.push_back(fmt::format("{} (deployed by {})", kernel_.resources()[r].id, owner));
+      }
+      seen = seen || r == d.object;
+    }
+    return fmt::format("{} waits for its {} in {}[{}] under {}", kernel_.process(p).name,
+                       kernel_.resources()[d.object].id, sc_.deploy_areas[d.area].id, d.slot,
+                       fmt::join(above, ", "));
+  }
+  /// Without physics: where an object deposited in `slot` rests. Empty slot: the slot pose, or
+  /// with a surface the slot pose moved so that the object's lowest point is on it; stacked:
+  /// the slot's x, y and orientation with the lowest point on the top occupant's highest point.
+  Pose GeometricTarget(ResourceIndex obj, std::pair<std::size_t, int> slot) const {
+    const DeployArea& area = sc_.deploy_areas[slot.first];
+    Pose target = area.SlotPose(slot.second);
+    const auto& stack = slots_[slot.first][static_cast<std::size_t>(slot.second)];
+    const std::optional<double> surface = SurfaceOf(area);
+    if (stack.empty() && !surface) return target;
+    const double bottom = ShapeZRange(Shape::Box(kernel_.resources()[obj].size_m),
+                                      Pose{Eigen::Vector3d::Zero(), target.orientation})
+                              .first;
+    if (!stack.empty()) {
+      const Resource& top = kernel_.resources()[stack.back()];
+      target.position.z() = ShapeZRange(Shape::Box(top.size_m), top.pose).second - bottom;
+    } else {
+      target.position.z() = *surface - bottom;
+    }
+    return target;
+  }
+  /// The deploy area's surface: its surface_z_m, else with a placement model the table top.
+  std::optional<double> SurfaceOf(const DeployArea& area) const {
+    if (area.surface_z_m) return area.surface_z_m;
+    if (opt_.placement && sc_.workcell.table) return Table().top_z_m;
     return std::nullopt;
   }
 
@@ -643,22 +886,26 @@ class Engine {
     sw.from = last_dispatched_ == kNoProcess ? "" : kernel_.process(last_dispatched_).name;
     sw.to = kernel_.process(q).name;
     Pose tcp = tcp_;
-    // 1. Deposit an object held for another process in a free deploy slot.
+    // 1. Deposit an object held for another process in a deploy slot with room.
     if (held_ && held_by_ != q) {
-      const auto slot = FreeSlot();
+      const auto slot = FreeSlot(q);
       Demand(slot.has_value(), "no free deploy slot");
       const ProcessId owner = held_by_;
       std::pair<std::size_t, int> chosen = *slot;
-      Pose obj_pose = sc_.deploy_areas[slot->first].SlotPose(slot->second);
+      Pose obj_pose = GeometricTarget(*held_, *slot);
       std::optional<PlacementResult> settled;
-      if (opt_.placement) std::tie(chosen, obj_pose, settled) = ChooseSlot(*held_, *slot);
+      if (opt_.placement) std::tie(chosen, obj_pose, settled) = ChooseSlot(*held_, *slot, q);
       const DeployArea& area = sc_.deploy_areas[chosen.first];
+      auto& stack = slots_[chosen.first][static_cast<std::size_t>(chosen.second)];
       const Pose drop = obj_pose * grasp_offset_.Inverse();
       const SimTime move = motion_->MoveDuration(tcp, drop);
       sw.deploy = move + SimTime::Seconds(sc_.limits.release_s);
       if (opt_.record_motions) {
+        // Stacked: the object is set down on the one below.
+        std::vector<std::string> contacts;
+        if (!stack.empty()) contacts.push_back(kernel_.resources()[stack.back()].id);
         RecordMove(owner, MotionKind::kDeploy, tcp, drop, now_, move,
-                   SimTime::Seconds(sc_.limits.release_s), {});
+                   SimTime::Seconds(sc_.limits.release_s), contacts);
         result_.motions.back().tools.push_back(
             {now_ + sw.deploy, 1, false, kernel_.resources()[*held_].id, grasp_offset_});
       }
@@ -666,11 +913,14 @@ class Engine {
       kernel_.SetResourcePose(*held_,
                               Settle(owner, *held_, obj_pose, settled, true, now_ + sw.deploy));
       place_[*held_] = Place::kDeployed;
-      slots_[chosen.first][static_cast<std::size_t>(chosen.second)] = *held_;
+      stack.push_back(*held_);
       Ctx(owner).deployed = ProcCtx::Deployed{*held_, chosen.first, chosen.second, grasp_offset_};
+      Ctx(owner).buried_noted = false;
       Trace(owner, "deploy",
-            fmt::format("{} -> {}[{}] ({} s)", kernel_.resources()[*held_].id, area.id,
-                        chosen.second, FormatSeconds(sw.deploy)));
+            fmt::format("{} -> {}[{}]{} ({} s)", kernel_.resources()[*held_].id, area.id,
+                        chosen.second,
+                        stack.size() > 1 ? fmt::format(" level {}", stack.size() - 1) : "",
+                        FormatSeconds(sw.deploy)));
       held_.reset();
       held_by_ = kNoProcess;
     }
@@ -681,28 +931,25 @@ class Engine {
     Trace(q, "active");
     // 2. Regrasp its deployed object.
     if (c.deployed) {
-      const auto& d = *c.deployed;
-      const Pose obj_pose = kernel_.resources()[d.object].pose;
-      const Pose grasp = obj_pose * d.offset.Inverse();
-      const SimTime move = motion_->MoveDuration(tcp, grasp);
-      sw.regrasp = move + SimTime::Seconds(sc_.limits.grasp_s);
-      if (opt_.record_motions) {
-        const std::string& id = kernel_.resources()[d.object].id;
-        RecordMove(q, MotionKind::kRegrasp, tcp, grasp, now_ + sw.deploy, move,
-                   SimTime::Seconds(sc_.limits.grasp_s), {id});
-        result_.motions.back().tools.push_back(
-            {now_ + sw.deploy + sw.regrasp, 1, true, id, d.offset});
-      }
-      tcp = grasp;
-      held_ = d.object;
-      held_by_ = q;
-      grasp_offset_ = d.offset;
-      place_[d.object] = Place::kGripper;
-      slots_[d.area][static_cast<std::size_t>(d.slot)].reset();
+      const auto d = *c.deployed;
+      auto& stack = slots_[d.area][static_cast<std::size_t>(d.slot)];
+      Demand(!stack.empty() && stack.back() == d.object, "regrasp of a buried object");
+      stack.pop_back();
+      sw.regrasp = GraspAgain(q, d.object, d.offset, tcp, now_ + sw.deploy);
       Trace(q, "regrasp",
-            fmt::format("{} from {}[{}] ({} s)", kernel_.resources()[d.object].id,
-                        sc_.deploy_areas[d.area].id, d.slot, FormatSeconds(sw.regrasp)));
+            fmt::format("{} from {}[{}]{} ({} s)", kernel_.resources()[d.object].id,
+                        sc_.deploy_areas[d.area].id, d.slot,
+                        stack.empty() ? "" : fmt::format(" level {}", stack.size()),
+                        FormatSeconds(sw.regrasp)));
       c.deployed.reset();
+    } else if (c.grasp_back) {
+      // Rolled back while suspended: grasp the object again where it came to rest.
+      const auto [obj, offset] = *c.grasp_back;
+      c.grasp_back.reset();
+      sw.regrasp = GraspAgain(q, obj, offset, tcp, now_ + sw.deploy);
+      Trace(q, "regrasp",
+            fmt::format("{} where it came to rest ({} s)", kernel_.resources()[obj].id,
+                        FormatSeconds(sw.regrasp)));
     }
     // 3. Restore the saved pose, or move to the first pose of the next action.
     PreparePath(q);
@@ -780,12 +1027,12 @@ class Engine {
   }
 
   /// Every object lying in the world except `skip`, as static bodies.
-  std::vector<PhysicsBody> WorldBodies(ResourceIndex skip) const {
+  std::vector<PhysicsBody> WorldBodies(ResourceIndex skip, bool deployed = true) const {
     std::vector<PhysicsBody> out;
     const auto& res = kernel_.resources();
     for (ResourceIndex r = 0; r < res.size(); ++r) {
       if (r == skip || res[r].preemptive || r >= place_.size() || !HasShape(res[r])) continue;
-      if (place_[r] != Place::kScene && place_[r] != Place::kDeployed) continue;
+      if (place_[r] != Place::kScene && (place_[r] != Place::kDeployed || !deployed)) continue;
       // An object that fell off the table lies on the floor, out of this world's reach.
       if (sc_.workcell.table && res[r].pose.position.z() < Table().top_z_m) continue;
       if (IsContainer(res[r])) {
@@ -872,7 +1119,10 @@ class Engine {
           Trace(p, "in_container", fmt::format("{} rests in {} ({})", r.id, *bin, res.reason));
         }
       }
-      if (!rec.stable) Trace(p, "unstable_placement", fmt::format("{}: {}", r.id, res.reason));
+      if (!rec.stable) {
+        Trace(p, "unstable_placement", fmt::format("{}: {}", r.id, res.reason));
+        if (!deploy && p != kNoProcess) Ctx(p).unstable.emplace_back(obj, res.reason);
+      }
     }
     result_.placements.push_back(rec);
     return rec.pose;
@@ -904,33 +1154,36 @@ class Engine {
     return std::nullopt;
   }
 
-  /// With physics: the first free slot (in order) where the object rests stably, else the
-  /// first free slot. Returns the slot, the object's pose there and the settled result.
+  /// With physics: the first slot in SlotOrder (empty before stacking) with room where the
+  /// object rests stably, else `first_free` with its geometric target. Returns the slot, the
+  /// object's pose there and the settled result.
   std::tuple<std::pair<std::size_t, int>, Pose, std::optional<PlacementResult>> ChooseSlot(
-      ResourceIndex obj, std::pair<std::size_t, int> first_free) {
+      ResourceIndex obj, std::pair<std::size_t, int> first_free, ProcessId for_process) {
     const Resource& r = kernel_.resources()[obj];
-    if (!HasShape(r)) {
-      return {first_free, sc_.deploy_areas[first_free.first].SlotPose(first_free.second),
-              std::nullopt};
-    }
+    if (!HasShape(r)) return {first_free, GeometricTarget(obj, first_free), std::nullopt};
     DeployRequest req;
-    std::vector<std::pair<std::size_t, int>> index;
-    for (std::size_t a = 0; a < slots_.size(); ++a) {
-      for (std::size_t k = 0; k < slots_[a].size(); ++k) {
-        if (slots_[a][k]) continue;
-        DeploySlot ds;
-        ds.pose = sc_.deploy_areas[a].SlotPose(static_cast<int>(k));
-        req.slots.push_back(ds);
-        index.emplace_back(a, static_cast<int>(k));
+    const auto index = SlotOrder(for_process);
+    for (const auto& [a, k] : index) {
+      DeploySlot ds;
+      ds.pose = sc_.deploy_areas[a].SlotPose(k);
+      ds.surface_z_m = SurfaceOf(sc_.deploy_areas[a]);
+      const auto& stack = slots_[a][static_cast<std::size_t>(k)];
+      // No room (full, or the slot of the object about to be regrasped): offered as full.
+      ds.max_stack = HasRoom({a, k}, for_process)
+                         ? sc_.deploy_areas[a].stack
+                         : std::max<int>(1, static_cast<int>(stack.size()));
+      for (ResourceIndex o : stack) {
+        if (HasShape(kernel_.resources()[o]))
+          ds.occupants.push_back(BodyOf(kernel_.resources()[o], false));
       }
+      req.slots.push_back(std::move(ds));
     }
     req.object = BodyOf(r, true);
     req.table = Table();
-    req.world = WorldBodies(obj);
+    req.world = WorldBodies(obj, /*deployed=*/false);  // occupants come with their slots
     const DeployChoice c = ChooseDeploySlot(*opt_.placement, req);
     if (c.found) return {index[static_cast<std::size_t>(c.slot)], c.target, c.placement};
-    return {first_free, sc_.deploy_areas[first_free.first].SlotPose(first_free.second),
-            std::nullopt};
+    return {first_free, GeometricTarget(obj, first_free), std::nullopt};
   }
 
   // ---- motion records (validation) ----------------------------------------------------------
@@ -1051,11 +1304,61 @@ class Engine {
       }
       int slots_holding = 0;
       for (const auto& area : slots_) {
-        for (const auto& s : area) slots_holding += (s && *s == r) ? 1 : 0;
+        for (const auto& stack : area) {
+          slots_holding += static_cast<int>(std::count(stack.begin(), stack.end(), r));
+        }
       }
       if ((place_[r] == Place::kDeployed) != (slots_holding == 1) || slots_holding > 1) {
         throw InvariantViolation(res[r].id + " deploy-slot bookkeeping is inconsistent");
       }
+      if (place_[r] == Place::kDeployed) {
+        // Exactly one live process has it deployed, in the slot that holds it.
+        int owners = 0;
+        for (std::size_t q = 0; q < ctx_.size(); ++q) {
+          const auto& d = ctx_[q].deployed;
+          if (!d || d->object != r) continue;
+          ++owners;
+          const auto& stack = slots_.at(d->area).at(static_cast<std::size_t>(d->slot));
+          if (std::find(stack.begin(), stack.end(), r) == stack.end())
+            throw InvariantViolation(res[r].id + " is not in the slot its process deployed it to");
+          if (kernel_.process(static_cast<ProcessId>(q)).status == ProcessStatus::kTerminated)
+            throw InvariantViolation(res[r].id + " deployed for a terminated process");
+        }
+        if (owners != 1)
+          throw InvariantViolation(fmt::format("{} deployed for {} processes", res[r].id, owners));
+      }
+    }
+    for (std::size_t a = 0; a < slots_.size(); ++a) {
+      for (std::size_t k = 0; k < slots_[a].size(); ++k) {
+        const auto& stack = slots_[a][k];
+        if (stack.size() > static_cast<std::size_t>(sc_.deploy_areas[a].stack)) {
+          throw InvariantViolation(fmt::format("{}[{}] holds {} objects, more than its stack {}",
+                                               sc_.deploy_areas[a].id, k, stack.size(),
+                                               sc_.deploy_areas[a].stack));
+        }
+        for (std::size_t i = 1; i < stack.size(); ++i) {
+          // Without physics, each object rests on the one below.
+          if (opt_.placement) break;
+          const double top =
+              ShapeZRange(Shape::Box(res[stack[i - 1]].size_m), res[stack[i - 1]].pose).second;
+          const double bottom =
+              ShapeZRange(Shape::Box(res[stack[i]].size_m), res[stack[i]].pose).first;
+          if (std::abs(top - bottom) > 1e-9) {
+            throw InvariantViolation(fmt::format("{} does not rest on {} in {}[{}]",
+                                                 res[stack[i]].id, res[stack[i - 1]].id,
+                                                 sc_.deploy_areas[a].id, k));
+          }
+        }
+      }
+    }
+    for (const auto& p : kernel_.processes()) {
+      const ProcCtx& c = Ctx(p.id);
+      if (p.status == ProcessStatus::kTerminated && (c.deployed || c.grasp_back))
+        throw InvariantViolation(p.name + " terminated with an object to grasp again");
+      if (c.m.failed != p.failed)
+        throw InvariantViolation(p.name + " failed flag differs between kernel and metrics");
+      if (p.id != active_ && p.status != ProcessStatus::kTerminated && !c.unstable.empty())
+        throw InvariantViolation(p.name + " has an unstable placement nobody acted on");
     }
     if (in_gripper > 1) throw InvariantViolation("more than one object in the gripper");
     int actives = 0;
@@ -1090,7 +1393,7 @@ class Engine {
         last = std::max(last, c.m.terminated);
       }
       if (c.m.first_active < SimTime::Zero()) c.m.first_active = c.m.finished ? c.m.ready : now_;
-      if (!c.m.finished) c.m.terminated = now_;
+      if (!c.m.finished && !c.m.failed) c.m.terminated = now_;
       result_.processes.push_back(c.m);
     }
     result_.total = first_ready_ < SimTime::Zero() ? SimTime::Zero() : last - first_ready_;
@@ -1103,6 +1406,10 @@ class Engine {
               : fmt::format("time limit reached at {} s", FormatSeconds(now_)));
       for (const auto& proc : kernel_.processes()) {
         if (proc.status == ProcessStatus::kTerminated) continue;
+        if (Buried(proc.id)) {
+          result_.report.push_back(DescribeBuried(proc.id) + ": it cannot be regrasped first");
+          continue;
+        }
         for (auto& line : kernel_.DescribeWait(proc.id)) result_.report.push_back(line);
       }
       if (held_ && FreeSlot() == std::nullopt) {
@@ -1123,7 +1430,8 @@ class Engine {
   EventQueue<SimEvent> queue_;
   std::vector<ProcCtx> ctx_;
   std::vector<Place> place_ = {Place::kScene, Place::kScene};
-  std::vector<std::vector<std::optional<ResourceIndex>>> slots_;
+  /// Per deploy area, per slot: the objects in it, bottom first (at most the area's stack).
+  std::vector<std::vector<std::vector<ResourceIndex>>> slots_;
   RunResult result_;
   SimTime now_;
   SimTime first_ready_ = SimTime::Nanoseconds(-1);

@@ -28,7 +28,8 @@ struct TraceEvent {
   std::string behavior;  ///< Behavior name, or empty.
   std::string event;     ///< created, active, transition_start, transition_done, preempted,
                          ///< slice_expired, blocked, ready, deploy, regrasp, restore, switch,
-                         ///< terminated, arrival, stuck
+                         ///< terminated, arrival, stuck, unstable_placement, retry, failed,
+                         ///< buried (docs/physics.md)
   std::string detail;
 };
 
@@ -43,7 +44,12 @@ struct ProcessMetrics {
   SimTime active_total;  ///< All time active (including its restore moves).
   SimTime blocked_total;
   int preemptions = 0;
-  bool finished = false;
+  bool finished = false;  ///< Reached a final state.
+  /// Ended without reaching a final state (an unstable placement under policy fail, or retries
+  /// exhausted); `terminated` is when, `failure` says why.
+  bool failed = false;
+  std::string failure;
+  int retries = 0;  ///< Transitions rolled back and run again after an unstable placement.
   SimTime flow() const { return terminated - ready; }    ///< Turnaround.
   SimTime wait() const { return first_active - ready; }  ///< Paper's t_wait.
 };
@@ -125,6 +131,7 @@ struct RunResult {
   std::vector<MotionRecord> motions;        ///< Empty unless SimOptions::record_motions.
   std::vector<PlacementRecord> placements;  ///< Every release, in time order.
   int unstable_placements() const;
+  int failed_processes() const;
   SimTime total;           ///< First process ready -> last terminated.
   SimTime end_time;        ///< Simulated time when the run ended.
   SimTime task_motion;     ///< Robot time spent in task actions.
