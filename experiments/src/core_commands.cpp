@@ -61,11 +61,12 @@ std::string PrintRun(const RunResult& r, const std::string& format) {
           "\"terminated_s\": {}, "
           "\"flow_s\": {}, \"wait_s\": {}, \"ready_total_s\": {}, \"active_s\": {}, "
           "\"preemptions\": {}, "
-          "\"finished\": {}}}",
+          "\"finished\": {}, \"failed\": {}, \"retries\": {}, \"failure\": {}}}",
           i ? ", " : "", Json(p.process), Json(p.behavior), FormatSeconds(p.ready),
           FormatSeconds(p.first_active), FormatSeconds(p.terminated), FormatSeconds(p.flow()),
           FormatSeconds(p.wait()), FormatSeconds(p.ready_total), FormatSeconds(p.active_total),
-          p.preemptions, p.finished ? "true" : "false");
+          p.preemptions, p.finished ? "true" : "false", p.failed ? "true" : "false", p.retries,
+          Json(p.failure));
     }
     out += "], \"report\": [";
     for (std::size_t i = 0; i < r.report.size(); ++i) out += (i ? ", " : "") + Json(r.report[i]);
@@ -80,9 +81,16 @@ std::string PrintRun(const RunResult& r, const std::string& format) {
     out += fmt::format(
         "{:<16} {:<12} {:>10.3f} {:>10.3f} {:>11} {:>10} {:>10.3f} {:>10.3f} {:>10.3f} {:>5}\n",
         p.process, p.behavior, p.ready.seconds(), p.first_active.seconds(),
-        p.finished ? fmt::format("{:.3f}", p.terminated.seconds()) : "-",
+        p.finished ? fmt::format("{:.3f}", p.terminated.seconds())
+        : p.failed ? "failed"
+                   : "-",
         p.finished ? fmt::format("{:.3f}", p.flow().seconds()) : "-", p.wait().seconds(),
         p.ready_total.seconds(), p.active_total.seconds(), p.preemptions);
+  }
+  for (const auto& p : r.processes) {
+    if (p.failed)
+      out +=
+          fmt::format("failed {} at {:.3f} s: {}\n", p.process, p.terminated.seconds(), p.failure);
   }
   out += fmt::format(
       "total {:.3f} s, {} context switches, mean flow {:.3f} s, mean wait {:.3f} s, mean ready "

@@ -156,6 +156,8 @@ void RegisterValidateCommands(CLI::App& app) {
                    p.time.seconds(), p.reason);
       }
     }
+    for (const auto& [process, failure] : report.failed_processes)
+      fmt::print("process {} failed: {}\n", process, failure);
     fmt::print("{} ok, {} replanned, {} failed; {} placements, {} unstable: {}\n", report.ok,
                report.replanned, report.failed, report.placements.size(), report.unstable,
                report.passed() ? "PASSED" : "FAILED");

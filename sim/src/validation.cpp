@@ -411,6 +411,9 @@ ValidationReport ValidateSchedule(const Scenario& scenario, const RunResult& run
   ValidationReport report = v.Run();
   report.placements = run.placements;
   report.unstable = run.unstable_placements();
+  for (const auto& p : run.processes) {
+    if (p.failed) report.failed_processes.emplace_back(p.process, p.failure);
+  }
   return report;
 }
 
@@ -453,7 +456,13 @@ std::string ValidationReportJson(const ValidationReport& r) {
     out += "}";
   }
   out += r.motions.empty() ? "],\n" : "\n  ],\n";
-  out += fmt::format("  \"unstable_placements\": {},\n  \"placements\": [", r.unstable);
+  out += fmt::format("  \"unstable_placements\": {},\n  \"failed_processes\": [", r.unstable);
+  for (std::size_t i = 0; i < r.failed_processes.size(); ++i) {
+    out += fmt::format("{}{{\"process\": {}, \"failure\": {}}}", i ? ", " : "",
+                       JsonString(r.failed_processes[i].first),
+                       JsonString(r.failed_processes[i].second));
+  }
+  out += "],\n  \"placements\": [";
   for (std::size_t i = 0; i < r.placements.size(); ++i) {
     const PlacementRecord& p = r.placements[i];
     out += i ? ",\n    " : "\n    ";

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "robosched/planning/robot_model.hpp"
@@ -76,6 +77,8 @@ struct ValidationReport {
   int ok = 0, replanned = 0, failed = 0;
   std::vector<PlacementRecord> placements;  ///< From the run (settled by physics if enabled).
   int unstable = 0;                         ///< Unstable placements.
+  /// Processes of the run that failed (ProcessMetrics::failed): name and why.
+  std::vector<std::pair<std::string, std::string>> failed_processes;
   bool passed() const { return failed == 0 && unstable == 0; }
 };
 
