@@ -269,6 +269,72 @@ TEST(UnstablePlacementPolicy, SameInputsGiveIdenticalRuns) {
   EXPECT_EQ(ProcessNamed(a, "place_tall#1").failure, ProcessNamed(b, "place_tall#1").failure);
 }
 
+// A higher-priority job arrives while place_tall carries the box on after the release (the
+// release is at sample 2 of 4): the preemption brings the lazily applied release up to date and
+// the unstable placement is acted on at the suspension.
+Scenario ToppleThenPreempt(const TempDir& dir, const std::string& policy_lines) {
+  std::string tall = PlaceTall(policy_lines);
+  const std::string from = "      tools:\n        - {sample: 2, command: open}\n";
+  tall.replace(tall.find(from), from.size(),
+               "        - [8, 0.3, -0.1, 0.3, 1, 0, 0, 0, 0]\n"
+               "        - [12, 0.3, -0.2, 0.3, 1, 0, 0, 0, 0]\n" +
+                   from);
+  dir.Write("place_tall.yaml", tall);
+  dir.Write("move_blue.yaml", kMoveBlue);
+  return LoadScenario(dir.Write("topple.yaml", R"(robot:
+  home: {position: [0.3, 0.2, 0.3]}
+  linear_speed_m_per_s: 0.1
+  angular_speed_rad_per_s: 1.0
+  grasp_s: 0.5
+  release_s: 0.25
+deploy_areas:
+  - {id: deploy, pose: {position: [0.2, -0.4, 0.025]}, slots: 1}
+behaviors:
+  - {file: place_tall.yaml, priority: 2}
+  - {file: move_blue.yaml, priority: 1}
+objects:
+  - {id: tall, type: box, size: [0.04, 0.04, 0.2], pose: {position: [0.3, 0.2, 0.1]}}
+  - {id: cube_blue, type: cube, size: [0.05, 0.05, 0.05], pose: {position: [0.6, 0.3, 0.025]},
+     features: {color: blue}, arrival_s: 9}
+scheduler: ps
+)"));
+}
+
+TEST(UnstablePlacementPolicy, ActedOnWhenTheProcessIsSuspendedAfterTheRelease) {
+  TempDir dir;
+  const BulletPlacementModel bullet;
+  {
+    const RunResult r = RunWith(ToppleThenPreempt(dir, ""), &bullet);
+    ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
+    const ProcessMetrics& tall = ProcessNamed(r, "place_tall#1");
+    const ProcessMetrics& blue = ProcessNamed(r, "move_blue#1");
+    EXPECT_TRUE(tall.failed);
+    EXPECT_TRUE(blue.finished);
+    // It fails when move_blue takes the robot, not when its own action would have ended.
+    EXPECT_EQ(tall.terminated, blue.first_active);
+    EXPECT_EQ(Count(r, "place_tall#1", "preempted"), 1);
+  }
+  {
+    const RunResult r =
+        RunWith(ToppleThenPreempt(dir, "on_unstable_placement: retry\nmax_retries: 1\n"), &bullet);
+    ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
+    const ProcessMetrics& tall = ProcessNamed(r, "place_tall#1");
+    EXPECT_EQ(tall.retries, 1);
+    EXPECT_TRUE(tall.failed);
+    EXPECT_TRUE(ProcessNamed(r, "move_blue#1").finished);
+    // Rolled back at the suspension; the switch back grasps the box again where it lies and
+    // restores to the start of transition 1 (not to the pose saved at the preemption).
+    EXPECT_EQ(Count(r, "place_tall#1", "retry"), 1);
+    EXPECT_EQ(Count(r, "place_tall#1", "regrasp"), 1);
+    EXPECT_EQ(Count(r, "place_tall#1", "resume"), 0);
+    bool regrasp_in_switch = false;
+    for (const auto& sw : r.switches)
+      regrasp_in_switch =
+          regrasp_in_switch || (sw.to == "place_tall#1" && sw.regrasp > SimTime::Zero());
+    EXPECT_TRUE(regrasp_in_switch);
+  }
+}
+
 // ---- stacking in deploy slots ----------------------------------------------------------------
 
 // Grasps a part at (0.5, y) and carries it 10 cm along +x in 10 s (1 cm per second), opening at
@@ -460,6 +526,70 @@ TEST(DeployStacking, StackOneNeverStacks) {
   ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
   for (const auto& e : r.trace) EXPECT_EQ(e.detail.find("level 1"), std::string::npos) << e.detail;
   EXPECT_EQ(Count(r, "", "buried"), 0);
+}
+
+TEST(DeployStacking, InvariantsHoldOverQuantaStacksAndSlots) {
+  TempDir dir;
+  const BulletPlacementModel bullet;
+  int stacked = 0;
+  for (const PlacementModel* model :
+       {static_cast<const PlacementModel*>(nullptr), static_cast<const PlacementModel*>(&bullet)}) {
+    for (double quantum : {0.5, 1.0, 2.0, 3.0, 5.0}) {
+      for (int stack : {1, 2, 3}) {
+        for (int slots : {1, 2}) {
+          Scenario sc = StackScenario(dir, stack != 3);
+          sc.quantum_s = quantum;
+          sc.deploy_areas[0].stack = stack;
+          sc.deploy_areas[0].slots = slots;
+          SCOPED_TRACE(fmt::format("physics {} quantum {} stack {} slots {}", model != nullptr,
+                                   quantum, stack, slots));
+          RunResult r;
+          try {
+            r = RunWith(sc, model);
+          } catch (const InvariantViolation& e) {
+            ADD_FAILURE() << e.what();
+            continue;
+          }
+          ASSERT_EQ(r.outcome, RunOutcome::kCompleted)
+              << fmt::format("{}", fmt::join(r.report, "\n"));
+          for (const auto& p : r.processes) EXPECT_TRUE(p.finished) << p.process;
+          for (const auto& p : r.placements) EXPECT_TRUE(p.stable) << p.object << ": " << p.reason;
+          for (const auto& e : r.trace) {
+            if (e.event == "deploy" && e.detail.find(" level ") != std::string::npos) ++stacked;
+          }
+          // Every deposit is regrasped once, by the same process.
+          int deploys = Count(r, "", "deploy"), regrasps = Count(r, "", "regrasp");
+          EXPECT_EQ(deploys, regrasps);
+        }
+      }
+    }
+  }
+  EXPECT_GT(stacked, 0);
+}
+
+// With physics, every release of the paper's settings rests stably under every scheduler of
+// the table: no process fails.
+TEST(PaperWithPhysicsPolicies, EveryTableRunIsStableAndNothingFails) {
+  const BulletPlacementModel bullet;
+  for (int setting : {1, 2}) {
+    const Scenario sc = LoadScenario((testing::SourceDir() / "experiments/scenarios" /
+                                      ("paper_setting" + std::to_string(setting) + ".yaml"))
+                                         .string());
+    for (const auto& [name, quantum] : std::vector<std::pair<std::string, double>>{
+             {"ps", 0}, {"sjf", 0}, {"rr", 20}, {"rr", 40}, {"rr", 60}, {"rr", 80}, {"rr", 160}}) {
+      SCOPED_TRACE(fmt::format("setting {} {} {}", setting, name, quantum));
+      const auto policy = MakePolicy(name, quantum);
+      SimOptions o;
+      o.placement = &bullet;
+      o.check_invariants = true;
+      const RunResult r = Simulate(sc, *policy, o);
+      ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
+      EXPECT_FALSE(r.placements.empty());
+      EXPECT_EQ(r.unstable_placements(), 0);
+      EXPECT_EQ(r.failed_processes(), 0);
+      for (const auto& p : r.processes) EXPECT_TRUE(p.finished) << p.process;
+    }
+  }
 }
 
 TEST(DeployStacking, SameInputsGiveIdenticalRuns) {
