@@ -592,6 +592,21 @@ TEST(PaperWithPhysicsPolicies, EveryTableRunIsStableAndNothingFails) {
   }
 }
 
+TEST(DeployStacking, ReportSaysWhoWaitsUnderWhom) {
+  TempDir dir;
+  Scenario sc = StackScenario(dir, true);
+  sc.max_time_s = 30.0;  // the green box lies on the red cube from 16.8 s to 33.4 s
+  const RunResult r = RunWith(sc, nullptr);
+  ASSERT_EQ(r.outcome, RunOutcome::kTimeLimit);
+  bool said = false;
+  for (const auto& line : r.report) {
+    said = said || line ==
+                       "long_red#1 waits for its cube_red in deploy[0] under box_green "
+                       "(deployed by long_green#1): it cannot be regrasped first";
+  }
+  EXPECT_TRUE(said) << fmt::format("{}", fmt::join(r.report, "\n"));
+}
+
 TEST(DeployStacking, SameInputsGiveIdenticalRuns) {
   TempDir dir;
   const BulletPlacementModel bullet;
