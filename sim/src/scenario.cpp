@@ -90,6 +90,48 @@ WorkcellBox ReadBox(const std::string& src, const YAML::Node& n, const std::stri
 
 }  // namespace
 
+namespace {
+
+/// `on_unstable_placement` and `max_retries` of a scenario's behavior entry (they override the
+/// behavior file's, e.g. for behaviors learned from a demonstration).
+PlacementPolicy ReadPlacementPolicy(const std::string& src, const YAML::Node& n,
+                                    const std::string& f) {
+  PlacementPolicy policy;
+  if (const YAML::Node v = n["on_unstable_placement"]) {
+    const std::string name = yaml::String(src, v, f + ".on_unstable_placement");
+    if (name == "fail") {
+      policy.on_unstable = UnstablePlacementPolicy::kFail;
+    } else if (name == "retry") {
+      policy.on_unstable = UnstablePlacementPolicy::kRetry;
+      policy.max_retries = 1;
+    } else if (name == "continue") {
+      policy.on_unstable = UnstablePlacementPolicy::kContinue;
+    } else {
+      yaml::Fail(src, v, f + ".on_unstable_placement",
+                 fmt::format("expected fail, retry or continue, got '{}'", name));
+    }
+  }
+  if (const YAML::Node v = n["max_retries"]) {
+    if (policy.on_unstable != UnstablePlacementPolicy::kRetry)
+      yaml::Fail(src, v, f + ".max_retries", "only allowed with on_unstable_placement: retry");
+    policy.max_retries = yaml::Integer(src, v, f + ".max_retries");
+    if (policy.max_retries < 1) yaml::Fail(src, v, f + ".max_retries", "expected at least 1");
+  }
+  return policy;
+}
+
+/// A copy of `b` with another placement policy.
+Behavior WithPlacementPolicy(const Behavior& b, PlacementPolicy policy) {
+  BehaviorBuilder builder(b.name());
+  for (std::size_t i = 0; i < b.states().size(); ++i) builder.AddState(b.states()[i], b.IsFinal(i));
+  builder.SetInitial(b.initial_state());
+  for (const auto& t : b.transitions()) builder.AddTransition(t);
+  builder.SetPlacementPolicy(policy);
+  return std::move(builder).Build();
+}
+
+}  // namespace
+
 Scenario ParseScenario(const std::string& text, const std::string& src,
                        const std::string& base_dir) {
   const YAML::Node root = yaml::LoadText(text, src);
@@ -222,7 +264,9 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     std::set<std::string> names;
     for (std::size_t i = 0; i < bs.size(); ++i) {
       const std::string f = fmt::format("behaviors[{}]", i);
-      yaml::ExpectMap(src, bs[i], f, {"file", "demo", "name", "priority", "instance_limit"});
+      yaml::ExpectMap(src, bs[i], f,
+                      {"file", "demo", "name", "priority", "instance_limit",
+                       "on_unstable_placement", "max_retries"});
       ScenarioBehavior sb;
       if (bs[i]["file"] && bs[i]["demo"]) {
         yaml::Fail(src, bs[i], f,
@@ -259,6 +303,9 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
           yaml::Fail(src, bs[i]["instance_limit"], f + ".instance_limit", "expected at least 1");
         }
       }
+      if (bs[i]["on_unstable_placement"] || bs[i]["max_retries"])
+        sb.behavior = std::make_shared<const Behavior>(
+            WithPlacementPolicy(*sb.behavior, ReadPlacementPolicy(src, bs[i], f)));
       if (!names.insert(sb.behavior->name()).second) {
         yaml::Fail(src, bs[i], f, fmt::format("behavior '{}' listed twice", sb.behavior->name()));
       }

@@ -94,7 +94,8 @@ transitions:
         - {sample: 2, command: open}
 )";
 
-Scenario ToppleScenario(const TempDir& dir, const std::string& policy_lines) {
+Scenario ToppleScenario(const TempDir& dir, const std::string& policy_lines,
+                        const std::string& entry = "") {
   dir.Write("place_tall.yaml", PlaceTall(policy_lines));
   dir.Write("move_blue.yaml", kMoveBlue);
   return LoadScenario(dir.Write("topple.yaml", R"(robot:
@@ -106,7 +107,8 @@ Scenario ToppleScenario(const TempDir& dir, const std::string& policy_lines) {
 deploy_areas:
   - {id: deploy, pose: {position: [0.2, -0.4, 0.025]}, slots: 1}
 behaviors:
-  - {file: place_tall.yaml, priority: 1}
+  - {file: place_tall.yaml, priority: 1)" + entry +
+                                                   R"(}
   - {file: move_blue.yaml, priority: 2}
 objects:
   - {id: tall, type: box, size: [0.04, 0.04, 0.2], pose: {position: [0.3, 0.2, 0.1]}}
@@ -240,6 +242,34 @@ TEST(UnstablePlacementPolicy, ContinueOnlyReports) {
   EXPECT_EQ(Count(r, "place_tall#1", "terminated"), 1);
   EXPECT_TRUE(ProcessNamed(r, "move_blue#1").finished);
   EXPECT_FALSE(LastPlacement(r, "tall").stable);
+}
+
+TEST(UnstablePlacementPolicy, TheScenarioEntryOverridesTheBehaviorFile) {
+  TempDir dir;
+  const Scenario sc = ToppleScenario(dir, "on_unstable_placement: continue\n",
+                                     ", on_unstable_placement: retry, max_retries: 3");
+  const PlacementPolicy& policy = sc.behaviors[0].behavior->placement_policy();
+  EXPECT_EQ(policy.on_unstable, UnstablePlacementPolicy::kRetry);
+  EXPECT_EQ(policy.max_retries, 3);
+  EXPECT_EQ(sc.behaviors[1].behavior->placement_policy().on_unstable,
+            UnstablePlacementPolicy::kFail);
+  const BulletPlacementModel bullet;
+  const RunResult r = RunWith(sc, &bullet);
+  EXPECT_EQ(ProcessNamed(r, "place_tall#1").retries, 3);
+  EXPECT_TRUE(ProcessNamed(r, "place_tall#1").failed);
+  try {
+    (void)ToppleScenario(dir, "", ", on_unstable_placement: sometimes");
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "behaviors[0].on_unstable_placement");
+    EXPECT_EQ(e.line(), 10);
+  }
+  try {
+    (void)ToppleScenario(dir, "", ", max_retries: 2");
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "behaviors[0].max_retries");
+  }
 }
 
 TEST(UnstablePlacementPolicy, WithoutPhysicsEveryPolicyFinishes) {
