@@ -16,5 +16,7 @@ void RegisterRobotCommands(CLI::App& app);
 void RegisterValidateCommands(CLI::App& app);
 /// sweep, merge, summarize: parameter sweeps over many episodes.
 void RegisterSweepCommands(CLI::App& app);
+/// fake-robot: a fake robot serving the line protocol on a TCP port.
+void RegisterFakeRobotCommand(CLI::App& app);
 
 }  // namespace robosched::cli

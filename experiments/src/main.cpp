@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   robosched::cli::RegisterRobotCommands(app);
   robosched::cli::RegisterValidateCommands(app);
   robosched::cli::RegisterSweepCommands(app);
+  robosched::cli::RegisterFakeRobotCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
