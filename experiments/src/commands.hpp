@@ -18,5 +18,7 @@ void RegisterValidateCommands(CLI::App& app);
 void RegisterSweepCommands(CLI::App& app);
 /// fake-robot: a fake robot serving the line protocol on a TCP port.
 void RegisterFakeRobotCommand(CLI::App& app);
+/// execute: run a validated schedule on a robot through a driver.
+void RegisterExecuteCommands(CLI::App& app);
 
 }  // namespace robosched::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   robosched::cli::RegisterValidateCommands(app);
   robosched::cli::RegisterSweepCommands(app);
   robosched::cli::RegisterFakeRobotCommand(app);
+  robosched::cli::RegisterExecuteCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,228 @@
+// execute: run a validated schedule on a robot through a driver (docs/executor.md).
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli_shared.hpp"
+#include "commands.hpp"
+#include "plot_script.hpp"
+#include "robosched/behaviors/learning/demonstration_io.hpp"
+#include "robosched/drivers/open_driver.hpp"
+#include "robosched/planning/robot_model.hpp"
+#include "robosched/sim/journal.hpp"
+#include "robosched/sim/realtime_robot.hpp"
+#include "robosched/sim/robot_motion.hpp"
+#include "robosched/sim/simulator.hpp"
+#include "robosched/sim/validation.hpp"
+
+namespace robosched::cli {
+namespace {
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::chrono::milliseconds Millis(double seconds) {
+  return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(seconds * 1000.0)));
+}
+
+}  // namespace
+
+void RegisterExecuteCommands(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "execute",
+      "Execute a scenario on a robot through a driver: validate the schedule first (as "
+      "`validate`), then run the same coordinator on the wall clock, printing the same trace as "
+      "simulation. Exit code 0 completed, 1 validation failed (nothing moved), 2 bad input, 3 "
+      "stuck, 4 a robot fault stopped the run (run the same command with the same --journal to "
+      "continue).");
+  struct Args {
+    std::string scenario, driver, scheduler, journal, trace, robot;
+    std::string motion = "robot";
+    std::vector<std::string> obstacles;
+    double quantum = 0.0, time_scale = 1.0;
+    double connect_timeout_s = 3.0, answer_timeout_s = 3.0, reconnect_delay_s = 0.2;
+    int reconnect_attempts = 5;
+    bool force = false, quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("scenario", a->scenario, "Scenario file (YAML; see docs/scenario-format.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--driver", a->driver,
+                  "The robot: tcp://HOST:PORT (the line protocol of docs/protocol.md; connects "
+                  "only there) or plugin:PATH.so[?CONFIG] (docs/drivers.md)")
+      ->required();
+  cmd->add_option("--scheduler", a->scheduler,
+                  "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
+      ->check(CLI::IsMember(
+          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
+  cmd->add_option("--quantum", a->quantum, "Round-robin time slice, seconds (> 0)");
+  cmd->add_option("--time-scale", a->time_scale,
+                  "Coordinator seconds per wall-clock second; must match the robot's (a fake "
+                  "robot at --time-scale 50 plays 50x faster). Default 1")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--journal", a->journal,
+                  "Append-only journal (JSON lines, flushed per event). If it exists, the run "
+                  "continues from it without repeating completed actions");
+  cmd->add_option("--trace", a->trace,
+                  "Write the event trace as CSV (time_s,process,behavior,event,detail)");
+  cmd->add_option("--robot", a->robot,
+                  "Robot URDF for validation (default: the scenario's robot.urdf, else the "
+                  "project's KUKA LWR 4)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--motion", a->motion,
+                  "Timing of the schedule: robot (TCP and joint velocity limits, default, as "
+                  "`validate`) or line (TCP limits only, as `run`)")
+      ->check(CLI::IsMember({"robot", "line"}));
+  cmd->add_option("--add-obstacle", a->obstacles,
+                  "Extra obstacle box for validation x,y,z,sx,sy,sz: centre and full extents in "
+                  "metres, world frame, axis-aligned (repeatable)");
+  cmd->add_flag("--force", a->force, "Execute even when validation fails");
+  cmd->add_option("--connect-timeout", a->connect_timeout_s,
+                  "Per connection attempt, wall seconds (default 3)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--answer-timeout", a->answer_timeout_s,
+                  "Longest wait for an answer the robot owes, wall seconds (default 3)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--reconnect", a->reconnect_attempts,
+                  "Reconnection attempts after a lost connection (default 5)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--reconnect-delay", a->reconnect_delay_s,
+                  "Between reconnection attempts, wall seconds (default 0.2)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", a->quiet, "Do not print trace events as they happen");
+  cmd->callback([a] {
+    Scenario sc = LoadScenario(a->scenario);
+    if (!a->scheduler.empty()) sc.scheduler = a->scheduler;
+    if (a->quantum < 0.0)
+      throw CLI::ValidationError("--quantum", "the time slice must be > 0 seconds");
+    if (a->quantum != 0.0) sc.quantum_s = a->quantum;
+    const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
+    const std::string urdf = !a->robot.empty()
+                                 ? a->robot
+                                 : (!sc.workcell.robot_urdf.empty()
+                                        ? sc.workcell.robot_urdf
+                                        : ExperimentsDir() + "/robots/kuka_lwr4/kuka_lwr4.urdf");
+    auto robot = std::make_shared<const planning::RobotModel>(planning::RobotModel::LoadUrdf(urdf));
+    std::unique_ptr<RobotMotionModel> timed;
+    if (a->motion == "robot") {
+      timed = std::make_unique<RobotMotionModel>(sc.limits, robot, sc.workcell.robot_base,
+                                                 HomeJoints(sc, *robot));
+    }
+
+    // 1. Dry run: the schedule as simulation sees it, checked on the robot model.
+    SimOptions dry;
+    dry.record_motions = true;
+    dry.motion = timed.get();
+    const RunResult plan = Simulate(sc, *policy, dry);
+    if (plan.outcome != RunOutcome::kCompleted) {
+      for (const auto& line : plan.report) fmt::print(stderr, "robosched: {}\n", line);
+      fmt::print(stderr,
+                 "robosched: refusing to execute: the schedule does not complete in "
+                 "simulation\n");
+      throw CLI::RuntimeError(3);
+    }
+    ValidationOptions vo;
+    for (std::size_t i = 0; i < a->obstacles.size(); ++i)
+      vo.extra_obstacles.push_back(ParseObstacle(a->obstacles[i], i));
+    const ValidationReport report = ValidateSchedule(sc, plan, robot, vo);
+    fmt::print(stderr, "robosched: validation: {} motions, {} ok, {} replanned, {} failed: {}\n",
+               report.motions.size(), report.ok, report.replanned, report.failed,
+               report.passed() ? "PASSED" : "FAILED");
+    if (!report.passed()) {
+      for (const auto& m : report.motions) {
+        if (m.status == MotionStatus::kFailed) {
+          fmt::print(stderr, "robosched:   motion {} ({} of {}) at {:.3f} s: {}\n", m.index,
+                     MotionKindName(m.kind), m.process, m.start_s, m.reason);
+        }
+      }
+      if (!a->force) {
+        fmt::print(stderr,
+                   "robosched: refusing to execute a schedule that failed validation "
+                   "(--force executes it anyway)\n");
+        throw CLI::RuntimeError(1);
+      }
+      fmt::print(stderr, "robosched: warning: executing despite failed validation (--force)\n");
+    }
+
+    // 2. The journal: a new one, or the one of this very run to continue from.
+    JournalHeader header;
+    header.run = Fingerprint(fmt::format("{}\nscheduler={} quantum={} motion={} robot={}",
+                                         ReadBytes(a->scenario), sc.scheduler, sc.quantum_s,
+                                         a->motion, ReadBytes(urdf)));
+    header.description = fmt::format("{} scheduler={} quantum={} s motion={} driver={}",
+                                     a->scenario, sc.scheduler, sc.quantum_s, a->motion, a->driver);
+    std::vector<JournalEntry> replay;
+    std::unique_ptr<JournalWriter> journal;
+    if (!a->journal.empty()) {
+      const bool resume = std::filesystem::exists(a->journal);
+      if (resume) {
+        JournalContents old = ReadJournal(a->journal);
+        if (old.header.run != header.run) {
+          throw std::runtime_error(
+              fmt::format("--journal {} belongs to another run ({}); this run is {} (use a new "
+                          "journal file)",
+                          a->journal, old.header.description, header.description));
+        }
+        if (old.truncated_tail) {
+          fmt::print(stderr, "robosched: {}: its last line was cut short and is ignored\n",
+                     a->journal);
+        }
+        replay = std::move(old.entries);
+        fmt::print(stderr, "robosched: continuing from {} ({} entries)\n", a->journal,
+                   replay.size());
+      }
+      journal = std::make_unique<JournalWriter>(a->journal, header, resume);
+    }
+
+    // 3. The robot, and the same coordinator as in simulation.
+    std::unique_ptr<RobotDriver> driver = drivers::OpenDriver(a->driver);
+    RealTimeOptions ro;
+    ro.time_scale = a->time_scale;
+    ro.connect_timeout = Millis(a->connect_timeout_s);
+    ro.answer_timeout = Millis(a->answer_timeout_s);
+    ro.reconnect_attempts = a->reconnect_attempts;
+    ro.reconnect_delay = Millis(a->reconnect_delay_s);
+    ro.note = [](const std::string& line) { fmt::print(stderr, "robosched: {}\n", line); };
+    RealTimeRobot port(*driver, ro, journal.get(), std::move(replay));
+    SimOptions so;
+    so.record_trace = true;
+    so.check_invariants = true;
+    so.motion = timed.get();
+    if (!a->quiet) {
+      so.on_trace = [](const TraceEvent& e) {
+        fmt::print(stderr, "{:>12.3f} {:<16} {:<16} {}\n", e.time.seconds(),
+                   e.process.empty() ? "-" : e.process, e.event, e.detail);
+      };
+    }
+    const RunResult r = RunEpisode(sc, *policy, port, so);
+    fmt::print("{}", PrintRun(r, "text"));
+    if (!a->trace.empty()) learning::WriteTextFile(a->trace, TraceToCsv(r.trace));
+    if (port.replay_left() > 0) {
+      fmt::print(stderr, "robosched: warning: {} journal entries were not replayed\n",
+                 port.replay_left());
+    }
+    if (r.outcome == RunOutcome::kFault) {
+      for (const auto& line : r.report) fmt::print(stderr, "robosched: {}\n", line);
+      fmt::print(stderr, "robosched: the run stopped on a robot fault; {}\n",
+                 a->journal.empty()
+                     ? "without --journal it cannot be continued"
+                     : fmt::format("fix the cause, then run the same command again to continue "
+                                   "from {}",
+                                   a->journal));
+      throw CLI::RuntimeError(4);
+    }
+    if (r.outcome != RunOutcome::kCompleted) {
+      for (const auto& line : r.report) fmt::print(stderr, "robosched: {}\n", line);
+      throw CLI::RuntimeError(3);
+    }
+  });
+}
+
+}  // namespace robosched::cli
