@@ -6,7 +6,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "plot_script.hpp"
 #include "robosched/behaviors/json_text.hpp"
+#include "robosched/sim/validation.hpp"
 
 namespace robosched::cli {
 namespace {
@@ -120,6 +122,51 @@ WorkcellBox ParseObstacle(const std::string& text, std::size_t index) {
   b.pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
   b.size_m = Eigen::Vector3d(v[3], v[4], v[5]);
   return b;
+}
+
+void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args) {
+  cmd.add_option("scenario", args.scenario, "Scenario file (YAML; see docs/scenario-format.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--scheduler", args.scheduler,
+                 "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
+      ->check(CLI::IsMember(
+          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
+  cmd.add_option("--quantum", args.quantum, "Round-robin time slice, seconds (> 0)");
+  cmd.add_option("--add-obstacle", args.obstacles,
+                 "Extra obstacle box x,y,z,sx,sy,sz for validation: centre and full extents in "
+                 "metres, world frame, axis-aligned (repeatable)");
+  cmd.add_option("--robot", args.robot,
+                 "Robot URDF (default: the scenario's robot.urdf, else the project's KUKA LWR 4)")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--motion", args.motion,
+                 "Timing of the schedule: robot (TCP limits and the joints' velocity limits, "
+                 "default) or line (TCP limits only, as `run`)")
+      ->check(CLI::IsMember({"robot", "line"}));
+}
+
+Schedule LoadSchedule(const ScheduleArgs& args) {
+  Schedule s;
+  s.scenario = LoadScenario(args.scenario);
+  Scenario& sc = s.scenario;
+  if (!args.scheduler.empty()) sc.scheduler = args.scheduler;
+  if (args.quantum < 0.0)
+    throw CLI::ValidationError("--quantum", "the time slice must be > 0 seconds");
+  if (args.quantum != 0.0) sc.quantum_s = args.quantum;
+  for (std::size_t i = 0; i < args.obstacles.size(); ++i)
+    s.obstacles.push_back(ParseObstacle(args.obstacles[i], i));
+  s.policy = MakePolicy(sc.scheduler, sc.quantum_s);
+  s.urdf = !args.robot.empty() ? args.robot
+           : !sc.workcell.robot_urdf.empty()
+               ? sc.workcell.robot_urdf
+               : ExperimentsDir() + "/robots/kuka_lwr4/kuka_lwr4.urdf";
+  s.robot = std::make_shared<const planning::RobotModel>(planning::RobotModel::LoadUrdf(s.urdf));
+  for (const auto& w : s.robot->warnings()) fmt::print(stderr, "robosched: warning: {}\n", w);
+  if (args.motion == "robot") {
+    s.timed = std::make_unique<RobotMotionModel>(sc.limits, s.robot, sc.workcell.robot_base,
+                                                 HomeJoints(sc, *s.robot));
+  }
+  return s;
 }
 
 }  // namespace robosched::cli

@@ -42,27 +42,19 @@ void RegisterExecuteCommands(CLI::App& app) {
       "stuck, 4 a robot fault stopped the run (run the same command with the same --journal to "
       "continue).");
   struct Args {
-    std::string scenario, driver, scheduler, journal, trace, robot;
-    std::string motion = "robot";
-    std::vector<std::string> obstacles;
-    double quantum = 0.0, time_scale = 1.0;
+    ScheduleArgs schedule;
+    std::string driver, journal, trace;
+    double time_scale = 1.0;
     double connect_timeout_s = 3.0, answer_timeout_s = 3.0, reconnect_delay_s = 0.2;
     int reconnect_attempts = 5;
     bool force = false, quiet = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("scenario", a->scenario, "Scenario file (YAML; see docs/scenario-format.md)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  AddScheduleOptions(*cmd, a->schedule);
   cmd->add_option("--driver", a->driver,
                   "The robot: tcp://HOST:PORT (the line protocol of docs/protocol.md; connects "
                   "only there) or plugin:PATH.so[?CONFIG] (docs/drivers.md)")
       ->required();
-  cmd->add_option("--scheduler", a->scheduler,
-                  "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
-      ->check(CLI::IsMember(
-          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
-  cmd->add_option("--quantum", a->quantum, "Round-robin time slice, seconds (> 0)");
   cmd->add_option("--time-scale", a->time_scale,
                   "Coordinator seconds per wall-clock second; must match the robot's (a fake "
                   "robot at --time-scale 50 plays 50x faster). Default 1")
@@ -72,17 +64,6 @@ void RegisterExecuteCommands(CLI::App& app) {
                   "continues from it without repeating completed actions");
   cmd->add_option("--trace", a->trace,
                   "Write the event trace as CSV (time_s,process,behavior,event,detail)");
-  cmd->add_option("--robot", a->robot,
-                  "Robot URDF for validation (default: the scenario's robot.urdf, else the "
-                  "project's KUKA LWR 4)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--motion", a->motion,
-                  "Timing of the schedule: robot (TCP and joint velocity limits, default, as "
-                  "`validate`) or line (TCP limits only, as `run`)")
-      ->check(CLI::IsMember({"robot", "line"}));
-  cmd->add_option("--add-obstacle", a->obstacles,
-                  "Extra obstacle box for validation x,y,z,sx,sy,sz: centre and full extents in "
-                  "metres, world frame, axis-aligned (repeatable)");
   cmd->add_flag("--force", a->force, "Execute even when validation fails");
   cmd->add_option("--connect-timeout", a->connect_timeout_s,
                   "Per connection attempt, wall seconds (default 3)")
@@ -98,29 +79,18 @@ void RegisterExecuteCommands(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", a->quiet, "Do not print trace events as they happen");
   cmd->callback([a] {
-    Scenario sc = LoadScenario(a->scenario);
-    if (!a->scheduler.empty()) sc.scheduler = a->scheduler;
-    if (a->quantum < 0.0)
-      throw CLI::ValidationError("--quantum", "the time slice must be > 0 seconds");
-    if (a->quantum != 0.0) sc.quantum_s = a->quantum;
-    const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
-    const std::string urdf = !a->robot.empty()
-                                 ? a->robot
-                                 : (!sc.workcell.robot_urdf.empty()
-                                        ? sc.workcell.robot_urdf
-                                        : ExperimentsDir() + "/robots/kuka_lwr4/kuka_lwr4.urdf");
-    auto robot = std::make_shared<const planning::RobotModel>(planning::RobotModel::LoadUrdf(urdf));
-    std::unique_ptr<RobotMotionModel> timed;
-    if (a->motion == "robot") {
-      timed = std::make_unique<RobotMotionModel>(sc.limits, robot, sc.workcell.robot_base,
-                                                 HomeJoints(sc, *robot));
-    }
+    const Schedule schedule = LoadSchedule(a->schedule);
+    const Scenario& sc = schedule.scenario;
+    const SchedulingPolicy& policy = *schedule.policy;
+    const std::string& urdf = schedule.urdf;
+    const std::string& scenario = a->schedule.scenario;
+    const std::string& motion = a->schedule.motion;
 
     // 1. Dry run: the schedule as simulation sees it, checked on the robot model.
     SimOptions dry;
     dry.record_motions = true;
-    dry.motion = timed.get();
-    const RunResult plan = Simulate(sc, *policy, dry);
+    dry.motion = schedule.timed.get();
+    const RunResult plan = Simulate(sc, policy, dry);
     if (plan.outcome != RunOutcome::kCompleted) {
       for (const auto& line : plan.report) fmt::print(stderr, "robosched: {}\n", line);
       fmt::print(stderr,
@@ -129,9 +99,8 @@ void RegisterExecuteCommands(CLI::App& app) {
       throw CLI::RuntimeError(3);
     }
     ValidationOptions vo;
-    for (std::size_t i = 0; i < a->obstacles.size(); ++i)
-      vo.extra_obstacles.push_back(ParseObstacle(a->obstacles[i], i));
-    const ValidationReport report = ValidateSchedule(sc, plan, robot, vo);
+    vo.extra_obstacles = schedule.obstacles;
+    const ValidationReport report = ValidateSchedule(sc, plan, schedule.robot, vo);
     fmt::print(stderr, "robosched: validation: {} motions, {} ok, {} replanned, {} failed: {}\n",
                report.motions.size(), report.ok, report.replanned, report.failed,
                report.passed() ? "PASSED" : "FAILED");
@@ -154,10 +123,10 @@ void RegisterExecuteCommands(CLI::App& app) {
     // 2. The journal: a new one, or the one of this very run to continue from.
     JournalHeader header;
     header.run = Fingerprint(fmt::format("{}\nscheduler={} quantum={} motion={} robot={}",
-                                         ReadBytes(a->scenario), sc.scheduler, sc.quantum_s,
-                                         a->motion, ReadBytes(urdf)));
-    header.description = fmt::format("{} scheduler={} quantum={} s motion={} driver={}",
-                                     a->scenario, sc.scheduler, sc.quantum_s, a->motion, a->driver);
+                                         ReadBytes(scenario), sc.scheduler, sc.quantum_s, motion,
+                                         ReadBytes(urdf)));
+    header.description = fmt::format("{} scheduler={} quantum={} s motion={} driver={}", scenario,
+                                     sc.scheduler, sc.quantum_s, motion, a->driver);
     std::vector<JournalEntry> replay;
     std::unique_ptr<JournalWriter> journal;
     if (!a->journal.empty()) {
@@ -194,14 +163,14 @@ void RegisterExecuteCommands(CLI::App& app) {
     SimOptions so;
     so.record_trace = true;
     so.check_invariants = true;
-    so.motion = timed.get();
+    so.motion = schedule.timed.get();
     if (!a->quiet) {
       so.on_trace = [](const TraceEvent& e) {
         fmt::print(stderr, "{:>12.3f} {:<16} {:<16} {}\n", e.time.seconds(),
                    e.process.empty() ? "-" : e.process, e.event, e.detail);
       };
     }
-    const RunResult r = RunEpisode(sc, *policy, port, so);
+    const RunResult r = RunEpisode(sc, policy, port, so);
     fmt::print("{}", PrintRun(r, "text"));
     if (!a->trace.empty()) learning::WriteTextFile(a->trace, TraceToCsv(r.trace));
     if (port.replay_left() > 0) {

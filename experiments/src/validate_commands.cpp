@@ -2,7 +2,6 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <sstream>
 
 #include "cli_shared.hpp"
 #include "commands.hpp"
@@ -14,11 +13,6 @@
 #include "robosched/sim/validation.hpp"
 
 namespace robosched::cli {
-namespace {
-
-std::string DefaultRobot() { return ExperimentsDir() + "/robots/kuka_lwr4/kuka_lwr4.urdf"; }
-
-}  // namespace
 
 void RegisterValidateCommands(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -28,30 +22,15 @@ void RegisterValidateCommands(CLI::App& app) {
       "and context-switch moves with OMPL. Exit code 0 only when every motion is ok or "
       "replanned, 1 when one failed.");
   struct Args {
-    std::string scenario, scheduler, report, export_dir, robot, planner = "RRTConnect";
-    double quantum = 0.0;
+    ScheduleArgs schedule;
+    std::string report, export_dir, planner = "RRTConnect";
     std::uint64_t seed = 1;
     int iterations = 20000;
-    std::vector<std::string> obstacles;
     bool quiet = false;
-    std::string motion = "robot";
     bool physics = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("scenario", a->scenario, "Scenario file (YAML; see docs/scenario-format.md)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--scheduler", a->scheduler,
-                  "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
-      ->check(CLI::IsMember(
-          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
-  cmd->add_option("--quantum", a->quantum, "Round-robin time slice, seconds (> 0)");
-  cmd->add_option("--add-obstacle", a->obstacles,
-                  "Extra obstacle box x,y,z,sx,sy,sz: centre and full extents in metres, world "
-                  "frame, axis-aligned (repeatable)");
-  cmd->add_option("--robot", a->robot,
-                  "Robot URDF (default: the scenario's robot.urdf, else the project's KUKA LWR 4)")
-      ->check(CLI::ExistingFile);
+  AddScheduleOptions(*cmd, a->schedule);
   cmd->add_option("--planner", a->planner,
                   "OMPL planner for replanning: RRTConnect (default), RRT, RRTstar, PRM, "
                   "KPIECE1, BiTRRT");
@@ -62,42 +41,24 @@ void RegisterValidateCommands(CLI::App& app) {
   cmd->add_option("--export", a->export_dir,
                   "Write the validated joint trajectories (CSV: t, then one column per joint; "
                   "seconds, radians) into this folder");
-  cmd->add_option("--motion", a->motion,
-                  "Timing of the schedule: robot (TCP limits and the joints' velocity limits, "
-                  "default) or line (TCP limits only, as `run`)")
-      ->check(CLI::IsMember({"robot", "line"}));
   cmd->add_flag("--physics", a->physics,
                 "Settle every released object with Bullet; an unstable placement fails validation "
                 "(docs/physics.md)");
   cmd->add_flag("--quiet", a->quiet, "Print only the summary and the motions that are not ok");
   cmd->callback([a] {
-    Scenario sc = LoadScenario(a->scenario);
-    if (!a->scheduler.empty()) sc.scheduler = a->scheduler;
-    if (a->quantum < 0.0)
-      throw CLI::ValidationError("--quantum", "the time slice must be > 0 seconds");
-    if (a->quantum != 0.0) sc.quantum_s = a->quantum;
+    Schedule schedule = LoadSchedule(a->schedule);
+    const Scenario& sc = schedule.scenario;
     ValidationOptions vo;
     vo.planner = a->planner;
     vo.seed = a->seed;
     vo.max_iterations = a->iterations;
-    for (std::size_t i = 0; i < a->obstacles.size(); ++i)
-      vo.extra_obstacles.push_back(ParseObstacle(a->obstacles[i], i));
-    const std::string urdf =
-        !a->robot.empty()
-            ? a->robot
-            : (!sc.workcell.robot_urdf.empty() ? sc.workcell.robot_urdf : DefaultRobot());
-    auto robot = std::make_shared<const planning::RobotModel>(planning::RobotModel::LoadUrdf(urdf));
-    for (const auto& w : robot->warnings()) fmt::print(stderr, "robosched: warning: {}\n", w);
-
-    const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
+    vo.extra_obstacles = schedule.obstacles;
+    const std::string& urdf = schedule.urdf;
+    const auto& robot = schedule.robot;
+    const auto& policy = schedule.policy;
     SimOptions so;
     so.record_motions = true;
-    std::unique_ptr<RobotMotionModel> timed;
-    if (a->motion == "robot") {
-      timed = std::make_unique<RobotMotionModel>(sc.limits, robot, sc.workcell.robot_base,
-                                                 HomeJoints(sc, *robot));
-      so.motion = timed.get();
-    }
+    so.motion = schedule.timed.get();
     const BulletPlacementModel bullet;
     if (a->physics) so.placement = &bullet;
     const RunResult run = Simulate(sc, *policy, so);
