@@ -912,8 +912,16 @@ class Engine {
     }
     // Tool commands of the running action take effect lazily; bring them up to now so that
     // an object grasped earlier in this action counts as held when deciding on a deploy slot.
+    // A real robot lags the coordinator's clock: stop it first, and its report says what the
+    // gripper really did.
+    bool halted = false;
     if (chosen != kNoProcess && active_ != kNoProcess && mode_ == Mode::kRunning) {
-      ApplyTools(active_, Ctx(active_).progress + (now_ - action_start_).ns());
+      if (trajectories_) {
+        HaltRunning(active_);
+        halted = true;
+      } else {
+        ApplyTools(active_, Ctx(active_).progress + (now_ - action_start_).ns());
+      }
     }
     if (chosen != kNoProcess && held_ && held_by_ != chosen && FreeSlot(chosen) == std::nullopt) {
       // Nowhere to set the held object down: only its holder may use the robot.
@@ -922,7 +930,11 @@ class Engine {
                                                [&](const Candidate& c) { return c.id == holder; });
       if (holder_runnable && holder == active_) {
         Trace(active_, "no_deploy_slot", "preemption refused");
-        if (mode_ == Mode::kIdle) BeginNext(active_);
+        if (halted) {
+          StartAction();  // on from where the robot stopped
+        } else if (mode_ == Mode::kIdle) {
+          BeginNext(active_);
+        }
         return;
       }
       if (!holder_runnable) {
@@ -1017,26 +1029,31 @@ class Engine {
     c.next_tool = 0;
   }
 
+  /// Stops the running action of `p` where the robot gets to; its progress and the tool
+  /// commands done by then are applied. The process stays active.
+  void HaltRunning(ProcessId p) {
+    ProcCtx& c = Ctx(p);
+    // Stop at the next safe point; the robot says how far it got.
+    const TimedRobotEvent halted = robot_.Halt(now_);
+    robot_cmd_ = 0;
+    now_ = std::max(now_, halted.time);
+    c.progress = halted.event.kind == RobotEvent::Kind::kDone
+                     ? c.path->duration
+                     : std::min(c.path->duration, run_from_ + halted.event.progress_ns);
+    if (trajectories_ && halted.event.kind != RobotEvent::Kind::kDone) {
+      ApplyToolSteps(p, halted.event.gripper_done);
+    } else {
+      ApplyTools(p, c.progress);
+    }
+    if (opt_.record_motions) EndPiece(p, c.progress);
+    if (!c.path->abstract) tcp_ = c.path->PoseAt(c.progress);
+    result_.task_motion += now_ - action_start_;
+    mode_ = Mode::kIdle;
+  }
+
   void Suspend(ProcessId p, bool could_continue) {
     ProcCtx& c = Ctx(p);
-    if (mode_ == Mode::kRunning) {
-      // Stop at the next safe point; the robot says how far it got.
-      const TimedRobotEvent halted = robot_.Halt(now_);
-      robot_cmd_ = 0;
-      now_ = std::max(now_, halted.time);
-      c.progress = halted.event.kind == RobotEvent::Kind::kDone
-                       ? c.path->duration
-                       : std::min(c.path->duration, run_from_ + halted.event.progress_ns);
-      if (trajectories_ && halted.event.kind != RobotEvent::Kind::kDone) {
-        ApplyToolSteps(p, halted.event.gripper_done);
-      } else {
-        ApplyTools(p, c.progress);
-      }
-      if (opt_.record_motions) EndPiece(p, c.progress);
-      if (!c.path->abstract) tcp_ = c.path->PoseAt(c.progress);
-      result_.task_motion += now_ - action_start_;
-      mode_ = Mode::kIdle;
-    }
+    if (mode_ == Mode::kRunning) HaltRunning(p);
     if (could_continue) {
       ++c.m.preemptions;
       Trace(p, "preempted",

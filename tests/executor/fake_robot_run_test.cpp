@@ -117,6 +117,50 @@ std::vector<std::string> DoubleHolds(const std::vector<TraceEvent>& trace) {
   return out;
 }
 
+using Steps = std::map<std::pair<std::string, bool>, int>;
+
+/// Successful gripper steps in a fake robot's log, per (object, close).
+Steps RobotSteps(const std::string& log_path) {
+  Steps steps;
+  std::ifstream log(log_path);
+  std::string line;
+  while (std::getline(log, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (j.value("event", "") == "gripper" && j.value("ok", false))
+      steps[{j.value("object", ""), j.value("close", false)}]++;
+  }
+  return steps;
+}
+
+/// Grasps, regrasps, releases and deposits in a trace, per (object, close).
+Steps TraceSteps(const std::vector<TraceEvent>& trace) {
+  Steps steps;
+  for (const auto& e : trace) {
+    const std::string obj = e.detail.substr(0, e.detail.find(' '));
+    if (e.event == "grasp" || e.event == "regrasp") steps[{obj, true}]++;
+    if (e.event == "release" || e.event == "deploy") steps[{obj, false}]++;
+  }
+  return steps;
+}
+
+// Round robin on a robot far behind the coordinator's clock (5000x: each command's latency is
+// seconds of schedule): the coordinator stops the robot before it decides on a context switch,
+// so what it believes the gripper did is what the robot did.
+TEST(FakeRobotRun, RoundRobinWithALaggingRobotDoesWhatTheTraceSays) {
+  const Scenario sc = Paper();
+  const auto policy = MakePolicy("rr", 20.0);
+  testing::TempDir dir;
+  drivers::FakeRobotOptions fo;
+  fo.time_scale = 5000.0;
+  fo.log_path = (dir.path() / "robot.jsonl").string();
+  drivers::FakeRobot fake(fo);
+  fake.Start();
+  const RunResult r = Execute(sc, *policy, fake.spec(), 5000.0, "");
+  ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
+  EXPECT_GT(r.context_switches(), 20);
+  EXPECT_EQ(RobotSteps(fo.log_path), TraceSteps(r.trace));
+}
+
 struct FaultCase {
   FaultKind kind;
   std::string scheduler;
@@ -176,22 +220,9 @@ TEST(FakeRobotRun, FaultsAtRandomPointsAreRecovered) {
 
     // Exactly once on the robot: every grasp, release, deposit and regrasp of the run (the
     // final run's trace covers the replayed ones too) is one successful gripper step.
-    std::map<std::pair<std::string, bool>, int> steps;
-    std::ifstream log(fo.log_path);
-    std::string line;
-    while (std::getline(log, line)) {
-      const auto j = nlohmann::json::parse(line);
-      if (j.value("event", "") == "gripper" && j.value("ok", false))
-        steps[{j.value("object", ""), j.value("close", false)}]++;
-    }
-    std::map<std::pair<std::string, bool>, int> expected;
-    for (const auto& e : r.trace) {
-      const std::string obj = e.detail.substr(0, e.detail.find(' '));
-      if (e.event == "grasp" || e.event == "regrasp") expected[{obj, true}]++;
-      if (e.event == "release" || e.event == "deploy") expected[{obj, false}]++;
-    }
+    const auto expected = TraceSteps(r.trace);
     EXPECT_EQ(expected.size(), 12u);
-    EXPECT_EQ(steps, expected);
+    EXPECT_EQ(RobotSteps(fo.log_path), expected);
   }
   // Motion, grasp and e-stop faults stop the run (disconnects and timeouts are ridden out),
   // unless the random point fell after the last motion or grasp.

@@ -495,12 +495,13 @@ void ExpectStacked(const RunResult& r, double tolerance) {
   EXPECT_GE(Count(r, "long_red#1", "buried"), 1);
   // Every regrasp goes to where the object was deposited last.
   int regrasps = 0;
+  const std::vector<Deposit> deposits = Deposits(r);
   for (const auto& m : r.motions) {
     if (m.kind != MotionKind::kRegrasp) continue;
     ++regrasps;
     ASSERT_EQ(m.tools.size(), 1u);
     const Deposit* last = nullptr;
-    for (const auto& d : Deposits(r)) {
+    for (const auto& d : deposits) {
       if (d.object == m.tools[0].object && d.time <= m.start) last = &d;
     }
     ASSERT_NE(last, nullptr) << m.tools[0].object;
@@ -509,7 +510,7 @@ void ExpectStacked(const RunResult& r, double tolerance) {
     // The object below is in the regrasp's world; the regrasped one is its contact.
     EXPECT_EQ(m.contacts, std::vector<std::string>{m.tools[0].object});
   }
-  EXPECT_EQ(regrasps, static_cast<int>(Deposits(r).size()));
+  EXPECT_EQ(regrasps, static_cast<int>(deposits.size()));
   // Deposits on top of another object list it as a contact of the deploy motion.
   int stacked_deploys = 0;
   for (const auto& m : r.motions) {
