@@ -18,6 +18,8 @@ function(robosched_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main robosched_options)
+  # Tests include their shared helpers as "support/..." (and neighbours by their folder).
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ROBOSCHED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              ROBOSCHED_SHARED_DIR="${ROBOSCHED_SHARED_DIR}")
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)

@@ -5,7 +5,6 @@ foreach(name protocol tcp_driver hostile_peer plugin fake_robot_cli)
   robosched_add_test(drivers_${name}_test
     SOURCES ${_drivers_tests}/${name}_test.cpp
     LIBS robosched::drivers)
-  target_include_directories(drivers_${name}_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})
   target_compile_definitions(drivers_${name}_test PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)
 endforeach()
 

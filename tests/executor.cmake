@@ -3,14 +3,11 @@
 robosched_add_test(robot_port_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/robot_port_test.cpp
   LIBS robosched::sim)
-target_include_directories(robot_port_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 robosched_add_test(fake_robot_run_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/fake_robot_run_test.cpp
   LIBS robosched::sim robosched::drivers)
-target_include_directories(fake_robot_run_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 robosched_add_test(execute_cli_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/execute_cli_test.cpp
   LIBS robosched::sim nlohmann_json::nlohmann_json)
-target_include_directories(execute_cli_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 target_compile_definitions(execute_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
 add_dependencies(execute_cli_test robosched)

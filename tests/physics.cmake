@@ -6,4 +6,3 @@ robosched_add_test(physics_test
 robosched_add_test(placement_policy_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/physics/placement_policy_test.cpp
   LIBS robosched::sim)
-target_include_directories(placement_policy_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})

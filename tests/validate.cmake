@@ -2,18 +2,14 @@
 robosched_add_test(motion_record_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/motion_record_test.cpp
   LIBS robosched::sim)
-target_include_directories(motion_record_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 robosched_add_test(validation_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/validation_test.cpp
   LIBS robosched::sim)
-target_include_directories(validation_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 robosched_add_test(physics_integration_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/physics_integration_test.cpp
   LIBS robosched::sim)
-target_include_directories(physics_integration_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 robosched_add_test(validate_cli_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/validate_cli_test.cpp
   LIBS robosched::sim)
-target_include_directories(validate_cli_test PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 target_compile_definitions(validate_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
 add_dependencies(validate_cli_test robosched)

@@ -498,7 +498,6 @@ class Engine {
   /// still through each tool dwell) and the tool commands not yet applied.
   void FillTaskCommand(RobotCommand& cmd, const TimedPath& path, std::int64_t from,
                        std::size_t next_tool) {
-    cmd_first_tool_ = next_tool;
     if (path.abstract) {
       cmd.samples = {{0, tcp_}, {cmd.duration_ns, tcp_}};
       return;
@@ -674,6 +673,7 @@ class Engine {
           fmt::format("transition {} at {} s of {} s", *kernel_.process(active_).current_transition,
                       FormatSeconds(SimTime::Nanoseconds(c.progress)),
                       FormatSeconds(SimTime::Nanoseconds(c.path->duration))));
+    cmd_first_tool_ = c.next_tool;
     RobotCommand cmd = NewCommand(c.path->duration - c.progress);
     if (trajectories_) {
       cmd.label = fmt::format("task {} transition {}", kernel_.process(active_).name,

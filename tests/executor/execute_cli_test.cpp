@@ -10,10 +10,10 @@
 #include <chrono>
 #include <cstdlib>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
+#include "executor/gripper_steps.hpp"
 #include "support/test_support.hpp"
 
 namespace robosched {
@@ -82,22 +82,9 @@ class FakeRobotProcess {
   std::string port_;
 };
 
-/// Successful gripper steps in a fake robot log, per (object, close).
-std::map<std::pair<std::string, bool>, int> RobotSteps(const std::string& log) {
-  std::map<std::pair<std::string, bool>, int> steps;
-  std::stringstream ss(testing::ReadText(log));
-  std::string line;
-  while (std::getline(ss, line)) {
-    const auto j = nlohmann::json::parse(line);
-    if (j.value("event", "") == "gripper" && j.value("ok", false))
-      steps[{j.value("object", ""), j.value("close", false)}]++;
-  }
-  return steps;
-}
-
-/// Grasps, releases, deposits and regrasps in a trace CSV, per (object, close).
-std::map<std::pair<std::string, bool>, int> TraceSteps(const std::string& csv) {
-  std::map<std::pair<std::string, bool>, int> steps;
+/// The events of a trace CSV (time_s,process,behavior,event,detail); only event and detail.
+std::vector<TraceEvent> ReadTrace(const std::string& csv) {
+  std::vector<TraceEvent> out;
   std::stringstream ss(testing::ReadText(csv));
   std::string line;
   std::getline(ss, line);
@@ -108,11 +95,12 @@ std::map<std::pair<std::string, bool>, int> TraceSteps(const std::string& csv) {
     for (int i = 0; i < 4 && std::getline(ls, item, ','); ++i) f.push_back(item);
     std::getline(ls, item);
     if (f.size() < 4) continue;
-    const std::string obj = item.substr(0, item.find(' '));
-    if (f[3] == "grasp" || f[3] == "regrasp") steps[{obj, true}]++;
-    if (f[3] == "release" || f[3] == "deploy") steps[{obj, false}]++;
+    TraceEvent e;
+    e.event = f[3];
+    e.detail = item;
+    out.push_back(std::move(e));
   }
-  return steps;
+  return out;
 }
 
 TEST(ExecuteCli, HelpNamesDriverJournalAndExitCodes) {
@@ -141,7 +129,7 @@ TEST(ExecuteCli, RefusesAScheduleThatFailsValidation) {
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("refusing to execute"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("FAILED"), std::string::npos) << r.err;
-  EXPECT_TRUE(RobotSteps((dir.path() / "robot.log").string()).empty());
+  EXPECT_TRUE(testing::RobotSteps((dir.path() / "robot.log").string()).empty());
   EXPECT_EQ(testing::ReadText(dir.path() / "robot.log").find("motion"), std::string::npos);
 }
 
@@ -191,12 +179,12 @@ TEST(ExecuteCli, KilledMidRunContinuesFromTheJournalExactlyOnce) {
   for (int i = 0; i < 400; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     int grasps = 0;
-    for (const auto& [k, n] : RobotSteps(log)) grasps += k.second ? n : 0;
+    for (const auto& [k, n] : testing::RobotSteps(log)) grasps += k.second ? n : 0;
     if (grasps >= 2) break;
   }
   ::kill(first, SIGKILL);
   Reap(first);
-  const auto before = RobotSteps(log);
+  const auto before = testing::RobotSteps(log);
   int done_before = 0;
   for (const auto& [k, n] : before) done_before += n;
   ASSERT_GT(done_before, 0) << "the run had not started";
@@ -206,8 +194,8 @@ TEST(ExecuteCli, KilledMidRunContinuesFromTheJournalExactlyOnce) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("continuing from"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("outcome completed"), std::string::npos) << r.out;
-  const auto steps = RobotSteps(log);
-  EXPECT_EQ(steps, TraceSteps(trace));
+  const auto steps = testing::RobotSteps(log);
+  EXPECT_EQ(steps, testing::TraceSteps(ReadTrace(trace)));
   for (const auto& [k, n] : steps) EXPECT_EQ(n, 1) << k.first << (k.second ? " close" : " open");
   EXPECT_EQ(steps.size(), 12u);  // six objects, each grasped and released once
 }

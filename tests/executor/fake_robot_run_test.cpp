@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
 
+#include "executor/gripper_steps.hpp"
 #include "robosched/drivers/fake_robot.hpp"
 #include "robosched/drivers/open_driver.hpp"
 #include "robosched/scheduler/policy.hpp"
@@ -105,42 +105,15 @@ std::vector<std::string> DoubleHolds(const std::vector<TraceEvent>& trace) {
       std::string item;
       while (ss >> item) {
         const std::string obj = item.substr(item.find('=') + 1);
-        if (obj.rfind("bin", 0) == 0) continue;  // bins: shared containers only looked at
         if (holder.count(obj)) out.push_back(obj + " held by " + holder[obj] + " and " + e.process);
         holder[obj] = e.process;
         held_by[e.process].push_back(obj);
       }
-    } else if (e.event == "terminated") {
+    } else if (e.event == "terminated" || e.event == "failed") {
       for (const auto& obj : held_by[e.process]) holder.erase(obj);
     }
   }
   return out;
-}
-
-using Steps = std::map<std::pair<std::string, bool>, int>;
-
-/// Successful gripper steps in a fake robot's log, per (object, close).
-Steps RobotSteps(const std::string& log_path) {
-  Steps steps;
-  std::ifstream log(log_path);
-  std::string line;
-  while (std::getline(log, line)) {
-    const auto j = nlohmann::json::parse(line);
-    if (j.value("event", "") == "gripper" && j.value("ok", false))
-      steps[{j.value("object", ""), j.value("close", false)}]++;
-  }
-  return steps;
-}
-
-/// Grasps, regrasps, releases and deposits in a trace, per (object, close).
-Steps TraceSteps(const std::vector<TraceEvent>& trace) {
-  Steps steps;
-  for (const auto& e : trace) {
-    const std::string obj = e.detail.substr(0, e.detail.find(' '));
-    if (e.event == "grasp" || e.event == "regrasp") steps[{obj, true}]++;
-    if (e.event == "release" || e.event == "deploy") steps[{obj, false}]++;
-  }
-  return steps;
 }
 
 // Round robin on a robot far behind the coordinator's clock (5000x: each command's latency is
@@ -158,7 +131,7 @@ TEST(FakeRobotRun, RoundRobinWithALaggingRobotDoesWhatTheTraceSays) {
   const RunResult r = Execute(sc, *policy, fake.spec(), 5000.0, "");
   ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
   EXPECT_GT(r.context_switches(), 20);
-  EXPECT_EQ(RobotSteps(fo.log_path), TraceSteps(r.trace));
+  EXPECT_EQ(testing::RobotSteps(fo.log_path), testing::TraceSteps(r.trace));
 }
 
 struct FaultCase {
@@ -220,9 +193,9 @@ TEST(FakeRobotRun, FaultsAtRandomPointsAreRecovered) {
 
     // Exactly once on the robot: every grasp, release, deposit and regrasp of the run (the
     // final run's trace covers the replayed ones too) is one successful gripper step.
-    const auto expected = TraceSteps(r.trace);
+    const auto expected = testing::TraceSteps(r.trace);
     EXPECT_EQ(expected.size(), 12u);
-    EXPECT_EQ(RobotSteps(fo.log_path), expected);
+    EXPECT_EQ(testing::RobotSteps(fo.log_path), expected);
   }
   // Motion, grasp and e-stop faults stop the run (disconnects and timeouts are ridden out),
   // unless the random point fell after the last motion or grasp.

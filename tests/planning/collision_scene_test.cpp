@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <random>
 
 #include "planning_fixture.hpp"
+#include "support/rng.hpp"
 
 namespace robosched::planning {
 namespace {
@@ -111,10 +111,8 @@ TEST(CollisionSceneTest, FreeMotionIsFreeAtEveryDenseSample) {
   // The continuous check says free => dense discrete samples are free too (random motions).
   CollisionScene scene = TableScene();
   scene.AddObstacle("box", BoxShape(Eigen::Vector3d(0.15, 0.15, 0.3), At(0.5, 0.0, 0.15)));
-  std::mt19937_64 rng(7);
-  const auto uniform = [&rng](double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  };
+  robosched::testing::Rng rng(7);
+  const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
   int free_motions = 0, colliding = 0;
   for (int trial = 0; trial < 60; ++trial) {
     Eigen::VectorXd a = AboveTable(uniform(-2.0, 2.0)), b = AboveTable(uniform(-2.0, 2.0));
@@ -291,10 +289,8 @@ TEST(CollisionSceneTest, ThirdPartyRobotsLoadWithMeshes) {
 TEST(CollisionSceneTest, AnalyticDistanceBoundNeverExceedsTheExactDistance) {
   // The continuous check's cheap bound (capsules, oriented boxes, segment-box) against FCL's
   // exact distance, for random boxes, cylinders and spheres in random poses.
-  std::mt19937_64 rng(11);
-  const auto uniform = [&rng](double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  };
+  robosched::testing::Rng rng(11);
+  const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
   const auto random_shape = [&]() {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     Eigen::Quaterniond rot(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
@@ -302,7 +298,7 @@ TEST(CollisionSceneTest, AnalyticDistanceBoundNeverExceedsTheExactDistance) {
     pose.linear() = rot.normalized().toRotationMatrix();
     pose.translation() =
         Eigen::Vector3d(uniform(-0.3, 0.3), uniform(-0.3, 0.3), uniform(-0.3, 0.3));
-    switch (rng() % 3) {
+    switch (rng.Next() % 3) {
       case 0:
         return BoxShape(Eigen::Vector3d(uniform(0.01, 0.3), uniform(0.01, 0.3), uniform(0.01, 0.3)),
                         pose);
@@ -344,10 +340,8 @@ TEST(CollisionSceneTest, ContinuousCheckNearCylindersIsExactOnDenseSamples) {
   scene.AddObstacle("post", CylinderShape(0.03, 0.5, At(0.45, 0.0, 0.25)));
   scene.AddObstacle("ball", SphereShape(0.06, At(0.3, 0.3, 0.35)));
   scene.AddObstacle("crate", BoxShape(Eigen::Vector3d(0.1, 0.1, 0.1), At(0.35, -0.35, 0.05)));
-  std::mt19937_64 rng(3);
-  const auto uniform = [&rng](double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  };
+  robosched::testing::Rng rng(3);
+  const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
   int free_motions = 0, colliding = 0;
   for (int trial = 0; trial < 60; ++trial) {
     Eigen::VectorXd a = AboveTable(uniform(-1.5, 1.5)), b = AboveTable(uniform(-1.5, 1.5));

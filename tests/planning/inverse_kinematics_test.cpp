@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <random>
 #include <string>
 
 #include "robosched/planning/robot_model.hpp"
+#include "support/rng.hpp"
 
 namespace robosched::planning {
 namespace {
@@ -22,14 +22,12 @@ const RobotModel& Lwr() {
   return robot;
 }
 
-/// Uniform in [0, 1) from 53 bits: portable across standard libraries.
-double Unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-Eigen::VectorXd RandomConfiguration(const RobotModel& r, std::mt19937_64& rng, double margin) {
+Eigen::VectorXd RandomConfiguration(const RobotModel& r, robosched::testing::Rng& rng,
+                                    double margin) {
   Eigen::VectorXd q(r.dof());
   for (int k = 0; k < r.dof(); ++k) {
     const double lo = r.lower_limits()[k] + margin, hi = r.upper_limits()[k] - margin;
-    q[k] = lo + (hi - lo) * Unit(rng);
+    q[k] = lo + (hi - lo) * rng.Unit();
   }
   return q;
 }
@@ -55,14 +53,14 @@ Eigen::VectorXd Ready() {
 
 TEST(InverseKinematics, RoundTripsFromPerturbedSeeds) {
   const RobotModel& r = Lwr();
-  std::mt19937_64 rng(20261213);
+  robosched::testing::Rng rng(20261213);
   int solved = 0;
   constexpr int kSamples = 300;
   for (int i = 0; i < kSamples; ++i) {
     const Eigen::VectorXd q = RandomConfiguration(r, rng, 0.05);
     const Eigen::Isometry3d target = r.TcpPose(q);
     Eigen::VectorXd seed = q;
-    for (int k = 0; k < 7; ++k) seed[k] += 0.3 * (2.0 * Unit(rng) - 1.0);
+    for (int k = 0; k < 7; ++k) seed[k] += 0.3 * (2.0 * rng.Unit() - 1.0);
     const IkResult res = SolveIk(r, target, seed);
     ASSERT_TRUE(res.ok) << "sample " << i << ": " << res.message;
     EXPECT_TRUE(res.message.empty());
