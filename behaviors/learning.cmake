@@ -1,6 +1,7 @@
 # Sources of single-shot learning, added to robosched_behaviors.
 set(ROBOSCHED_LEARNING_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/learning/demo_generator.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/learning/demo_import.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/learning/demonstration_io.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/learning/generalization.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/learning/learner.cpp

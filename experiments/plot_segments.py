@@ -8,6 +8,10 @@
   plot_segments.py repro ORIGINAL.csv REPRO.csv OBJECTS_ORIGINAL.csv OBJECTS_NEW.csv OUT.png
       Reproduction in the original scene (the demonstration) against the new scene's, with the
       objects of both, like the paper's Fig. 3. Trajectory CSVs: t,x,y,z,qw,qx,qy,qz,gripper.
+  plot_segments.py repro ORIGINAL.csv REPRO.csv OBJECTS_ORIGINAL.csv OBJECTS_NEW.csv OUT.png \
+                   OTHER.csv REPRO_LABEL OTHER_LABEL
+      The same with a second reproduction in the new scene (the other transfer representation),
+      dashed, and the speed of both over time below.
 
 Needs matplotlib (Debian: python3-matplotlib; run with /usr/bin/python3). Only the standard
 library otherwise.
@@ -81,30 +85,49 @@ def segments(samples_csv, objects_csv, out):
     fig.savefig(out, dpi=130)
 
 
-def repro(original_csv, repro_csv, obj_original_csv, obj_new_csv, out):
+def repro(original_csv, repro_csv, obj_original_csv, obj_new_csv, out, other_csv=None,
+          repro_label="new scene", other_label="other"):
     a, b = read(original_csv), read(repro_csv)
-    fig = plt.figure(figsize=(12, 5))
-    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
-    ax2 = fig.add_subplot(1, 2, 2)
-    for rows, color, label in ((a, "tab:gray", "original scene"), (b, "tab:red", "new scene")):
+    curves = [(a, "tab:gray", "-", "original scene"), (b, "tab:red", "-", repro_label)]
+    if other_csv:
+        curves.append((read(other_csv), "tab:blue", "--", other_label))
+    fig = plt.figure(figsize=(12, 8 if other_csv else 5))
+    rows_n = 2 if other_csv else 1
+    ax3 = fig.add_subplot(rows_n, 2, 1, projection="3d")
+    ax2 = fig.add_subplot(rows_n, 2, 2)
+    for rows, color, ls, label in curves:
         xs = [float(r["x"]) for r in rows]
         ys = [float(r["y"]) for r in rows]
         zs = [float(r["z"]) for r in rows]
-        ax3.plot(xs, ys, zs, color=color, lw=1, label=label)
-        ax2.plot(xs, ys, color=color, lw=1, label=label)
+        ax3.plot(xs, ys, zs, color=color, ls=ls, lw=1, label=label)
+        ax2.plot(xs, ys, color=color, ls=ls, lw=1, label=label)
     draw_objects(ax3, ax2, read(obj_original_csv), "lightgray")
     draw_objects(ax3, ax2, read(obj_new_csv), "tomato", "'")
     label_axes(ax3, ax2)
     ax2.legend(fontsize=8)
+    if other_csv:
+        axv = fig.add_subplot(2, 1, 2)
+        for rows, color, ls, label in curves:
+            ts = [float(r["t"]) for r in rows]
+            ps = [(float(r["x"]), float(r["y"]), float(r["z"])) for r in rows]
+            v = [0.0]
+            for k in range(1, len(ps)):
+                dt = ts[k] - ts[k - 1]
+                d = sum((ps[k][i] - ps[k - 1][i]) ** 2 for i in range(3)) ** 0.5
+                v.append(d / dt if dt > 0 else 0.0)
+            axv.plot(ts, v, color=color, ls=ls, lw=0.8, label=label)
+        axv.set_xlabel("t [s]")
+        axv.set_ylabel("TCP speed [m/s]")
+        axv.legend(fontsize=8)
     fig.suptitle("Generalization: reproduction in the original and in the new scene")
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    fig.savefig(out, dpi=100 if other_csv else 130)
 
 
 def main(argv):
     if len(argv) == 5 and argv[1] == "segments":
         segments(*argv[2:])
-    elif len(argv) == 7 and argv[1] == "repro":
+    elif len(argv) in (7, 10) and argv[1] == "repro":
         repro(*argv[2:])
     else:
         sys.stderr.write(__doc__)

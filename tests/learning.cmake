@@ -5,6 +5,8 @@ robosched_add_test(learning_tests
     ${CMAKE_CURRENT_LIST_DIR}/behaviors/learning_segmentation_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/behaviors/learning_generalization_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/behaviors/learning_behavior_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/behaviors/learning_transfer_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/behaviors/learning_import_test.cpp
   LIBS robosched::behaviors
 )
 

@@ -124,6 +124,8 @@ void BehaviorBuilder::AddTransition(Transition t) { b_.transitions_.push_back(st
 
 void BehaviorBuilder::SetPlacementPolicy(PlacementPolicy policy) { b_.placement_policy_ = policy; }
 
+void BehaviorBuilder::SetMaxSpeed(SpeedLimit limit) { b_.max_speed_ = limit; }
+
 Behavior BehaviorBuilder::Build() && {
   const std::string problem = b_.Validate();
   if (!problem.empty())

@@ -76,6 +76,41 @@ Trajectory ReadSamples(const std::string& src, const YAML::Node& n, const std::s
   return traj;
 }
 
+/// transfer: paper (default, also when absent) | progress with exit, entry (m, in the frames of
+/// from / to) and length_m.
+void ReadTransferRepresentation(const std::string& src, const YAML::Node& frame,
+                                const std::string& field, FrameSpec& spec) {
+  const bool progress_fields = frame["exit"] || frame["entry"] || frame["length_m"];
+  if (!frame["transfer"]) {
+    if (progress_fields) {
+      yaml::Fail(src, frame, field, "exit, entry and length_m go with transfer: progress");
+    }
+    return;
+  }
+  const std::string v = yaml::String(src, frame["transfer"], field + ".transfer");
+  if (v == "paper") {
+    if (progress_fields) {
+      yaml::Fail(src, frame, field, "exit, entry and length_m go with transfer: progress");
+    }
+    spec.transfer = TransferRepresentation::kPaper;
+    return;
+  }
+  if (v != "progress") {
+    yaml::Fail(src, frame["transfer"], field + ".transfer",
+               fmt::format("expected paper or progress, got '{}'", v));
+  }
+  spec.transfer = TransferRepresentation::kProgress;
+  auto point = [&](const char* key) {
+    const auto p = yaml::Numbers(src, yaml::Required(src, frame, key, field + "." + key),
+                                 field + "." + key, 3);
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  };
+  spec.exit = point("exit");
+  spec.entry = point("entry");
+  spec.length_m = yaml::NonNegative(
+      src, yaml::Required(src, frame, "length_m", field + ".length_m"), field + ".length_m");
+}
+
 Action ReadAction(const std::string& src, const YAML::Node& n, const std::string& field) {
   yaml::ExpectMap(src, n, field, {"frame", "samples", "tools", "duration_s"});
   Action a;
@@ -88,7 +123,8 @@ Action ReadAction(const std::string& src, const YAML::Node& n, const std::string
   }
   const YAML::Node frame = yaml::Required(src, n, "frame", field + ".frame");
   yaml::ExpectMap(src, frame, field + ".frame",
-                  {"kind", "object", "from", "to", "from_hull_m", "to_hull_m"});
+                  {"kind", "object", "from", "to", "from_hull_m", "to_hull_m", "transfer", "exit",
+                   "entry", "length_m"});
   const std::string kind = yaml::String(
       src, yaml::Required(src, frame, "kind", field + ".frame.kind"), field + ".frame.kind");
   if (kind == "world") {
@@ -109,6 +145,7 @@ Action ReadAction(const std::string& src, const YAML::Node& n, const std::string
     a.frame.to_hull_m = frame["to_hull_m"]
                             ? yaml::NonNegative(src, frame["to_hull_m"], field + ".frame.to_hull_m")
                             : 0.0;
+    ReadTransferRepresentation(src, frame, field + ".frame", a.frame);
   } else {
     yaml::Fail(src, frame["kind"], field + ".frame.kind",
                fmt::format("expected world, object or transfer, got '{}'", kind));
@@ -235,7 +272,7 @@ Condition ParseCondition(const YAML::Node& n, const std::string& src, const std:
 Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
   yaml::ExpectMap(src, root, "",
                   {"behavior", "states", "initial", "final", "transitions", "on_unstable_placement",
-                   "max_retries"});
+                   "max_retries", "max_speed"});
   const std::string name =
       yaml::String(src, yaml::Required(src, root, "behavior", "behavior"), "behavior");
   BehaviorBuilder builder(name);
@@ -296,6 +333,16 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
     if (policy.max_retries < 1) yaml::Fail(src, n, "max_retries", "expected at least 1");
   }
   builder.SetPlacementPolicy(policy);
+  if (const YAML::Node n = root["max_speed"]) {
+    yaml::ExpectMap(src, n, "max_speed", {"linear_mps", "angular_rps"});
+    SpeedLimit limit;
+    if (n["linear_mps"])
+      limit.linear_mps = yaml::Positive(src, n["linear_mps"], "max_speed.linear_mps");
+    if (n["angular_rps"]) {
+      limit.angular_rps = yaml::Positive(src, n["angular_rps"], "max_speed.angular_rps");
+    }
+    builder.SetMaxSpeed(limit);
+  }
   const YAML::Node ts = yaml::Required(src, root, "transitions", "transitions");
   yaml::ExpectSequence(src, ts, "transitions");
   for (std::size_t i = 0; i < ts.size(); ++i) {
@@ -381,6 +428,18 @@ std::string SaveBehavior(const Behavior& b) {
     if (policy.on_unstable == UnstablePlacementPolicy::kRetry)
       out << YAML::Key << "max_retries" << YAML::Value << policy.max_retries;
   }
+  if (b.max_speed().linear_mps || b.max_speed().angular_rps) {
+    out << YAML::Key << "max_speed" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    if (b.max_speed().linear_mps) {
+      out << YAML::Key << "linear_mps" << YAML::Value
+          << fmt::format("{}", *b.max_speed().linear_mps);
+    }
+    if (b.max_speed().angular_rps) {
+      out << YAML::Key << "angular_rps" << YAML::Value
+          << fmt::format("{}", *b.max_speed().angular_rps);
+    }
+    out << YAML::EndMap;
+  }
   out << YAML::Key << "transitions" << YAML::Value << YAML::BeginSeq;
   for (const auto& t : b.transitions()) {
     out << YAML::BeginMap;
@@ -408,6 +467,19 @@ std::string SaveBehavior(const Behavior& b) {
               << YAML::Value << a.frame.from << YAML::Key << "to" << YAML::Value << a.frame.to
               << YAML::Key << "from_hull_m" << YAML::Value << fmt::format("{}", a.frame.from_hull_m)
               << YAML::Key << "to_hull_m" << YAML::Value << fmt::format("{}", a.frame.to_hull_m);
+          if (a.frame.transfer == TransferRepresentation::kProgress) {
+            out << YAML::Key << "transfer" << YAML::Value << "progress";
+            for (const auto& [key, v] :
+                 {std::pair<const char*, const Eigen::Vector3d&>{"exit", a.frame.exit},
+                  {"entry", a.frame.entry}}) {
+              out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq
+                  << fmt::format("{}", v.x()) << fmt::format("{}", v.y())
+                  << fmt::format("{}", v.z()) << YAML::EndSeq;
+            }
+            out << YAML::Key << "length_m" << YAML::Value << fmt::format("{}", a.frame.length_m);
+          } else {
+            out << YAML::Key << "transfer" << YAML::Value << "paper";
+          }
           break;
       }
       out << YAML::EndMap;

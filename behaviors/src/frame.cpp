@@ -61,6 +61,57 @@ Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3
   return f;
 }
 
+Frame ProgressFrame(const Eigen::Vector3d& exit, const Eigen::Vector3d& entry,
+                    const Eigen::Vector3d& fallback, const Eigen::Vector3d& up) {
+  Eigen::Vector3d x = entry - exit;
+  if (x.norm() < 1e-9) {
+    x = fallback;
+    if (std::abs(x.x()) + std::abs(x.y()) > 1e-9) x.z() = 0.0;
+    if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
+  }
+  const Eigen::Vector3d x_unit = x.normalized();
+  const Eigen::Vector3d up_unit = up.normalized();
+  Eigen::Vector3d z = up_unit - up_unit.dot(x_unit) * x_unit;
+  if (z.norm() < 1e-9) {
+    Eigen::Vector3d ref = std::abs(x_unit.dot(Eigen::Vector3d::UnitX())) < 0.9
+                              ? Eigen::Vector3d::UnitX()
+                              : Eigen::Vector3d::UnitY();
+    z = ref - ref.dot(x_unit) * x_unit;
+  }
+  z.normalize();
+  const Eigen::Vector3d y = z.cross(x_unit);
+  Frame f;
+  f.origin = exit;
+  f.axes.col(0) = x_unit;
+  f.axes.col(1) = y;
+  f.axes.col(2) = z;
+  f.rotation = Eigen::Quaterniond(f.axes).normalized();
+  // The axes are the rotation's own matrix, so ToFrame/ToWorld are exact inverses of each other
+  // up to rounding and the frame is rigid.
+  f.axes = f.rotation.toRotationMatrix();
+  return f;
+}
+
+const char* ToString(TransferRepresentation r) {
+  return r == TransferRepresentation::kPaper ? "paper" : "progress";
+}
+
+namespace {
+
+struct ProgressEnds {
+  Eigen::Vector3d exit, entry, fallback;
+};
+
+ProgressEnds ProgressEndsOf(const FrameSpec& spec,
+                            const std::function<Pose(const std::string&)>& pose_of) {
+  const Pose p = pose_of(spec.from), s = pose_of(spec.to);
+  const Frame fp = Frame::FromPose(p), fs = Frame::FromPose(s);
+  return {fp.origin + fp.axes * spec.exit, fs.origin + fs.axes * spec.entry,
+          s.position - p.position};
+}
+
+}  // namespace
+
 Frame BuildFrame(const FrameSpec& spec, const std::function<Pose(const std::string&)>& pose_of) {
   switch (spec.kind) {
     case FrameSpec::Kind::kWorld:
@@ -68,10 +119,69 @@ Frame BuildFrame(const FrameSpec& spec, const std::function<Pose(const std::stri
     case FrameSpec::Kind::kObject:
       return Frame::FromPose(pose_of(spec.from));
     case FrameSpec::Kind::kTransfer:
+      if (spec.transfer == TransferRepresentation::kProgress) {
+        const ProgressEnds e = ProgressEndsOf(spec, pose_of);
+        return ProgressFrame(e.exit, e.entry, e.fallback);
+      }
       return TransferFrame(pose_of(spec.from).position, spec.from_hull_m, pose_of(spec.to).position,
                            spec.to_hull_m);
   }
   return Frame{};
+}
+
+std::vector<double> ArcLengthProgress(const Trajectory& segment) {
+  const auto& s = segment.samples;
+  std::vector<double> u(s.size(), 0.0);
+  double total = 0.0;
+  for (std::size_t j = 1; j < s.size(); ++j) {
+    total += (s[j].pose.position - s[j - 1].pose.position).norm();
+    u[j] = total;
+  }
+  if (s.size() < 2) return u;
+  for (std::size_t j = 1; j < s.size(); ++j) {
+    u[j] = total > 0.0 ? u[j] / total : static_cast<double>(j) / static_cast<double>(s.size() - 1);
+  }
+  u.back() = 1.0;
+  return u;
+}
+
+std::vector<Pose> SegmentToWorld(const FrameSpec& spec, const Trajectory& segment,
+                                 const std::function<Pose(const std::string&)>& pose_of) {
+  std::vector<Pose> out;
+  out.reserve(segment.size());
+  if (spec.kind != FrameSpec::Kind::kTransfer ||
+      spec.transfer != TransferRepresentation::kProgress) {
+    const Frame frame = BuildFrame(spec, pose_of);
+    for (const auto& smp : segment.samples) out.push_back(frame.ToWorld(smp.pose));
+    return out;
+  }
+  const ProgressEnds e = ProgressEndsOf(spec, pose_of);
+  const Frame frame = ProgressFrame(e.exit, e.entry, e.fallback);
+  const double new_length = (e.entry - e.exit).norm();
+  const double extra = new_length - spec.length_m;
+  if (extra < 0.0) {
+    // Shorter than demonstrated: the whole path scaled down about the exit point.
+    const double scale = spec.length_m > 0.0 ? new_length / spec.length_m : 1.0;
+    for (const auto& smp : segment.samples) {
+      Pose local = smp.pose;
+      local.position *= scale;
+      out.push_back(frame.ToWorld(local));
+    }
+    return out;
+  }
+  const std::vector<double> u = ArcLengthProgress(segment);
+  for (std::size_t j = 0; j < segment.size(); ++j) {
+    Pose local = segment.samples[j].pose;
+    if (extra > 0.0) local.position.x() += u[j] * extra;
+    out.push_back(frame.ToWorld(local));
+  }
+  return out;
+}
+
+double ProgressLength(const FrameSpec& spec,
+                      const std::function<Pose(const std::string&)>& pose_of) {
+  const ProgressEnds e = ProgressEndsOf(spec, pose_of);
+  return (e.entry - e.exit).norm();
 }
 
 }  // namespace robosched

@@ -328,10 +328,8 @@ class Engine {
       path.duration = SimTime::Seconds(*a.fixed_duration_s).ns();
       return path;
     }
-    const Frame frame = robosched::BuildFrame(a.frame, resolve);
     const auto& samples = a.segment.samples;
-    path.poses.reserve(samples.size());
-    for (const auto& s : samples) path.poses.push_back(frame.ToWorld(s.pose));
+    path.poses = robosched::SegmentToWorld(a.frame, a.segment, resolve);
     std::int64_t t_ns = 0;
     for (std::size_t k = 0; k < samples.size(); ++k) {
       if (k > 0) {

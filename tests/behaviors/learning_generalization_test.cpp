@@ -24,13 +24,18 @@ struct Learned {
   LearnedDemonstration learned;
 };
 
-Learned LearnShipped(const std::string& task) {
+Learned LearnShipped(const std::string& task,
+                     TransferRepresentation transfer = TransferRepresentation::kProgress) {
   Learned l{testing::DemoTrajectory(task), testing::DemoScene(task), {}};
   LearnOptions opt;
   opt.name = task;
+  opt.transfer = transfer;
   l.learned = Learn(l.demo, l.scene, opt);
   return l;
 }
+
+constexpr TransferRepresentation kBoth[] = {TransferRepresentation::kProgress,
+                                            TransferRepresentation::kPaper};
 
 const Segment& SegmentOf(const Learned& l, Segment::Kind kind, const std::string& from,
                          const std::string& to = "") {
@@ -44,59 +49,71 @@ const Segment& SegmentOf(const Learned& l, Segment::Kind kind, const std::string
 }
 
 TEST(LearningGeneralization, DemoSceneReturnsTheDemo) {
-  for (const char* task : {"pick_red", "pick_green", "pick_blue"}) {
-    SCOPED_TRACE(task);
-    const Learned l = LearnShipped(task);
-    const Trajectory r = Generalize(l.learned.behavior, l.scene);
-    ASSERT_EQ(r.size(), l.demo.size());
-    for (std::size_t j = 0; j < r.size(); ++j) {
-      ASSERT_NEAR(r.samples[j].t_s, l.demo.samples[j].t_s, 1e-12) << j;
-      ASSERT_LT((r.samples[j].pose.position - l.demo.samples[j].pose.position).norm(), 1e-9) << j;
-      ASSERT_LT(AngleBetween(r.samples[j].pose.orientation, l.demo.samples[j].pose.orientation),
-                1e-9)
-          << j;
-      ASSERT_EQ(r.samples[j].gripper, l.demo.samples[j].gripper) << j;
+  for (const auto transfer : kBoth) {
+    for (const char* task : {"pick_red", "pick_green", "pick_blue"}) {
+      SCOPED_TRACE(task);
+      SCOPED_TRACE(ToString(transfer));
+      const Learned l = LearnShipped(task, transfer);
+      const Trajectory r = Generalize(l.learned.behavior, l.scene);
+      ASSERT_EQ(r.size(), l.demo.size());
+      for (std::size_t j = 0; j < r.size(); ++j) {
+        ASSERT_NEAR(r.samples[j].t_s, l.demo.samples[j].t_s, 1e-12) << j;
+        ASSERT_LT((r.samples[j].pose.position - l.demo.samples[j].pose.position).norm(), 1e-9) << j;
+        ASSERT_LT(AngleBetween(r.samples[j].pose.orientation, l.demo.samples[j].pose.orientation),
+                  1e-9)
+            << j;
+        ASSERT_EQ(r.samples[j].gripper, l.demo.samples[j].gripper) << j;
+      }
     }
   }
 }
 
 TEST(LearningGeneralization, RigidMotionAboutVerticalAxisMovesTheReproduction) {
-  const Learned l = LearnShipped("pick_blue");
-  const Eigen::Vector3d d(0.05, -0.12, 0.02);
-  const double yaw = 37.0 * kDeg;
-  const Eigen::Quaterniond rz = YawRotation(yaw);
-  const Trajectory r = Generalize(l.learned.behavior, TransformScene(l.scene, d, yaw));
-  ASSERT_EQ(r.size(), l.demo.size());
-  for (std::size_t j = 0; j < r.size(); ++j) {
-    const Eigen::Vector3d p = rz * l.demo.samples[j].pose.position + d;
-    ASSERT_LT((r.samples[j].pose.position - p).norm(), 1e-9) << j;
-    ASSERT_LT(AngleBetween(r.samples[j].pose.orientation, rz * l.demo.samples[j].pose.orientation),
-              1e-9)
-        << j;
+  for (const auto transfer : kBoth) {
+    SCOPED_TRACE(ToString(transfer));
+    const Learned l = LearnShipped("pick_blue", transfer);
+    const Eigen::Vector3d d(0.05, -0.12, 0.02);
+    const double yaw = 37.0 * kDeg;
+    const Eigen::Quaterniond rz = YawRotation(yaw);
+    const Trajectory r = Generalize(l.learned.behavior, TransformScene(l.scene, d, yaw));
+    ASSERT_EQ(r.size(), l.demo.size());
+    for (std::size_t j = 0; j < r.size(); ++j) {
+      const Eigen::Vector3d p = rz * l.demo.samples[j].pose.position + d;
+      ASSERT_LT((r.samples[j].pose.position - p).norm(), 1e-9) << j;
+      ASSERT_LT(
+          AngleBetween(r.samples[j].pose.orientation, rz * l.demo.samples[j].pose.orientation),
+          1e-9)
+          << j;
+      ASSERT_NEAR(r.samples[j].t_s, l.demo.samples[j].t_s, 1e-9) << j;
+    }
   }
 }
 
 TEST(LearningGeneralization, ObjectSegmentKeepsItsPoseRelativeToTheObject) {
-  const Learned l = LearnShipped("pick_red");
-  const Scene moved = ShiftObject(l.scene, "cube_red", {0.08, -0.15, 0.0}, 75.0 * kDeg);
-  const Trajectory r = Generalize(l.learned.behavior, moved);
-  const Pose old_obj = l.scene.Find("cube_red")->resource.pose;
-  const Pose new_obj = moved.Find("cube_red")->resource.pose;
-  const Segment& seg = SegmentOf(l, Segment::Kind::kObject, "cube_red");
-  double moved_by = 0.0;
-  for (std::size_t j = seg.begin; j < seg.end; ++j) {
-    const Pose rel_demo = old_obj.Inverse() * l.demo.samples[j].pose;
-    const Pose rel_repro = new_obj.Inverse() * r.samples[j].pose;
-    ASSERT_LT((rel_demo.position - rel_repro.position).norm(), 1e-9) << j;
-    ASSERT_LT(AngleBetween(rel_demo.orientation, rel_repro.orientation), 1e-9) << j;
-    moved_by =
-        std::max(moved_by, (r.samples[j].pose.position - l.demo.samples[j].pose.position).norm());
+  for (const auto transfer : kBoth) {
+    SCOPED_TRACE(ToString(transfer));
+    const Learned l = LearnShipped("pick_red", transfer);
+    const Scene moved = ShiftObject(l.scene, "cube_red", {0.08, -0.15, 0.0}, 75.0 * kDeg);
+    const Trajectory r = Generalize(l.learned.behavior, moved);
+    const Pose old_obj = l.scene.Find("cube_red")->resource.pose;
+    const Pose new_obj = moved.Find("cube_red")->resource.pose;
+    const Segment& seg = SegmentOf(l, Segment::Kind::kObject, "cube_red");
+    double moved_by = 0.0;
+    for (std::size_t j = seg.begin; j < seg.end; ++j) {
+      const Pose rel_demo = old_obj.Inverse() * l.demo.samples[j].pose;
+      const Pose rel_repro = new_obj.Inverse() * r.samples[j].pose;
+      ASSERT_LT((rel_demo.position - rel_repro.position).norm(), 1e-9) << j;
+      ASSERT_LT(AngleBetween(rel_demo.orientation, rel_repro.orientation), 1e-9) << j;
+      moved_by =
+          std::max(moved_by, (r.samples[j].pose.position - l.demo.samples[j].pose.position).norm());
+    }
+    EXPECT_GT(moved_by, 0.1);  // the segment did move with the object
   }
-  EXPECT_GT(moved_by, 0.1);  // the segment did move with the object
 }
 
-TEST(LearningGeneralization, TransferStretchesAlongItsXAxis) {
-  const Learned l = LearnShipped("pick_red");
+// The paper's frame (transfer: paper): every coordinate along x stretches with the gap.
+TEST(LearningGeneralization, PaperTransferStretchesAlongItsXAxis) {
+  const Learned l = LearnShipped("pick_red", TransferRepresentation::kPaper);
   const Eigen::Vector3d o_p = l.scene.Find("cube_red")->resource.pose.position;
   const Eigen::Vector3d o_s = l.scene.Find("bin_red")->resource.pose.position;
   const double d_p = l.scene.Find("cube_red")->hull_radius_m,
@@ -105,7 +122,9 @@ TEST(LearningGeneralization, TransferStretchesAlongItsXAxis) {
   dir.z() = 0.0;
   dir.normalize();
   const Scene apart = ShiftObject(l.scene, "bin_red", 0.25 * dir, 0.0);
-  const Trajectory r = Generalize(l.learned.behavior, apart);
+  GeneralizeOptions keep_times;
+  keep_times.retime = false;
+  const Trajectory r = Generalize(l.learned.behavior, apart, keep_times);
   const Frame f0 = TransferFrame(o_p, d_p, o_s, d_s);
   const Frame f1 = TransferFrame(o_p, d_p, apart.Find("bin_red")->resource.pose.position, d_s);
   const double ratio = f1.axes.col(0).norm() / f0.axes.col(0).norm();
@@ -136,12 +155,13 @@ TEST(LearningGeneralization, TransferStretchesAlongItsXAxis) {
 // object-frame and transfer-frame mappings of the boundary samples (what an unblended reproduction
 // would show).
 TEST(LearningGeneralization, BlendWindowStepsStayWithinBoundOfDemoSteps) {
-  const Learned l = LearnShipped("pick_red");
+  const Learned l = LearnShipped("pick_red", TransferRepresentation::kPaper);
   const Scene moved = ShiftObject(ShiftObject(l.scene, "cube_red", {0.1, -0.05, 0.0}, 90.0 * kDeg),
                                   "bin_red", {0.05, 0.1, 0.0}, 45.0 * kDeg);
   const FramePoses old_poses = MatchScene(l.learned.behavior, l.scene).poses;
   const FramePoses new_poses = MatchScene(l.learned.behavior, moved).poses;
-  const GeneralizeOptions opt;
+  GeneralizeOptions opt;
+  opt.retime = false;  // steps measured sample by sample, whatever their times
   const Trajectory blended = Reproduce(l.learned.behavior, new_poses, opt);
   ASSERT_EQ(blended.size(), l.demo.size());
   auto step = [](const Trajectory& t, std::size_t j) {
@@ -193,6 +213,7 @@ TEST(LearningGeneralization, BlendWindowStepsStayWithinBoundOfDemoSteps) {
   // And without blending the jump is really there.
   GeneralizeOptions none;
   none.blend_window_s = 0.0;
+  none.retime = false;
   const Trajectory raw = Reproduce(l.learned.behavior, new_poses, none);
   double max_raw = 0.0;
   for (std::size_t j = 0; j + 1 < raw.size(); ++j) max_raw = std::max(max_raw, step(raw, j));

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -89,13 +91,22 @@ SceneMatch MatchScene(const Behavior& b, const Scene& scene, const Scene* demo_s
   return m;
 }
 
-Trajectory ActionToWorld(const Action& action, const Frame& frame, double t0_s) {
+Trajectory ActionToWorld(const Action& action, const FramePoses& poses, double t0_s) {
+  const auto pose_of = [&](const std::string& ref) -> Pose {
+    auto it = poses.find(ref);
+    if (it == poses.end()) {
+      throw std::invalid_argument(fmt::format("no pose for frame ref '{}'", ref));
+    }
+    return it->second;
+  };
+  const std::vector<Pose> world = SegmentToWorld(action.frame, action.segment, pose_of);
   Trajectory out;
   out.samples.reserve(action.segment.size());
-  for (const auto& s : action.segment.samples) {
+  for (std::size_t j = 0; j < world.size(); ++j) {
+    const auto& s = action.segment.samples[j];
     TrajectorySample w;
     w.t_s = t0_s + s.t_s;
-    w.pose = frame.ToWorld(s.pose);
+    w.pose = world[j];
     w.gripper = s.gripper;
     out.samples.push_back(w);
   }
@@ -114,7 +125,10 @@ namespace {
 
 struct Part {
   Trajectory world;
-  bool exact = false;  ///< Object-frame segment: reproduced exactly, never corrected.
+  bool exact = false;      ///< Object-frame segment: reproduced exactly, never corrected.
+  bool corrected = false;  ///< Blending moved some of its samples.
+  const Action* action = nullptr;
+  std::size_t index = 0;  ///< Position along TransitionPath.
 };
 
 /// Pulls the samples of `part` near one end towards `target`: the end sample gets the full
@@ -125,6 +139,7 @@ void Correct(Part& part, bool at_end, const Pose& target, double window, double 
   const Eigen::Vector3d dp = target.position - end_sample.pose.position;
   Eigen::Quaterniond dq = target.orientation * end_sample.pose.orientation.conjugate();
   dq.normalize();
+  part.corrected = true;
   const double t_end = end_sample.t_s;
   for (std::size_t idx = 0; idx < s.size(); ++idx) {
     auto& smp = s[at_end ? s.size() - 1 - idx : idx];
@@ -142,17 +157,108 @@ void Correct(Part& part, bool at_end, const Pose& target, double window, double 
   }
 }
 
-}  // namespace
+/// Rotation angle between consecutive orientations, well conditioned near 0.
+double StepAngle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  const Eigen::Quaterniond d = a.conjugate() * b;
+  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
+}
 
-Trajectory Reproduce(const Behavior& b, const FramePoses& poses, const GeneralizeOptions& opt) {
+struct Speeds {
+  double linear = 0.0, angular = 0.0;
+};
+
+/// Peak linear and angular speed over the intervals of a trajectory (intervals of zero duration
+/// skipped). The angle is computed exactly only where its cheap bound pi |sin(theta/2)| could
+/// beat the peak found so far.
+Speeds PeakSpeeds(const std::vector<TrajectorySample>& s) {
+  Speeds p;
+  std::vector<double> bound(s.size(), 0.0);
+  double lower = 0.0;
+  for (std::size_t j = 0; j + 1 < s.size(); ++j) {
+    const double dt = s[j + 1].t_s - s[j].t_s;
+    if (!(dt > 0.0)) continue;
+    p.linear = std::max(p.linear, (s[j + 1].pose.position - s[j].pose.position).norm() / dt);
+    const double half_sin =
+        (s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation).vec().norm();
+    bound[j] = std::numbers::pi * half_sin / dt;   // theta <= pi sin(theta / 2)
+    lower = std::max(lower, 2.0 * half_sin / dt);  // theta >= 2 sin(theta / 2)
+  }
+  for (std::size_t j = 0; j + 1 < s.size(); ++j) {
+    if (bound[j] < lower || bound[j] <= p.angular) continue;
+    const double dt = s[j + 1].t_s - s[j].t_s;
+    p.angular =
+        std::max(p.angular, StepAngle(s[j].pose.orientation, s[j + 1].pose.orientation) / dt);
+  }
+  return p;
+}
+
+/// Does the action store its samples in a rigid frame (so its own speeds are the demo's)?
+bool RigidStored(const Action& a) {
+  return a.frame.kind != FrameSpec::Kind::kTransfer ||
+         a.frame.transfer == TransferRepresentation::kProgress;
+}
+
+/// Slows the intervals of `s` that exceed the limits: interval j takes c_j times as long, c_j
+/// >= its speed over the limit, smoothed (sliding maximum then moving average over +-h
+/// intervals, which keeps c_j >= the ratio of every interval). Returns the added duration.
+double Retime(std::vector<TrajectorySample>& s, double v_max, double w_max) {
+  const std::size_t n = s.size();
+  if (n < 2) return 0.0;
+  std::vector<double> ratio(n - 1, 1.0);
+  double worst = 1.0;
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    const double dt = s[j + 1].t_s - s[j].t_s;
+    if (!(dt > 0.0)) continue;
+    double r = (s[j + 1].pose.position - s[j].pose.position).norm() / dt / v_max;
+    const double half_sin =
+        (s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation).vec().norm();
+    if (std::numbers::pi * half_sin / dt > w_max) {
+      r = std::max(r, StepAngle(s[j].pose.orientation, s[j + 1].pose.orientation) / dt / w_max);
+    }
+    ratio[j] = std::max(1.0, r);
+    worst = std::max(worst, ratio[j]);
+  }
+  if (worst <= 1.0 + 1e-9) return 0.0;
+  const double mean_dt = (s.back().t_s - s.front().t_s) / static_cast<double>(n - 1);
+  const std::size_t h =
+      static_cast<std::size_t>(std::clamp(std::round(0.1 / std::max(mean_dt, 1e-6)), 1.0, 50.0));
+  const std::size_t m = n - 1;
+  std::vector<double> peak(m), factor(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t lo = j >= h ? j - h : 0, hi = std::min(m - 1, j + h);
+    peak[j] = *std::max_element(ratio.begin() + static_cast<std::ptrdiff_t>(lo),
+                                ratio.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+  }
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t lo = j >= h ? j - h : 0, hi = std::min(m - 1, j + h);
+    double sum = 0.0;
+    for (std::size_t i = lo; i <= hi; ++i) sum += peak[i];
+    factor[j] = std::max(ratio[j], sum / static_cast<double>(hi - lo + 1));
+  }
+  const double old_end = s.back().t_s;
+  double t = s.front().t_s, prev = s.front().t_s;
+  for (std::size_t j = 0; j < m; ++j) {
+    const double dt = s[j + 1].t_s - prev;
+    prev = s[j + 1].t_s;
+    t += dt * factor[j];
+    s[j + 1].t_s = t;
+  }
+  return s.back().t_s - old_end;
+}
+
+std::vector<Part> ReproduceParts(const Behavior& b, const FramePoses& poses,
+                                 const GeneralizeOptions& opt) {
   std::vector<Part> parts;
   double t0 = 0.0;
-  for (std::size_t ti : TransitionPath(b)) {
-    const Action& a = b.transitions()[ti].action;
+  const auto path = TransitionPath(b);
+  for (std::size_t pi = 0; pi < path.size(); ++pi) {
+    const Action& a = b.transitions()[path[pi]].action;
     if (a.IsAbstract() || a.segment.empty()) continue;
     Part p;
-    p.world = ActionToWorld(a, BuildFrame(a.frame, poses), t0);
+    p.world = ActionToWorld(a, poses, t0);
     p.exact = a.frame.kind == FrameSpec::Kind::kObject;
+    p.action = &a;
+    p.index = pi;
     t0 = p.world.samples.back().t_s;
     parts.push_back(std::move(p));
   }
@@ -188,20 +294,237 @@ Trajectory Reproduce(const Behavior& b, const FramePoses& poses, const Generaliz
       }
     }
   }
-  // Concatenate; a shared boundary sample appears once, taken from the exact side.
+  if (opt.retime) {
+    const SpeedLimit& own = b.max_speed();
+    const std::optional<double> v_lim =
+        opt.max_speed.linear_mps ? opt.max_speed.linear_mps : own.linear_mps;
+    const std::optional<double> w_lim =
+        opt.max_speed.angular_rps ? opt.max_speed.angular_rps : own.angular_rps;
+    double shift = 0.0;
+    for (auto& p : parts) {
+      if (shift != 0.0) {
+        for (auto& smp : p.world.samples) smp.t_s += shift;
+      }
+      const bool rigid = RigidStored(*p.action);
+      // A rigid, uncorrected object segment moves exactly as demonstrated.
+      const bool as_demo = p.exact && !p.corrected;
+      if (!v_lim && !w_lim && (!rigid || as_demo)) continue;
+      Speeds demo;
+      if ((!v_lim || !w_lim) && rigid) demo = PeakSpeeds(p.action->segment.samples);
+      const double inf = std::numeric_limits<double>::infinity();
+      const double v = v_lim ? *v_lim : (rigid && demo.linear > 0.0 ? demo.linear : inf);
+      const double w = w_lim ? *w_lim : (rigid && demo.angular > 0.0 ? demo.angular : inf);
+      if (v == inf && w == inf) continue;
+      shift += Retime(p.world.samples, v, w);
+    }
+  }
+  return parts;
+}
+
+Trajectory Concatenate(const std::vector<Part>& parts) {
+  const std::size_t np = parts.size();
+  auto shared = [&](std::size_t k) {
+    return std::abs(parts[k].world.samples.back().t_s - parts[k + 1].world.samples.front().t_s) <
+           1e-9;
+  };
+  // A shared boundary sample appears once, taken from the exact side.
   Trajectory out;
   std::size_t total = 0;
   for (const auto& p : parts) total += p.world.size();
   out.samples.reserve(total);
   for (std::size_t k = 0; k < np; ++k) {
     const auto& s = parts[k].world.samples;
-    const bool skip_first = k > 0 && shared[k - 1] && !(parts[k].exact && !parts[k - 1].exact);
-    const bool skip_last = k + 1 < np && shared[k] && parts[k + 1].exact && !parts[k].exact;
+    const bool skip_first = k > 0 && shared(k - 1) && !(parts[k].exact && !parts[k - 1].exact);
+    const bool skip_last = k + 1 < np && shared(k) && parts[k + 1].exact && !parts[k].exact;
     const auto first = s.begin() + (skip_first ? 1 : 0);
     const auto last = s.end() - (skip_last ? 1 : 0);
     if (first < last) out.samples.insert(out.samples.end(), first, last);
   }
   return out;
+}
+
+std::string FrameName(const FrameSpec& f) {
+  switch (f.kind) {
+    case FrameSpec::Kind::kWorld:
+      return "world";
+    case FrameSpec::Kind::kObject:
+      return fmt::format("object {}", f.from);
+    case FrameSpec::Kind::kTransfer:
+      return fmt::format("transfer {} -> {} ({})", f.from, f.to, ToString(f.transfer));
+  }
+  return "";
+}
+
+struct Shape {
+  double length = 0.0, duration = 0.0, chord = 0.0, deviation = 0.0, peak_accel = 0.0;
+  Speeds peak;
+};
+
+Shape Measure(const std::vector<TrajectorySample>& s) {
+  Shape m;
+  if (s.empty()) return m;
+  const Eigen::Vector3d a = s.front().pose.position, b = s.back().pose.position;
+  const Eigen::Vector3d ab = b - a;
+  const double ab2 = ab.squaredNorm();
+  m.chord = std::sqrt(ab2);
+  m.duration = s.back().t_s - s.front().t_s;
+  m.peak = PeakSpeeds(s);
+  Eigen::Vector3d v_prev = Eigen::Vector3d::Zero();
+  double dt_prev = 0.0;
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    const Eigen::Vector3d& p = s[j].pose.position;
+    const double t =
+        ab2 > kStraightEpsM * kStraightEpsM ? std::clamp((p - a).dot(ab) / ab2, 0.0, 1.0) : 0.0;
+    m.deviation = std::max(m.deviation, (p - (a + t * ab)).norm());
+    if (j + 1 < s.size()) {
+      const double dt = s[j + 1].t_s - s[j].t_s;
+      m.length += (s[j + 1].pose.position - p).norm();
+      if (dt > 0.0) {
+        const Eigen::Vector3d v = (s[j + 1].pose.position - p) / dt;
+        if (dt_prev > 0.0) {
+          m.peak_accel = std::max(m.peak_accel, (v - v_prev).norm() / (0.5 * (dt + dt_prev)));
+        }
+        v_prev = v;
+        dt_prev = dt;
+      }
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+Trajectory Reproduce(const Behavior& b, const FramePoses& poses, const GeneralizeOptions& opt) {
+  return Concatenate(ReproduceParts(b, poses, opt));
+}
+
+QualityReport AssessReproduction(const Behavior& b, const FramePoses& poses,
+                                 const FramePoses& demo_poses, const GeneralizeOptions& opt) {
+  const std::vector<Part> now = ReproduceParts(b, poses, opt);
+  const std::vector<Part> demo = ReproduceParts(b, demo_poses, opt);
+  QualityReport r;
+  for (std::size_t k = 0; k < now.size() && k < demo.size(); ++k) {
+    const Shape m = Measure(now[k].world.samples), d = Measure(demo[k].world.samples);
+    SegmentQuality q;
+    q.index = now[k].index;
+    q.frame = FrameName(now[k].action->frame);
+    q.samples = now[k].world.size();
+    q.length_m = m.length;
+    q.duration_s = m.duration;
+    q.peak_speed_mps = m.peak.linear;
+    q.peak_angular_speed_rps = m.peak.angular;
+    q.peak_acceleration_mps2 = m.peak_accel;
+    q.stretch = now[k].exact ? 1.0 : (d.chord > kStraightEpsM ? m.chord / d.chord : 1.0);
+    q.max_deviation_m = m.deviation;
+    q.demo_length_m = d.length;
+    q.demo_duration_s = d.duration;
+    q.demo_peak_speed_mps = d.peak.linear;
+    q.demo_max_deviation_m = d.deviation;
+    if (q.stretch > kMaxStretch || q.stretch < 1.0 / kMaxStretch) {
+      r.warnings.push_back(fmt::format(
+          "segment {} ({}): stretch factor {:.2f} outside [1/{}, {}]: the scene is far from the "
+          "demonstration's",
+          q.index, q.frame, q.stretch, kMaxStretch, kMaxStretch));
+    }
+    if (q.max_deviation_m > q.demo_max_deviation_m + kHullMarginM) {
+      r.warnings.push_back(fmt::format(
+          "segment {} ({}): the path leaves the hull of its end points by {:.3f} m (demonstration: "
+          "{:.3f} m, margin {} m)",
+          q.index, q.frame, q.max_deviation_m, q.demo_max_deviation_m, kHullMarginM));
+    }
+    r.segments.push_back(q);
+  }
+  return r;
+}
+
+std::string QualityReportJson(const QualityReport& r) {
+  auto num = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("null"); };
+  auto str = [](const std::string& v) {
+    std::string out = "\"";
+    for (char c : v) {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
+    return out + "\"";
+  };
+  std::string out = "{\n  \"segments\": [";
+  for (std::size_t k = 0; k < r.segments.size(); ++k) {
+    const auto& q = r.segments[k];
+    out += fmt::format(
+        "{}\n    {{\"index\": {}, \"frame\": {}, \"samples\": {}, \"length_m\": {}, "
+        "\"duration_s\": {}, \"peak_speed_mps\": {}, \"peak_angular_speed_rps\": {}, "
+        "\"peak_acceleration_mps2\": {}, \"stretch\": {}, \"max_deviation_m\": {}, "
+        "\"demo_length_m\": {}, \"demo_duration_s\": {}, \"demo_peak_speed_mps\": {}, "
+        "\"demo_max_deviation_m\": {}}}",
+        k ? "," : "", q.index, str(q.frame), q.samples, num(q.length_m), num(q.duration_s),
+        num(q.peak_speed_mps), num(q.peak_angular_speed_rps), num(q.peak_acceleration_mps2),
+        num(q.stretch), num(q.max_deviation_m), num(q.demo_length_m), num(q.demo_duration_s),
+        num(q.demo_peak_speed_mps), num(q.demo_max_deviation_m));
+  }
+  out += "\n  ],\n  \"warnings\": [";
+  for (std::size_t k = 0; k < r.warnings.size(); ++k) {
+    out += fmt::format("{}\n    {}", k ? "," : "", str(r.warnings[k]));
+  }
+  out += "\n  ],\n  \"limits\": {";
+  out +=
+      fmt::format("\"max_stretch\": {}, \"hull_margin_m\": {}}}\n}}\n", kMaxStretch, kHullMarginM);
+  return out;
+}
+
+std::string DescribeQuality(const QualityReport& r) {
+  std::string out;
+  for (const auto& q : r.segments) {
+    out += fmt::format(
+        "quality {:2}: {:<40} length {:.3f} m  {:.2f} s  peak {:.3f} m/s {:.2f} rad/s {:.2f} "
+        "m/s^2  stretch {:.2f}  off-line {:.3f} m\n",
+        q.index, q.frame, q.length_m, q.duration_s, q.peak_speed_mps, q.peak_angular_speed_rps,
+        q.peak_acceleration_mps2, q.stretch, q.max_deviation_m);
+  }
+  for (const auto& w : r.warnings) out += fmt::format("warning: {}\n", w);
+  return out;
+}
+
+Behavior ConvertTransfers(const Behavior& b, const FramePoses& demo_poses,
+                          TransferRepresentation representation) {
+  BehaviorBuilder builder(b.name());
+  for (std::size_t i = 0; i < b.states().size(); ++i) builder.AddState(b.states()[i], b.IsFinal(i));
+  builder.SetInitial(b.initial_state());
+  builder.SetPlacementPolicy(b.placement_policy());
+  builder.SetMaxSpeed(b.max_speed());
+  const auto pose_of = [&](const std::string& ref) -> Pose {
+    auto it = demo_poses.find(ref);
+    if (it == demo_poses.end()) {
+      throw std::invalid_argument(fmt::format("no pose for frame ref '{}'", ref));
+    }
+    return it->second;
+  };
+  for (Transition t : b.transitions()) {
+    Action& a = t.action;
+    if (!a.IsAbstract() && a.frame.kind == FrameSpec::Kind::kTransfer &&
+        a.frame.transfer != representation && !a.segment.empty()) {
+      const Trajectory world = ActionToWorld(a, demo_poses);
+      FrameSpec spec = a.frame;
+      spec.transfer = representation;
+      Frame frame;
+      if (representation == TransferRepresentation::kPaper) {
+        spec.exit = spec.entry = Eigen::Vector3d::Zero();
+        spec.length_m = 0.0;
+        frame = robosched::BuildFrame(spec, pose_of);
+      } else {
+        spec.exit =
+            Frame::FromPose(pose_of(spec.from)).ToFrame(world.samples.front().pose).position;
+        spec.entry = Frame::FromPose(pose_of(spec.to)).ToFrame(world.samples.back().pose).position;
+        spec.length_m = ProgressLength(spec, pose_of);
+        frame = robosched::BuildFrame(spec, pose_of);
+      }
+      for (std::size_t j = 0; j < a.segment.size(); ++j) {
+        a.segment.samples[j].pose = frame.ToFrame(world.samples[j].pose);
+      }
+      a.frame = spec;
+    }
+    builder.AddTransition(std::move(t));
+  }
+  return std::move(builder).Build();
 }
 
 Trajectory Generalize(const Behavior& behavior, const Scene& scene,

@@ -44,6 +44,50 @@ bool Contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
+/// Refuses a demonstration that never comes within the hull of any object.
+void RefuseWithoutObjectApproach(const Trajectory& demo, const Scene& scene) {
+  double best_excess = std::numeric_limits<double>::infinity();
+  const SceneObject* best = nullptr;
+  double best_d = 0.0, best_t = 0.0;
+  for (const auto& o : scene.objects) {
+    for (const auto& s : demo.samples) {
+      const double d = (s.pose.position - o.resource.pose.position).norm();
+      if (d < o.hull_radius_m) return;
+      if (d - o.hull_radius_m < best_excess) {
+        best_excess = d - o.hull_radius_m;
+        best = &o;
+        best_d = d;
+        best_t = s.t_s;
+      }
+    }
+  }
+  if (best == nullptr) throw std::invalid_argument("the scene has no objects");
+  throw std::invalid_argument(fmt::format(
+      "the demonstration never comes within the hull of any object: nearest approach {:.3f} m to "
+      "'{}' (hull radius {:.3f} m) at t = {:.3f} s; check the scene (object poses) or the hull "
+      "radii (hull_radius_m)",
+      best_d, best->resource.id, best->hull_radius_m, best_t));
+}
+
+/// A close outside the hull of the object it is attributed to: a warning up to twice the hull
+/// radius, refused beyond (the gripper would close on nothing).
+void CheckCloseNearObject(const TrajectorySample& s, std::size_t j, const ReferenceFrame& obj,
+                          std::vector<std::string>& warnings) {
+  const double d = (s.pose.position - obj.origin).norm();
+  if (d < obj.d_max_m) return;
+  const std::string what = fmt::format(
+      "the gripper closes at t = {:.3f} s (sample {}) at ({:.3f}, {:.3f}, {:.3f}), {:.3f} m from "
+      "the nearest object '{}' (hull radius {:.3f} m)",
+      s.t_s, j, s.pose.position.x(), s.pose.position.y(), s.pose.position.z(), d, obj.ref,
+      obj.d_max_m);
+  if (d > 2.0 * obj.d_max_m) {
+    throw std::invalid_argument(what +
+                                ": it would grasp nothing (more than twice the hull "
+                                "radius away); check the scene's object poses");
+  }
+  warnings.push_back(what + ": outside its hull, the grasp is attributed to it");
+}
+
 }  // namespace
 
 std::vector<ReferenceFrame> BuildReferenceFrames(const Scene& scene) {
@@ -75,6 +119,7 @@ LearnedDemonstration Learn(const Trajectory& demo, const Scene& scene, const Lea
     SetClosestApproachTimes(frames, samples);
     out.frames = frames;
   }
+  RefuseWithoutObjectApproach(demo, scene);
   out.segmentation = SegmentDemonstration(frames, samples, opt.distance ? *opt.distance : euclid);
   const auto& segments = out.segmentation.segments;
   const std::size_t arm_index = frames.size() - 1;
@@ -114,12 +159,24 @@ LearnedDemonstration Learn(const Trajectory& demo, const Scene& scene, const Lea
         }
       }
       if (obj < 0) throw std::invalid_argument("gripper closes but the scene has no object");
+      CheckCloseNearObject(demo.samples[j], j, frames[static_cast<std::size_t>(obj)], out.warnings);
       commands.push_back({j, ToolCommand::Kind::kClose, frames[static_cast<std::size_t>(obj)].ref});
       if (!Contains(out.grasped, commands.back().object))
         out.grasped.push_back(commands.back().object);
     } else if (g0 >= opt.gripper_threshold && g1 < opt.gripper_threshold) {
       commands.push_back({j, ToolCommand::Kind::kOpen, ""});
     }
+  }
+
+  if (commands.empty()) {
+    out.warnings.push_back(fmt::format(
+        "the gripper never closes or opens (no sample crosses {}): the behavior only moves",
+        opt.gripper_threshold));
+  } else if (commands.back().kind == ToolCommand::Kind::kClose) {
+    out.warnings.push_back(fmt::format(
+        "the gripper closes on '{}' at t = {} s and never opens: the object stays grasped at the "
+        "end",
+        commands.back().object, demo.samples[commands.back().sample].t_s));
   }
 
   // Objects per segment, in order of first use.
@@ -179,8 +236,24 @@ LearnedDemonstration Learn(const Trajectory& demo, const Scene& scene, const Lea
       a.frame.to = sf.ref;
       a.frame.from_hull_m = pf.d_max_m;
       a.frame.to_hull_m = sf.d_max_m;
-      frame = TransferFrame(frame_pose(seg.frame).position, pf.d_max_m,
-                            frame_pose(seg.to_frame).position, sf.d_max_m);
+      a.frame.transfer = opt.transfer;
+      if (opt.transfer == TransferRepresentation::kPaper) {
+        frame = TransferFrame(frame_pose(seg.frame).position, pf.d_max_m,
+                              frame_pose(seg.to_frame).position, sf.d_max_m);
+      } else {
+        // Exit and entry: the first sample of the segment and the first of the next, each in
+        // the rigid frame of its object; the frame and L are built exactly as in a new scene.
+        const std::size_t entry = std::min(seg.end, n - 1);
+        a.frame.exit =
+            Frame::FromPose(frame_pose(seg.frame)).ToFrame(demo.samples[seg.begin].pose).position;
+        a.frame.entry =
+            Frame::FromPose(frame_pose(seg.to_frame)).ToFrame(demo.samples[entry].pose).position;
+        auto pose_of = [&](const std::string& ref) {
+          return frame_pose(ref == pf.ref ? seg.frame : seg.to_frame);
+        };
+        a.frame.length_m = ProgressLength(a.frame, pose_of);
+        frame = robosched::BuildFrame(a.frame, pose_of);
+      }
     }
     // The action's samples: its own plus the first of the next segment (continuity).
     const std::size_t last = std::min(seg.end, n - 1);

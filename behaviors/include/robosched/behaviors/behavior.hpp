@@ -52,6 +52,13 @@ struct PlacementPolicy {
   int max_retries = 0;  ///< kRetry: runs of the transition after the first (>= 1); else 0.
 };
 
+/// Speed limits for reproducing a learned behavior in a new scene (docs/learning.md, "Timing").
+/// Unset: the demonstration's own peak speed of each segment.
+struct SpeedLimit {
+  std::optional<double> linear_mps;   ///< Peak TCP speed, m/s (> 0).
+  std::optional<double> angular_rps;  ///< Peak TCP angular speed, rad/s (> 0).
+};
+
 /// An immutable Mealy machine. Build with BehaviorBuilder or LoadBehavior; then const.
 class Behavior {
  public:
@@ -64,6 +71,8 @@ class Behavior {
   const std::vector<Transition>& transitions() const { return transitions_; }
   /// What a process of this behavior does when a release it makes is unstable.
   const PlacementPolicy& placement_policy() const { return placement_policy_; }
+  /// The behavior's `max_speed` (generalization retimes segments to stay within it).
+  const SpeedLimit& max_speed() const { return max_speed_; }
   /// Outgoing transitions of a state in declared order (indices into transitions()).
   std::vector<std::size_t> Outgoing(std::size_t state) const;
   /// Index of a state by name, or nullopt.
@@ -84,6 +93,7 @@ class Behavior {
   std::vector<bool> final_;
   std::vector<Transition> transitions_;
   PlacementPolicy placement_policy_;
+  SpeedLimit max_speed_;
 };
 
 /// Assembles a Behavior; Build() validates and throws std::invalid_argument on a bad machine.
@@ -95,6 +105,7 @@ class BehaviorBuilder {
   void SetInitial(std::size_t state);
   void AddTransition(Transition t);
   void SetPlacementPolicy(PlacementPolicy policy);
+  void SetMaxSpeed(SpeedLimit limit);
   Behavior Build() &&;
 
  private:

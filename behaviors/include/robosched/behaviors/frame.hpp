@@ -4,8 +4,10 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "robosched/behaviors/pose.hpp"
+#include "robosched/behaviors/trajectory.hpp"
 
 namespace robosched {
 
@@ -34,6 +36,30 @@ struct Frame {
 Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3d& o_s, double d_s,
                     const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
 
+/// The rigid frame of a progress transfer: origin `exit`, x the unit vector to `entry`, z the
+/// unit vector orthogonal to x closest to `up` (world x axis when x is parallel to `up`),
+/// y = z cross x. When exit and entry (nearly, 1e-9 m) coincide, x is taken along `fallback`
+/// (made horizontal when it can be), else the world x axis.
+Frame ProgressFrame(const Eigen::Vector3d& exit, const Eigen::Vector3d& entry,
+                    const Eigen::Vector3d& fallback = Eigen::Vector3d::UnitX(),
+                    const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
+
+/// How a transfer segment is represented (docs/learning.md, "Transfer representations").
+enum class TransferRepresentation {
+  /// The paper's frame (TransferFrame): samples are affine coordinates in a frame whose x axis
+  /// spans the two hull cut points on the centre line, so every coordinate along x stretches
+  /// with the gap between the hulls.
+  kPaper,
+  /// Arc-length progress between the demonstrated exit and entry points: samples are stored in
+  /// the rigid ProgressFrame of the demo's exit and entry points; in a new scene only the
+  /// progress along the path is stretched to the new exit-entry distance, lateral and vertical
+  /// offsets stay in metres; a transfer that gets shorter is scaled down as a whole (never
+  /// enlarged).
+  kProgress,
+};
+/// "paper", "progress".
+const char* ToString(TransferRepresentation r);
+
 /// What an action's frame is built from; the refs name conditions of the transition.
 struct FrameSpec {
   enum class Kind { kWorld, kObject, kTransfer };
@@ -42,11 +68,36 @@ struct FrameSpec {
   std::string to;            ///< kTransfer: the subsequent object.
   double from_hull_m = 0.0;  ///< kTransfer: hull radius d_max of the preceding frame.
   double to_hull_m = 0.0;    ///< kTransfer: hull radius d_max of the subsequent frame.
+  /// kTransfer: representation of the samples (behavior files without it: kPaper).
+  TransferRepresentation transfer = TransferRepresentation::kPaper;
+  /// kProgress: the demonstrated exit point in the rigid frame of `from`, m.
+  Eigen::Vector3d exit = Eigen::Vector3d::Zero();
+  /// kProgress: the demonstrated entry point in the rigid frame of `to`, m.
+  Eigen::Vector3d entry = Eigen::Vector3d::Zero();
+  /// kProgress: the demonstrated exit-entry distance L, m.
+  double length_m = 0.0;
 };
 
 /// Builds the frame an action's spec names from the world pose of each ref: object frames are
-/// the rigid frame of the pose, transfer frames TransferFrame of the two origins with the spec's
-/// hull radii, world the identity. `pose_of` may throw for a ref it does not know.
+/// the rigid frame of the pose, paper transfer frames TransferFrame of the two origins with the
+/// spec's hull radii, progress transfer frames ProgressFrame of the exit and entry points mapped
+/// with their objects' frames, world the identity. `pose_of` may throw for a ref it does not know.
 Frame BuildFrame(const FrameSpec& spec, const std::function<Pose(const std::string&)>& pose_of);
+
+/// The exit-entry distance L' of a progress transfer in the scene `pose_of` describes, m.
+double ProgressLength(const FrameSpec& spec,
+                      const std::function<Pose(const std::string&)>& pose_of);
+
+/// Arc-length progress u_j in [0, 1] of each sample of a segment (0 at the first, 1 at the
+/// last; j / (n - 1) when the segment does not move; {0} for one sample).
+std::vector<double> ArcLengthProgress(const Trajectory& segment);
+
+/// The world poses of an action's samples (`segment`, in the frame `spec` names). For every kind
+/// but a progress transfer this is frame.ToWorld of each sample. A progress transfer with new
+/// exit-entry distance L' maps (x, y, z) at arc-length progress u to (x + u (L' - L), y, z) in
+/// its new ProgressFrame when L' >= L, and to (L' / L) (x, y, z) when L' < L: identity when
+/// L' = L, equivariant under rigid motions of the scene.
+std::vector<Pose> SegmentToWorld(const FrameSpec& spec, const Trajectory& segment,
+                                 const std::function<Pose(const std::string&)>& pose_of);
 
 }  // namespace robosched

@@ -23,6 +23,8 @@ struct LearnOptions {
   /// Put the conditions of every object the behavior uses on its first transition too, so the
   /// objects are bound when the process is created (its start conditions name them).
   bool bind_all_objects_at_start = true;
+  /// Representation of the transfer segments (docs/learning.md, "Transfer representations").
+  TransferRepresentation transfer = TransferRepresentation::kProgress;
 };
 
 /// Everything learning produced, for inspection and plots.
@@ -32,6 +34,9 @@ struct LearnedDemonstration {
   std::vector<std::string> object_refs;  ///< Object ids used by the behavior.
   std::vector<std::string> grasped;      ///< Object ids closed on (carry applied at_most 0).
   Behavior behavior;
+  /// What the behavior will not do as the demonstrator may think (still usable), one sentence
+  /// each: no gripper events, a close outside the object's hull, a grasp never released.
+  std::vector<std::string> warnings;
 };
 
 /// The reference frames of a scene: each object's initial pose (d_max = hull_radius_m) in scene
@@ -40,7 +45,9 @@ std::vector<ReferenceFrame> BuildReferenceFrames(const Scene& scene);
 
 /// Segments the demonstration, expresses each segment in its frame and builds the behavior:
 /// one state per segment plus a final state, one transition per segment.
-/// Throws std::invalid_argument when the demonstration cannot be segmented.
+/// Throws std::invalid_argument when the demonstration cannot be segmented or cannot be learned
+/// as the demonstrator thinks: it never comes within any object's hull, or the gripper closes
+/// farther than twice the hull radius from every object (it would grasp nothing).
 LearnedDemonstration Learn(const Trajectory& demo, const Scene& scene,
                            const LearnOptions& options = {});
 
