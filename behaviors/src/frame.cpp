@@ -159,20 +159,10 @@ std::vector<Pose> SegmentToWorld(const FrameSpec& spec, const Trajectory& segmen
   const Frame frame = ProgressFrame(e.exit, e.entry, e.fallback);
   const double new_length = (e.entry - e.exit).norm();
   const double extra = new_length - spec.length_m;
-  if (extra < 0.0) {
-    // Shorter than demonstrated: the whole path scaled down about the exit point.
-    const double scale = spec.length_m > 0.0 ? new_length / spec.length_m : 1.0;
-    for (const auto& smp : segment.samples) {
-      Pose local = smp.pose;
-      local.position *= scale;
-      out.push_back(frame.ToWorld(local));
-    }
-    return out;
-  }
   const std::vector<double> u = ArcLengthProgress(segment);
   for (std::size_t j = 0; j < segment.size(); ++j) {
     Pose local = segment.samples[j].pose;
-    if (extra > 0.0) local.position.x() += u[j] * extra;
+    if (extra != 0.0) local.position.x() += u[j] * extra;
     out.push_back(frame.ToWorld(local));
   }
   return out;

@@ -52,9 +52,8 @@ enum class TransferRepresentation {
   kPaper,
   /// Arc-length progress between the demonstrated exit and entry points: samples are stored in
   /// the rigid ProgressFrame of the demo's exit and entry points; in a new scene only the
-  /// progress along the path is stretched to the new exit-entry distance, lateral and vertical
-  /// offsets stay in metres; a transfer that gets shorter is scaled down as a whole (never
-  /// enlarged).
+  /// progress along the path is stretched (or shrunk) to the new exit-entry distance, lateral
+  /// and vertical offsets stay in metres.
   kProgress,
 };
 /// "paper", "progress".
@@ -95,8 +94,7 @@ std::vector<double> ArcLengthProgress(const Trajectory& segment);
 /// The world poses of an action's samples (`segment`, in the frame `spec` names). For every kind
 /// but a progress transfer this is frame.ToWorld of each sample. A progress transfer with new
 /// exit-entry distance L' maps (x, y, z) at arc-length progress u to (x + u (L' - L), y, z) in
-/// its new ProgressFrame when L' >= L, and to (L' / L) (x, y, z) when L' < L: identity when
-/// L' = L, equivariant under rigid motions of the scene.
+/// its new ProgressFrame: identity when L' = L, equivariant under rigid motions of the scene.
 std::vector<Pose> SegmentToWorld(const FrameSpec& spec, const Trajectory& segment,
                                  const std::function<Pose(const std::string&)>& pose_of);
 
