@@ -116,5 +116,63 @@ TEST_F(LearningCli, DemoGenerateReproducesTheShippedDemos) {
   EXPECT_NE(Cli("learn --help").out.find("TCP position in m"), std::string::npos);
 }
 
+TEST_F(LearningCli, ImportKeyframesLearnReportAndRefuse) {
+  {
+    std::ofstream k(P("keys.csv"));
+    k << "t,x,y,z,q1,q2,q3,q4,gripper\n"
+         "0,0.4,0,0.4,0,1,0,0,0\n"
+         "3,0.42,0.15,0.145,0,1,0,0,0\n"
+         "4.5,0.42,0.15,0.025,0,1,0,0,0\n"
+         "5.1,0.42,0.15,0.025,0,1,0,0,1\n"
+         "6.6,0.42,0.15,0.145,0,1,0,0,1\n"
+         "9,0.42,0.52,0.22,0,1,0,0,1\n"
+         "10.5,0.42,0.52,0.115,0,1,0,0,1\n"
+         "11,0.42,0.52,0.115,0,1,0,0,0\n"
+         "12.5,0.42,0.52,0.26,0,1,0,0,0\n";
+    std::ofstream s(P("scene.yaml"));
+    s << "tcp_start: {position: [0.4, 0, 0.4], orientation: [0, 1, 0, 0]}\n"
+         "objects:\n"
+         "  - {id: cube, type: cube, size: [0.05, 0.05, 0.05], pose: {position: [0.42, 0.15, "
+         "0.025]}, hull_radius_m: 0.09}\n"
+         "  - {id: bin, type: bin, size: [0.2, 0.2, 0.08], pose: {position: [0.42, 0.52, 0.04]}, "
+         "hull_radius_m: 0.2}\n";
+    std::ofstream f(P("far.yaml"));
+    f << "tcp_start: {position: [0.4, 0, 0.4], orientation: [0, 1, 0, 0]}\n"
+         "objects:\n"
+         "  - {id: cube, type: cube, size: [0.05, 0.05, 0.05], pose: {position: [2.42, 0.15, "
+         "0.025]}}\n";
+  }
+  // The quaternion order is required, never guessed.
+  EXPECT_NE(Cli("import-demo keyframes " + P("keys.csv") + " -o " + P("d.csv")).code, 0);
+  const CliRun imp = Cli("import-demo keyframes " + P("keys.csv") + " -o " + P("d.csv") +
+                         " --quaternion-order wxyz --interpolation minimum-jerk --rate 100");
+  ASSERT_EQ(imp.code, 0) << imp.out;
+  EXPECT_EQ(LoadTrajectoryCsv(P("d.csv")).size(), 1251u);
+  const CliRun learn =
+      Cli("learn " + P("d.csv") + " --scene " + P("scene.yaml") + " -o " + P("b.yaml"));
+  ASSERT_EQ(learn.code, 0) << learn.out;
+  EXPECT_NE(learn.out.find("quality  3: transfer cube -> bin (progress)"), std::string::npos)
+      << learn.out;
+  const CliRun gen = Cli("generalize " + P("b.yaml") + " --scene " + P("scene.yaml") +
+                         " --shift cube=0,-0.18,0,90 -o " + P("t.csv") + " --report " +
+                         P("r.json") + " --transfer paper");
+  ASSERT_EQ(gen.code, 0) << gen.out;
+  EXPECT_NE(gen.out.find("warning: segment 3 (transfer cube -> bin (paper)): the path leaves"),
+            std::string::npos)
+      << gen.out;
+  std::ifstream r(P("r.json"));
+  std::stringstream rs;
+  rs << r.rdbuf();
+  EXPECT_NE(rs.str().find("\"stretch\""), std::string::npos);
+  EXPECT_NE(rs.str().find("leaves the hull"), std::string::npos);
+  // A demonstration that never comes near any object: exit 2 with the reason.
+  const CliRun refused =
+      Cli("learn " + P("d.csv") + " --scene " + P("far.yaml") + " -o " + P("x.yaml"));
+  EXPECT_EQ(refused.code, 2) << refused.out;
+  EXPECT_NE(refused.out.find("never comes within the hull of any object"), std::string::npos)
+      << refused.out;
+  EXPECT_FALSE(fs::exists(P("x.yaml")));
+}
+
 }  // namespace
 }  // namespace robosched::learning
