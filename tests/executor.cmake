@@ -11,3 +11,7 @@ robosched_add_test(execute_cli_test
   LIBS robosched::sim nlohmann_json::nlohmann_json)
 target_compile_definitions(execute_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
 add_dependencies(execute_cli_test robosched)
+robosched_add_test(hostile_robot_run_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/hostile_robot_run_test.cpp
+  LIBS robosched::sim robosched::drivers)
+target_compile_definitions(hostile_robot_run_test PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)

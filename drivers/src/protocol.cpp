@@ -2,15 +2,86 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace robosched::drivers {
 namespace {
 
 using nlohmann::json;
+
+/// Where a JSON parser stopped: the path of the value it was reading ("samples[2].t_ns"), so
+/// that a syntax error or a number overflowing a double (`1e999`) names its field.
+class FieldTracker final : public json::json_sax_t {
+ public:
+  bool null() override { return Value(); }
+  bool boolean(bool) override { return Value(); }
+  bool number_integer(number_integer_t) override { return Value(); }
+  bool number_unsigned(number_unsigned_t) override { return Value(); }
+  bool number_float(number_float_t, const string_t&) override { return Value(); }
+  bool string(string_t&) override { return Value(); }
+  bool binary(binary_t&) override { return Value(); }
+  bool start_object(std::size_t) override {
+    frames_.push_back({false, 0, {}});
+    return true;
+  }
+  bool key(string_t& k) override {
+    frames_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return End(); }
+  bool start_array(std::size_t) override {
+    frames_.push_back({true, 0, {}});
+    return true;
+  }
+  bool end_array() override { return End(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+  /// The path at the point the parser stopped; "" outside any object.
+  std::string Path() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.array) {
+        out += '[';
+        out += std::to_string(f.index);
+        out += ']';
+      } else if (!f.key.empty()) {
+        if (!out.empty()) out += '.';
+        out += f.key;
+      }
+    }
+    return out;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t index;
+    std::string key;
+  };
+  bool Value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  bool End() {
+    frames_.pop_back();
+    return Value();
+  }
+  std::vector<Frame> frames_;
+};
+
+/// A double in three significant digits (for numbers in messages).
+std::string Short(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
 
 std::string FieldName(const std::string& path, const char* name) {
   return path.empty() ? std::string(name) : path + "." + name;
@@ -109,16 +180,18 @@ class Fields {
 void ValidatePose(const Pose& pose, const std::string& path,
                   const std::function<void(const std::string&, const std::string&)>& fail) {
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(pose.position[i])) fail(path + ".position", "must hold finite numbers");
+    if (!std::isfinite(pose.position[i]))
+      fail(FieldName(path, "position"), "must hold finite numbers");
   }
   const auto& q = pose.orientation;
   if (!std::isfinite(q.w()) || !std::isfinite(q.x()) || !std::isfinite(q.y()) ||
       !std::isfinite(q.z()))
-    fail(path + ".orientation", "must hold finite numbers");
+    fail(FieldName(path, "orientation"), "must hold finite numbers");
   const double norm = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
   if (std::abs(norm - 1.0) > kQuaternionTolerance)
-    fail(path + ".orientation",
-         "is not a unit quaternion (norm " + std::to_string(norm) + ", tolerance 1e-6)");
+    fail(FieldName(path, "orientation"),
+         "is not a unit quaternion (|norm - 1| = " + Short(std::abs(norm - 1.0)) + ", tolerance " +
+             Short(kQuaternionTolerance) + ")");
 }
 
 json PoseArray3(const Pose& p) {
@@ -155,7 +228,12 @@ json ParseLine(std::string_view line, std::string& type) {
   try {
     j = json::parse(line.begin(), line.end());
   } catch (const json::exception& e) {  // Syntax, bad UTF-8, a number overflowing a double.
-    throw ProtocolError(std::string("malformed JSON (") + e.what() + "): " + LinePrefix(line));
+    FieldTracker where;
+    json::sax_parse(line.begin(), line.end(), &where);
+    const std::string field = where.Path();
+    throw ProtocolError(std::string("malformed JSON") +
+                        (field.empty() ? "" : " in field '" + field + "'") + " (" + e.what() +
+                        "): " + LinePrefix(line));
   }
   if (!j.is_object()) throw ProtocolError("message is not a JSON object: " + LinePrefix(line));
   const auto v = j.find("v");
@@ -227,9 +305,18 @@ void ReadCommandPosition(const Fields& f, RobotEvent& e, bool gripper) {
 }  // namespace
 
 std::string LinePrefix(std::string_view line) {
-  if (line.size() <= kErrorPrefixBytes) return "'" + std::string(line) + "'";
-  return "'" + std::string(line.substr(0, kErrorPrefixBytes)) + "...' (" +
-         std::to_string(line.size()) + " bytes)";
+  std::string out;
+  out.reserve(kErrorPrefixBytes + 32);
+  out += '\'';
+  out.append(line.substr(0, kErrorPrefixBytes));
+  if (line.size() <= kErrorPrefixBytes) {
+    out += '\'';
+    return out;
+  }
+  out += "...' (";
+  out += std::to_string(line.size());
+  out += " bytes)";
+  return out;
 }
 
 FaultKind FaultFromString(std::string_view name) {
@@ -423,7 +510,7 @@ ClientMessage DecodeClientMessage(std::string_view line) {
       return c;
     }
     if (type == "ping") return Ping{f.Uint64(j, "", "seq")};
-    throw ProtocolError("unknown message type '" + type +
+    throw ProtocolError("field 'type': unknown message type '" + type +
                         "' (a robot accepts hello, follow, stop, ping)");
   });
 }
@@ -483,13 +570,13 @@ RobotMessage DecodeRobotMessage(std::string_view line) {
       e.kind = K::kObjectSeen;
       e.object = f.String(j, "", "object");
       e.pose = f.ReadPose(j, "");
-      ValidatePose(e.pose, "pose",
+      ValidatePose(e.pose, "",
                    [&](const std::string& field, const std::string& what) { f.Fail(field, what); });
     } else if (type == "object_gone") {
       e.kind = K::kObjectGone;
       e.object = f.String(j, "", "object");
     } else {
-      throw ProtocolError("unknown message type '" + type +
+      throw ProtocolError("field 'type': unknown message type '" + type +
                           "' (a client accepts hello, started, progress, done, stopped, failed, "
                           "object_seen, object_gone, pong, error)");
     }

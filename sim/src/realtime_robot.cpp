@@ -51,7 +51,9 @@ RealTimeRobot::RealTimeRobot(RobotDriver& driver, RealTimeOptions options, Journ
   for (const auto& e : replay_) {
     if (e.kind == JournalEntry::Kind::kSent) next_wire_ = std::max(next_wire_, e.wire + 1);
   }
-  if (replay_.empty()) GoLive();
+  if (replay_.empty()) {
+    if (auto fault = GoLive()) throw DriverError(fault->event.fault, fault->event.reason);
+  }
 }
 
 RealTimeRobot::~RealTimeRobot() { driver_.Close(); }
@@ -76,11 +78,17 @@ void RealTimeRobot::Journal(const JournalEntry& e) {
   if (journal_) journal_->Write(e);
 }
 
-void RealTimeRobot::GoLive() {
+std::optional<TimedRobotEvent> RealTimeRobot::GoLive() {
   live_ = true;
   origin_sim_ = last_now_;
   origin_wall_ = Clock::now();
-  Connect();
+  try {
+    Connect();
+  } catch (const DriverError& e) {
+    Note(e.what());
+    return LostFault(e.fault, e.what());
+  }
+  return std::nullopt;
 }
 
 void RealTimeRobot::Connect() {
@@ -119,17 +127,32 @@ void RealTimeRobot::Connect() {
                                 driver_.Describe(), opt_.reconnect_attempts + 1, last));
 }
 
-bool RealTimeRobot::Reconnect(FaultKind why, const std::string& what) {
+std::optional<TimedRobotEvent> RealTimeRobot::Recover(FaultKind why, const std::string& what) {
+  connected_ = false;
+  if (why == FaultKind::kProtocol) {
+    // The robot (or the coordinator) broke the protocol: the next connection would most likely
+    // do the same, so this is not ridden out as a transient fault.
+    driver_.Close();
+    Note(fmt::format("protocol violation ({}); the run stops (not retried)", what));
+    return LostFault(why, fmt::format("protocol violation: {}", what));
+  }
+  if (++losses_ > opt_.reconnect_attempts) {
+    driver_.Close();
+    const std::string why_stop =
+        fmt::format("{} (lost {} times without progress of command {}; --reconnect {})", what,
+                    losses_, flight_ ? flight_->command.id : 0, opt_.reconnect_attempts);
+    Note(fmt::format("giving up: {}", why_stop));
+    return LostFault(why, why_stop);
+  }
   ++reconnections_;
   Note(fmt::format("lost the robot ({}: {}); reconnecting", ToString(why), what));
-  connected_ = false;
   driver_.Close();
   try {
     Connect();
-    return true;
+    return std::nullopt;
   } catch (const DriverError& e) {
     Note(e.what());
-    return false;
+    return LostFault(e.fault == FaultKind::kProtocol ? FaultKind::kProtocol : why, e.what());
   }
 }
 
@@ -240,7 +263,13 @@ void RealTimeRobot::Begin(const RobotCommand& command, SimTime now) {
       replay_.pop_front();
     }
     if (replay_.empty()) {
-      GoLive();
+      if (auto fault = GoLive()) {
+        flight_ = Flight{command, 0, 0, 0, Clock::now()};
+        pending_ = fault;
+        pending_->event.command = command.id;
+        JournalFault(*pending_);
+        return;
+      }
     } else {
       const JournalEntry& e = replay_.front();
       if (e.kind != JournalEntry::Kind::kSent || e.command != command.id ||
@@ -252,18 +281,26 @@ void RealTimeRobot::Begin(const RobotCommand& command, SimTime now) {
                                     : std::string()));
       }
       flight_ = Flight{command, e.wire, e.base_ns, e.base_gripper, Clock::now()};
+      losses_ = 0;
+      confirmed_ns_ = e.base_ns;
       replay_.pop_front();
-      if (replay_.empty()) GoLive();  // the robot says where this command stands
+      if (replay_.empty()) {  // the robot says where this command stands
+        if (auto fault = GoLive()) {
+          pending_ = fault;
+          JournalFault(*pending_);
+        }
+      }
       return;
     }
   }
   flight_ = Flight{command, 0, 0, 0, Clock::now()};
   losses_ = 0;
+  confirmed_ns_ = 0;
   try {
     SendRest(0, 0);
   } catch (const DriverError& e) {
-    if (!Reconnect(e.fault, e.what())) {
-      pending_ = LostFault(e.fault, e.what());
+    if (auto fault = Recover(e.fault, e.what())) {
+      pending_ = fault;
       JournalFault(*pending_);
     }
   }
@@ -325,7 +362,10 @@ std::optional<TimedRobotEvent> RealTimeRobot::NextReplay(std::optional<SimTime> 
   }
   Note(fmt::format("journal replayed up to {} s; continuing on the robot",
                    FormatSeconds(last_now_)));
-  GoLive();
+  if (auto fault = GoLive()) {
+    pending_ = fault;
+    JournalFault(*pending_);
+  }
   return std::nullopt;
 }
 
@@ -363,8 +403,8 @@ std::optional<TimedRobotEvent> RealTimeRobot::Next(std::optional<SimTime> deadli
           fmt::format("no answer for command {} within {} ms of its scheduled end",
                       flight_->command.id, opt_.answer_timeout.count());
       // A robot that keeps accepting connections but never gets on with the command is lost.
-      if (++losses_ > opt_.reconnect_attempts || !Reconnect(FaultKind::kTimeout, what)) {
-        pending_ = LostFault(FaultKind::kTimeout, what);
+      if (auto fault = Recover(FaultKind::kTimeout, what)) {
+        pending_ = fault;
         JournalFault(*pending_);
       }
       continue;
@@ -375,14 +415,20 @@ std::optional<TimedRobotEvent> RealTimeRobot::Next(std::optional<SimTime> deadli
     try {
       ev = driver_.Poll(wait);
     } catch (const DriverError& e) {
-      if (++losses_ > opt_.reconnect_attempts || !Reconnect(e.fault, e.what())) {
-        pending_ = LostFault(e.fault, e.what());
+      if (auto fault = Recover(e.fault, e.what())) {
+        pending_ = fault;
         JournalFault(*pending_);
       }
       continue;
     }
     if (!ev) continue;
-    if (flight_ && ev->command == flight_->wire) losses_ = 0;  // the robot gets on with it
+    if (flight_ && ev->command == flight_->wire &&
+        flight_->base_ns + ev->progress_ns > confirmed_ns_) {
+      // The robot gets on with it: losses count again from zero. A robot that answers but
+      // never moves (or reports the same point again) does not reset the count.
+      confirmed_ns_ = flight_->base_ns + ev->progress_ns;
+      losses_ = 0;
+    }
     using K = RobotEvent::Kind;
     switch (ev->kind) {
       case K::kStarted:
@@ -469,22 +515,28 @@ TimedRobotEvent RealTimeRobot::Halt(SimTime now) {
       replay_.pop_front();
       return out;
     }
-    GoLive();
   }
+  std::optional<TimedRobotEvent> fault;
+  if (!live_) fault = GoLive();
   TimedRobotEvent out{now, {}};
   out.event.kind = RobotEvent::Kind::kStopped;
-  if (!flight_) return out;
+  if (!flight_) {
+    if (fault) {
+      JournalFault(*fault);
+      pending_ = fault;
+    }
+    return out;
+  }
   out.event.command = flight_->command.id;
   halting_ = true;
-  std::optional<TimedRobotEvent> fault;
-  if (!pending_) {
+  if (!pending_ && !fault) {
     try {
       RobotCommand stop;
       stop.kind = RobotCommand::Kind::kStop;
       stop.id = flight_->wire;
       driver_.Send(stop);
     } catch (const DriverError& e) {
-      if (!Reconnect(e.fault, e.what())) fault = LostFault(e.fault, e.what());
+      fault = Recover(e.fault, e.what());
     }
   }
   const Clock::time_point give_up = Clock::now() + opt_.answer_timeout;
@@ -493,7 +545,7 @@ TimedRobotEvent RealTimeRobot::Halt(SimTime now) {
     if (t >= give_up) {
       const std::string what = fmt::format("no answer to stopping command {} within {} ms",
                                            flight_->command.id, opt_.answer_timeout.count());
-      if (!Reconnect(FaultKind::kTimeout, what)) fault = LostFault(FaultKind::kTimeout, what);
+      fault = Recover(FaultKind::kTimeout, what);
       continue;
     }
     std::optional<RobotEvent> ev;
@@ -501,7 +553,7 @@ TimedRobotEvent RealTimeRobot::Halt(SimTime now) {
       ev = driver_.Poll(std::clamp(std::chrono::ceil<milliseconds>(give_up - t), milliseconds(1),
                                    milliseconds(200)));
     } catch (const DriverError& e) {
-      if (!Reconnect(e.fault, e.what())) fault = LostFault(e.fault, e.what());
+      fault = Recover(e.fault, e.what());
       continue;
     }
     if (!ev || ev->command != flight_->wire) continue;

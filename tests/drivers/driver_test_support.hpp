@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <asio.hpp>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "robosched/drivers/protocol.hpp"
 #include "robosched/sim/robot_interface.hpp"
 
 namespace robosched::drivers::testing {
@@ -178,6 +180,173 @@ class RawPeer {
   std::uint16_t port_ = 0;
   std::thread thread_;
 };
+
+/// A robot on 127.0.0.1 that accepts one connection after another (as a reconnecting client
+/// makes them) and runs `script` on each, with the connection's number (from 1), on its own
+/// thread (the script gets the robot for its bounded reads and writes). Every read is bounded
+/// (ReadLine gives up after `read_limit`), so the thread always ends; the destructor stops
+/// accepting and joins it.
+class ScriptedRobot {
+ public:
+  using Script = std::function<void(ScriptedRobot&, asio::ip::tcp::socket&, int connection)>;
+  explicit ScriptedRobot(Script script)
+      : acceptor_(io_, asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0)) {
+    port_ = acceptor_.local_endpoint().port();
+    acceptor_.non_blocking(true);
+    thread_ = std::thread([this, script = std::move(script)] {
+      while (!stop_) {
+        asio::ip::tcp::socket s(io_);
+        asio::error_code ec;
+        acceptor_.accept(s, ec);
+        if (ec) {
+          std::this_thread::sleep_for(2ms);
+          continue;
+        }
+        const int n = ++connections_;
+        try {
+          s.non_blocking(true);
+          script(*this, s, n);
+        } catch (const std::exception&) {
+        }
+        s.close(ec);
+      }
+    });
+  }
+  ~ScriptedRobot() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    asio::error_code ec;
+    acceptor_.close(ec);
+  }
+  ScriptedRobot(const ScriptedRobot&) = delete;
+  ScriptedRobot& operator=(const ScriptedRobot&) = delete;
+
+  std::string spec(const std::string& query = "") const {
+    return "tcp://127.0.0.1:" + std::to_string(port_) + (query.empty() ? "" : "?" + query);
+  }
+  /// Connections accepted so far.
+  int connections() const { return connections_; }
+
+  /// Reads one line (without '\n'); "" when the client closed, after `limit`, or on stop.
+  std::string ReadLine(asio::ip::tcp::socket& s, std::string& buffer,
+                       std::chrono::milliseconds limit = 5000ms) const {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    for (;;) {
+      const auto nl = buffer.find('\n');
+      if (nl != std::string::npos) {
+        std::string line = buffer.substr(0, nl);
+        buffer.erase(0, nl + 1);
+        return line;
+      }
+      if (stop_ || std::chrono::steady_clock::now() >= deadline) return "";
+      char chunk[4096];
+      asio::error_code ec;
+      const std::size_t n = s.read_some(asio::buffer(chunk), ec);
+      if (ec == asio::error::would_block) {
+        std::this_thread::sleep_for(1ms);
+        continue;
+      }
+      if (ec) return "";
+      buffer.append(chunk, n);
+    }
+  }
+  /// Writes all of `text` (bounded: gives up after 5 s or on an error).
+  void Write(asio::ip::tcp::socket& s, const std::string& text) const {
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    std::size_t at = 0;
+    while (at < text.size() && !stop_ && std::chrono::steady_clock::now() < deadline) {
+      asio::error_code ec;
+      at += s.write_some(asio::buffer(text.data() + at, text.size() - at), ec);
+      if (ec == asio::error::would_block) {
+        std::this_thread::sleep_for(1ms);
+      } else if (ec) {
+        return;
+      }
+    }
+  }
+  /// Reads and ignores lines until the client closes (or `limit`).
+  void Drain(asio::ip::tcp::socket& s, std::chrono::milliseconds limit = 5000ms) const {
+    std::string buffer;
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < deadline) {
+      buffer.clear();
+      char chunk[4096];
+      asio::error_code ec;
+      s.read_some(asio::buffer(chunk), ec);
+      if (ec == asio::error::would_block) {
+        if (stop_) return;
+        std::this_thread::sleep_for(1ms);
+        continue;
+      }
+      if (ec) return;
+    }
+  }
+
+ private:
+  asio::io_context io_;
+  asio::ip::tcp::acceptor acceptor_;
+  std::uint16_t port_ = 0;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> connections_{0};
+  std::thread thread_;
+};
+
+/// One way for a robot to break the protocol in the middle of a run: a line it sends after
+/// `started` of command `id`, and what the error must name.
+struct Violation {
+  std::string kind;                                   ///< For test names and messages.
+  std::function<std::string(std::uint64_t id)> line;  ///< The bad line, with its '\n'.
+  std::string names;  ///< A part of the error: the field, or the limit.
+};
+
+/// Every kind of protocol violation a robot can commit mid-run, each naming what is wrong.
+inline std::vector<Violation> Violations() {
+  const auto done = [](const std::string& progress, const std::string& command = "") {
+    return [progress, command](std::uint64_t id) {
+      return "{\"v\":1,\"type\":\"done\",\"command\":" +
+             (command.empty() ? std::to_string(id) : command) + ",\"progress_ns\":" + progress +
+             ",\"sample\":0,\"gripper_done\":0}\n";
+    };
+  };
+  const auto seen = [](const std::string& position, const std::string& orientation) {
+    return [position, orientation](std::uint64_t) {
+      return "{\"v\":1,\"type\":\"object_seen\",\"object\":\"cube_red_1\",\"position\":[" +
+             position + "],\"orientation\":[" + orientation + "]}\n";
+    };
+  };
+  const auto failed = [](const std::string& fault) {
+    return [fault](std::uint64_t id) {
+      return "{\"v\":1,\"type\":\"failed\",\"command\":" + std::to_string(id) +
+             ",\"progress_ns\":0,\"sample\":0,\"gripper_done\":0,\"fault\":" + fault +
+             ",\"reason\":\"x\"}\n";
+    };
+  };
+  return {
+      {"FloatForAnInteger", done("1.5"), "'progress_ns' must be an integer"},
+      {"OverflowingInteger", done("1e999"), "field 'progress_ns' (" /* number overflow */},
+      {"FloatId", done("0", "1.0"), "'command' must be a non-negative integer"},
+      {"NegativeProgress", done("-5"), "'progress_ns' must be >= 0"},
+      {"NanPosition", seen("NaN,0,0", "1,0,0,0"), "field 'position[0]'"},
+      {"InfinitePosition", seen("1e999,0,0", "1,0,0,0"), "field 'position[0]'"},
+      {"NonUnitQuaternion", seen("0.5,0,0.1", "1.001,0,0,0"), "'orientation' is not a unit"},
+      {"UnknownFaultKind", failed("\"smoke\""), "'fault' unknown fault kind 'smoke'"},
+      {"FaultOfTheWrongType", failed("3"), "'fault' must be a string"},
+      {"UnknownType",
+       [](std::uint64_t) { return std::string("{\"v\":1,\"type\":\"teleport\"}\n"); },
+       "field 'type': unknown message type 'teleport'"},
+      {"WrongVersion",
+       [](std::uint64_t id) {
+         return "{\"v\":2,\"type\":\"done\",\"command\":" + std::to_string(id) + "}\n";
+       },
+       "peer speaks v=2"},
+      {"BadJson", [](std::uint64_t) { return std::string("this is not json\n"); },
+       "malformed JSON"},
+      {"NotAnObject", [](std::uint64_t) { return std::string("[1,2,3]\n"); }, "not a JSON object"},
+      {"OverlongLine",
+       [](std::uint64_t) { return std::string(kMaxLineBytes + 70 * 1024, 'x') + "\n"; },
+       "longer than 1048576 bytes"},
+  };
+}
 
 /// A robot hello line of protocol version `v`.
 inline std::string HelloLine(int v = 1) {

@@ -235,6 +235,57 @@ TEST(DriversProtocol, RejectsBadLines) {
   }
 }
 
+// Every way a robot can break the protocol mid-run is refused by the decoder, naming the field
+// (or the limit): integers given as floats or overflowing a double, NaN and infinite positions,
+// non-unit quaternions (beyond the documented 1e-6), unknown enum strings, wrong types.
+TEST(DriversProtocol, RejectsEveryRobotViolationNamingTheField) {
+  for (const auto& v : testing::Violations()) {
+    const std::string line = v.line(4);
+    try {
+      DecodeRobotMessage(line);
+      ADD_FAILURE() << v.kind << ": accepted";
+    } catch (const ProtocolError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.fault, FaultKind::kProtocol) << v.kind;
+      // An over-long line is refused before parsing, by its length.
+      const std::string names =
+          v.kind == "OverlongLine" ? "exceeds the limit of 1048576 bytes" : v.names;
+      EXPECT_NE(what.find(names), std::string::npos) << v.kind << ": " << what;
+      EXPECT_LT(what.size(), 600u) << v.kind << ": the error quotes a prefix only";
+    }
+  }
+  // The limits themselves: integers up to int64, quaternions within 1e-6 of unit.
+  EXPECT_NO_THROW(DecodeRobotMessage(
+      "{\"v\":1,\"type\":\"done\",\"command\":18446744073709551615,\"progress_ns\":"
+      "9223372036854775807,\"sample\":0,\"gripper_done\":0}"));
+  EXPECT_THROW(DecodeRobotMessage("{\"v\":1,\"type\":\"done\",\"command\":1,\"progress_ns\":"
+                                  "9223372036854775808,\"sample\":0,\"gripper_done\":0}"),
+               ProtocolError);
+  const auto seen = [](const std::string& q) {
+    return "{\"v\":1,\"type\":\"object_seen\",\"object\":\"c\",\"position\":[0,0,0],"
+           "\"orientation\":[" +
+           q + "]}";
+  };
+  EXPECT_NO_THROW(DecodeRobotMessage(seen("1.0000009,0,0,0")));
+  EXPECT_NO_THROW(DecodeRobotMessage(seen("0,0.6,0.8,0")));
+  try {
+    DecodeRobotMessage(seen("1.0000011,0,0,0"));
+    ADD_FAILURE() << "a quaternion 1.1e-6 off unit was accepted";
+  } catch (const ProtocolError& e) {
+    EXPECT_NE(std::string(e.what()).find("|norm - 1| = 1.1e-06, tolerance 1e-06"),
+              std::string::npos)
+        << e.what();
+  }
+  // A syntax error inside a nested value names the path to it.
+  try {
+    DecodeClientMessage(
+        "{\"v\":1,\"type\":\"follow\",\"samples\":[{\"t_ns\":0},{\"t_ns\":1e999}]}");
+    ADD_FAILURE();
+  } catch (const ProtocolError& e) {
+    EXPECT_NE(std::string(e.what()).find("field 'samples[1].t_ns'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DriversProtocol, EncodeRefusesInvalidCommands) {
   RobotCommand c = Follow(1, 1.0);
   c.samples[1].pose.position.x() = std::nan("");

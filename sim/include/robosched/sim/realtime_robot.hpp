@@ -6,9 +6,11 @@
 ///
 /// Faults: a lost connection or a robot that stops answering is reconnected (bounded attempts,
 /// each wait bounded); the robot's greeting says where the interrupted command stands, and only
-/// what is left of it is sent again. A failed motion, a failed grasp, an emergency stop, or a
-/// robot that cannot be reached again end the run with a fault (RunOutcome::kFault); with a
-/// journal, running the same command again continues it (docs/executor.md).
+/// what is left of it is sent again. A failed motion, a failed grasp, an emergency stop, a
+/// protocol violation (never retried), more than `reconnect_attempts` losses of one command
+/// without progress, or a robot that cannot be reached again end the run with a fault
+/// (RunOutcome::kFault); with a journal, running the same command again continues it
+/// (docs/executor.md).
 
 #include <chrono>
 #include <deque>
@@ -72,9 +74,13 @@ class RealTimeRobot final : public RobotPort {
   Clock::time_point WallAt(SimTime t) const;
   void Note(const std::string& line) const;
   void Journal(const JournalEntry& e);
-  void GoLive();
+  /// Switches from the journal to the robot and connects; the fault if it cannot be reached.
+  std::optional<TimedRobotEvent> GoLive();
   void Connect();  ///< Opens the connection (with retries) and reconciles the flight.
-  bool Reconnect(FaultKind why, const std::string& what);
+  /// After the connection failed with `why`: reconnects, or returns the fault that stops the
+  /// run (a protocol violation at once; a loss past --reconnect losses without progress; a
+  /// robot that cannot be reached again).
+  std::optional<TimedRobotEvent> Recover(FaultKind why, const std::string& what);
   /// After a greeting: completes, resumes or resends the command in flight.
   void Reconcile(const RobotHello& hello);
   void SendRest(std::int64_t progress_ns, std::size_t gripper_done);
@@ -98,7 +104,8 @@ class RealTimeRobot final : public RobotPort {
   SimTime origin_sim_;
   Clock::time_point origin_wall_;
   int reconnections_ = 0;
-  int losses_ = 0;  ///< Connections lost during the command in flight without news from it.
+  int losses_ = 0;  ///< Connections lost during the command in flight without progress.
+  std::int64_t confirmed_ns_ = 0;  ///< Furthest point of the command the robot reported.
 };
 
 }  // namespace robosched

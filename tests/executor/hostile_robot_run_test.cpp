@@ -1,0 +1,241 @@
+// The real-time executor against robots that break the protocol or keep losing the connection:
+// every run ends in bounded time with a fault; a protocol violation at once (never retried), a
+// connection that keeps being lost after --reconnect losses without progress of the command.
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "drivers/driver_test_support.hpp"
+#include "robosched/drivers/open_driver.hpp"
+#include "robosched/sim/realtime_robot.hpp"
+
+namespace robosched {
+namespace {
+
+using namespace std::chrono_literals;
+using drivers::testing::Follow;
+using drivers::testing::HelloLine;
+using drivers::testing::ScriptedRobot;
+using Clock = std::chrono::steady_clock;
+using Socket = asio::ip::tcp::socket;
+
+constexpr int kReconnect = 3;
+
+RealTimeOptions Options(std::vector<std::string>* notes) {
+  RealTimeOptions o;
+  o.time_scale = 1.0;
+  o.connect_timeout = 1000ms;
+  o.answer_timeout = 300ms;
+  o.reconnect_attempts = kReconnect;
+  o.reconnect_delay = 10ms;
+  o.note = [notes](const std::string& s) { notes->push_back(s); };
+  return o;
+}
+
+std::string Started(std::uint64_t id) {
+  return "{\"v\":1,\"type\":\"started\",\"command\":" + std::to_string(id) +
+         ",\"progress_ns\":0,\"sample\":0}\n";
+}
+
+std::string Progress(std::uint64_t id, std::int64_t ns) {
+  return "{\"v\":1,\"type\":\"progress\",\"command\":" + std::to_string(id) +
+         ",\"progress_ns\":" + std::to_string(ns) + ",\"sample\":0}\n";
+}
+
+/// A robot that greets, answers each follow with `started`, then runs `after` (given the follow
+/// id and the connection's number) and ends the connection.
+ScriptedRobot::Script Greeting(
+    std::function<void(ScriptedRobot&, Socket&, std::uint64_t, int)> after) {
+  return [after](ScriptedRobot& r, Socket& s, int n) {
+    std::string buf;
+    if (r.ReadLine(s, buf).empty()) return;  // the client's hello
+    r.Write(s, HelloLine());
+    for (;;) {
+      const std::string line = r.ReadLine(s, buf);
+      if (line.empty()) return;
+      if (line.find("\"type\":\"follow\"") != std::string::npos) {
+        const auto id = nlohmann::json::parse(line)["id"].get<std::uint64_t>();
+        r.Write(s, Started(id));
+        after(r, s, id, n);
+        return;
+      }
+    }
+  };
+}
+
+struct Outcome {
+  TimedRobotEvent event;
+  Clock::duration took;
+};
+
+/// Begins a 2 s command and asks for events until the one that ends it; fails the test if that
+/// takes longer than 20 s.
+Outcome RunUntilEnd(RealTimeRobot& robot) {
+  const auto t0 = Clock::now();
+  robot.Begin(Follow(1, 2.0), SimTime::Zero());
+  while (Clock::now() - t0 < 20s) {
+    auto e = robot.Next(std::nullopt);
+    if (e &&
+        (e->event.kind == RobotEvent::Kind::kFailed || e->event.kind == RobotEvent::Kind::kDone))
+      return {*e, Clock::now() - t0};
+  }
+  ADD_FAILURE() << "the run does not end";
+  return {};
+}
+
+class ProtocolViolation : public ::testing::TestWithParam<drivers::testing::Violation> {};
+
+// A robot that sends the bad line on every connection: the run stops at the first one with a
+// protocol fault naming the field (or the limit), after one connection, well within a second.
+TEST_P(ProtocolViolation, StopsTheRunAtOnceWithoutReconnecting) {
+  const auto v = GetParam();
+  ScriptedRobot peer(Greeting([&v](ScriptedRobot& r, Socket& s, std::uint64_t id, int) {
+    r.Write(s, v.line(id));
+    r.Drain(s);
+  }));
+  auto driver = drivers::OpenDriver(peer.spec("timeout_ms=2000"));
+  std::vector<std::string> notes;
+  RealTimeRobot robot(*driver, Options(&notes));
+  const Outcome o = RunUntilEnd(robot);
+  EXPECT_EQ(o.event.event.kind, RobotEvent::Kind::kFailed);
+  EXPECT_EQ(o.event.event.fault, FaultKind::kProtocol);
+  EXPECT_EQ(o.event.event.command, 1u);
+  EXPECT_NE(o.event.event.reason.find("protocol violation"), std::string::npos)
+      << o.event.event.reason;
+  EXPECT_NE(o.event.event.reason.find(v.names), std::string::npos) << o.event.event.reason;
+  EXPECT_LT(o.event.event.reason.size(), 800u) << "quotes a prefix of the line only";
+  EXPECT_LT(o.took, 1500ms);
+  EXPECT_EQ(robot.reconnections(), 0);
+  EXPECT_EQ(peer.connections(), 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryKind, ProtocolViolation,
+                         ::testing::ValuesIn(drivers::testing::Violations()),
+                         [](const auto& info) { return info.param.kind; });
+
+// The bad line as the answer to a stop: the halt ends (no progress confirmed) and the fault
+// comes next; nothing is retried.
+TEST(HostileRobotRun, ViolationAnsweringAStopStopsTheRun) {
+  ScriptedRobot peer(Greeting([](ScriptedRobot& r, Socket& s, std::uint64_t, int) {
+    std::string buf;
+    const std::string stop = r.ReadLine(s, buf);
+    if (stop.find("\"type\":\"stop\"") != std::string::npos) r.Write(s, "{\"v\":1,\"type\":7}\n");
+    r.Drain(s);
+  }));
+  auto driver = drivers::OpenDriver(peer.spec());
+  std::vector<std::string> notes;
+  RealTimeRobot robot(*driver, Options(&notes));
+  const auto t0 = Clock::now();
+  robot.Begin(Follow(1, 2.0), SimTime::Zero());
+  EXPECT_FALSE(robot.Next(SimTime::Nanoseconds(100'000'000)).has_value());
+  const TimedRobotEvent halted = robot.Halt(SimTime::Nanoseconds(100'000'000));
+  EXPECT_EQ(halted.event.kind, RobotEvent::Kind::kStopped);
+  EXPECT_EQ(halted.event.progress_ns, 0);
+  const auto fault = robot.Next(std::nullopt);
+  ASSERT_TRUE(fault.has_value());
+  EXPECT_EQ(fault->event.kind, RobotEvent::Kind::kFailed);
+  EXPECT_EQ(fault->event.fault, FaultKind::kProtocol);
+  EXPECT_NE(fault->event.reason.find("field 'type'"), std::string::npos) << fault->event.reason;
+  EXPECT_LT(Clock::now() - t0, 2s);
+  EXPECT_EQ(peer.connections(), 1);
+}
+
+// A robot that starts every command and then drops the connection, on every connection: the
+// run stops after the first connection and kReconnect reconnections, not one more.
+TEST(HostileRobotRun, ConnectionLostAfterEveryStartGivesUpAfterTheReconnectBound) {
+  ScriptedRobot peer(Greeting([](ScriptedRobot&, Socket&, std::uint64_t, int) {}));
+  auto driver = drivers::OpenDriver(peer.spec());
+  std::vector<std::string> notes;
+  RealTimeRobot robot(*driver, Options(&notes));
+  const Outcome o = RunUntilEnd(robot);
+  EXPECT_EQ(o.event.event.kind, RobotEvent::Kind::kFailed);
+  EXPECT_EQ(o.event.event.fault, FaultKind::kDisconnect);
+  EXPECT_NE(o.event.event.reason.find("--reconnect 3"), std::string::npos) << o.event.event.reason;
+  EXPECT_EQ(robot.reconnections(), kReconnect);
+  EXPECT_EQ(peer.connections(), kReconnect + 1);
+  EXPECT_LT(o.took, 5s);
+}
+
+// A robot that starts every command and then goes silent (not even pong): each silence is a
+// loss, found within the driver's timeout; the same bound applies.
+TEST(HostileRobotRun, SilentAfterEveryStartGivesUpAfterTheReconnectBound) {
+  ScriptedRobot peer(Greeting([](ScriptedRobot& r, Socket& s, std::uint64_t, int) {
+    r.Drain(s);  // reads and ignores pings until the client gives up on this connection
+  }));
+  auto driver = drivers::OpenDriver(peer.spec("timeout_ms=250"));
+  std::vector<std::string> notes;
+  RealTimeRobot robot(*driver, Options(&notes));
+  const Outcome o = RunUntilEnd(robot);
+  EXPECT_EQ(o.event.event.kind, RobotEvent::Kind::kFailed);
+  EXPECT_EQ(o.event.event.fault, FaultKind::kTimeout);
+  EXPECT_EQ(robot.reconnections(), kReconnect);
+  EXPECT_EQ(peer.connections(), kReconnect + 1);
+  EXPECT_LT(o.took, 10s);
+}
+
+// Losses with progress in between are ridden out: the robot drops the connection after each
+// progress report, moving on each time (its hello says so), more often than the bound; the
+// command completes.
+TEST(HostileRobotRun, LossesWithProgressInBetweenAreRiddenOut) {
+  constexpr int kLosses = kReconnect + 3;
+  std::atomic<std::uint64_t> active{0};
+  ScriptedRobot peer([&active](ScriptedRobot& r, Socket& s, int n) {
+    std::string buf;
+    if (r.ReadLine(s, buf).empty()) return;
+    const std::uint64_t was = active;
+    r.Write(s, "{\"v\":1,\"type\":\"hello\",\"robot\":\"raw\",\"last_done\":0,\"active\":" +
+                   (was == 0 ? std::string("null") : std::to_string(was)) +
+                   ",\"active_progress_ns\":" + (was == 0 ? "0" : "1000000") +
+                   ",\"active_gripper_done\":0,\"moving\":false,\"estopped\":false}\n");
+    for (;;) {
+      const std::string line = r.ReadLine(s, buf);
+      if (line.empty()) return;
+      if (line.find("\"type\":\"follow\"") == std::string::npos) continue;
+      const auto id = nlohmann::json::parse(line)["id"].get<std::uint64_t>();
+      active = id;
+      r.Write(s, Started(id));
+      if (n <= kLosses) {
+        r.Write(s, Progress(id, 1'000'000));  // moves on 1 ms, then drops the connection
+        return;
+      }
+      r.Write(s, "{\"v\":1,\"type\":\"done\",\"command\":" + std::to_string(id) +
+                     ",\"progress_ns\":0,\"sample\":0,\"gripper_done\":0}\n");
+      r.Drain(s);
+      return;
+    }
+  });
+  auto driver = drivers::OpenDriver(peer.spec());
+  std::vector<std::string> notes;
+  RealTimeRobot robot(*driver, Options(&notes));
+  const Outcome o = RunUntilEnd(robot);
+  EXPECT_EQ(o.event.event.kind, RobotEvent::Kind::kDone) << o.event.event.reason;
+  EXPECT_EQ(robot.reconnections(), kLosses);
+  EXPECT_EQ(peer.connections(), kLosses + 1);
+}
+
+// Nobody listens: the first connection is bounded by --reconnect attempts too.
+TEST(HostileRobotRun, UnreachableAtStartIsBoundedByTheAttempts) {
+  std::uint16_t port = 0;
+  {
+    asio::io_context io;
+    asio::ip::tcp::acceptor a(io, asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
+    port = a.local_endpoint().port();
+  }  // closed: connections to it are refused
+  auto driver = drivers::OpenDriver("tcp://127.0.0.1:" + std::to_string(port));
+  std::vector<std::string> notes;
+  const auto t0 = Clock::now();
+  try {
+    RealTimeRobot robot(*driver, Options(&notes));
+    ADD_FAILURE() << "connected to nobody";
+  } catch (const DriverError& e) {
+    EXPECT_EQ(e.fault, FaultKind::kDisconnect);
+    EXPECT_NE(std::string(e.what()).find("after 4 attempts"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(Clock::now() - t0, 3s);
+  int attempts = 0;
+  for (const auto& n : notes) attempts += n.find("connection attempt") != std::string::npos;
+  EXPECT_EQ(attempts, kReconnect + 1);
+}
+
+}  // namespace
+}  // namespace robosched
