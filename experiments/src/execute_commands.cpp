@@ -1,6 +1,11 @@
 // execute: run a validated schedule on a robot through a driver (docs/executor.md).
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -30,6 +35,63 @@ std::string ReadBytes(const std::string& path) {
 std::chrono::milliseconds Millis(double seconds) {
   return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(seconds * 1000.0)));
 }
+
+/// The --trace file, written as the run goes (docs/executor.md, "The trace"): created (or
+/// emptied) with the CSV header, then one complete line per event, each handed to the
+/// operating system with one write before the coordinator goes on, so a kill or a crash leaves
+/// every event traced so far. When the run ends (completed, stuck or stopped by a fault), the
+/// file is replaced at once (written beside it, then renamed) by the whole trace in time order,
+/// exactly what `run --trace` writes.
+class LiveTrace {
+ public:
+  explicit LiveTrace(std::string path) : path_(std::move(path)) {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) Fail("cannot create");
+    Write(TraceToCsv({}));
+  }
+  ~LiveTrace() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  LiveTrace(const LiveTrace&) = delete;
+  LiveTrace& operator=(const LiveTrace&) = delete;
+
+  void Add(const TraceEvent& e) {
+    const std::string csv = TraceToCsv({e});
+    Write(csv.substr(csv.find('\n') + 1));  // the event's line, without the header
+  }
+
+  /// Replaces the file by `trace` in time order (the run's final trace).
+  void Finish(const std::vector<TraceEvent>& trace) {
+    ::close(fd_);
+    fd_ = -1;
+    const std::string tmp = path_ + ".tmp";
+    learning::WriteTextFile(tmp, TraceToCsv(trace));
+    std::error_code ec;
+    std::filesystem::rename(tmp, path_, ec);
+    if (ec) {
+      throw std::runtime_error(
+          fmt::format("cannot replace the trace {} by {}: {}", path_, tmp, ec.message()));
+    }
+  }
+
+ private:
+  [[noreturn]] void Fail(const char* what) const {
+    throw std::runtime_error(
+        fmt::format("{} the trace file {}: {}", what, path_, std::strerror(errno)));
+  }
+  void Write(const std::string& bytes) {
+    std::size_t at = 0;
+    while (at < bytes.size()) {
+      const ::ssize_t n = ::write(fd_, bytes.data() + at, bytes.size() - at);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) Fail("cannot write");
+      at += static_cast<std::size_t>(n);
+    }
+  }
+
+  std::string path_;
+  int fd_ = -1;
+};
 
 }  // namespace
 
@@ -63,7 +125,9 @@ void RegisterExecuteCommands(CLI::App& app) {
                   "Append-only journal (JSON lines, flushed per event). If it exists, the run "
                   "continues from it without repeating completed actions");
   cmd->add_option("--trace", a->trace,
-                  "Write the event trace as CSV (time_s,process,behavior,event,detail)");
+                  "Write the event trace as CSV (time_s,process,behavior,event,detail), one "
+                  "line per event as it happens (a killed run leaves what happened so far); at "
+                  "the end the whole trace in time order. A continued run writes it anew");
   cmd->add_flag("--force", a->force, "Execute even when validation fails");
   cmd->add_option("--connect-timeout", a->connect_timeout_s,
                   "Per connection attempt, wall seconds (default 3)")
@@ -160,19 +224,23 @@ void RegisterExecuteCommands(CLI::App& app) {
     ro.reconnect_delay = Millis(a->reconnect_delay_s);
     ro.note = [](const std::string& line) { fmt::print(stderr, "robosched: {}\n", line); };
     RealTimeRobot port(*driver, ro, journal.get(), std::move(replay));
+    std::unique_ptr<LiveTrace> trace;
+    if (!a->trace.empty()) trace = std::make_unique<LiveTrace>(a->trace);
     SimOptions so;
     so.record_trace = true;
     so.check_invariants = true;
     so.motion = schedule.timed.get();
-    if (!a->quiet) {
-      so.on_trace = [](const TraceEvent& e) {
+    const bool print = !a->quiet;
+    so.on_trace = [print, &trace](const TraceEvent& e) {
+      if (trace) trace->Add(e);
+      if (print) {
         fmt::print(stderr, "{:>12.3f} {:<16} {:<16} {}\n", e.time.seconds(),
                    e.process.empty() ? "-" : e.process, e.event, e.detail);
-      };
-    }
+      }
+    };
     const RunResult r = RunEpisode(sc, policy, port, so);
     fmt::print("{}", PrintRun(r, "text"));
-    if (!a->trace.empty()) learning::WriteTextFile(a->trace, TraceToCsv(r.trace));
+    if (trace) trace->Finish(r.trace);
     if (port.replay_left() > 0) {
       fmt::print(stderr, "robosched: warning: {} journal entries were not replayed\n",
                  port.replay_left());

@@ -133,7 +133,7 @@ std::optional<TimedRobotEvent> RealTimeRobot::Recover(FaultKind why, const std::
     // The robot (or the coordinator) broke the protocol: the next connection would most likely
     // do the same, so this is not ridden out as a transient fault.
     driver_.Close();
-    Note(fmt::format("protocol violation ({}); the run stops (not retried)", what));
+    Note("the robot broke the protocol: the run stops (a protocol violation is not retried)");
     return LostFault(why, fmt::format("protocol violation: {}", what));
   }
   if (++losses_ > opt_.reconnect_attempts) {
