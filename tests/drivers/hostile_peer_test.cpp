@@ -3,6 +3,8 @@
 // of the documented kind, in bounded time and memory.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "drivers/driver_test_support.hpp"
 #include "robosched/drivers/protocol.hpp"
 #include "robosched/drivers/tcp_driver.hpp"
@@ -145,6 +147,38 @@ TEST(DriversHostilePeer, OversizedLineFailsWithoutBufferingMoreThanTheLimit) {
   EXPECT_LE(max_buffered, kMaxLineBytes);
   EXPECT_EQ(d.buffered_bytes(), 0u);
   d.Close();
+}
+
+// A robot that greets and then stops reading: once the socket buffers are full, Send gives up
+// after timeout_ms with kTimeout (it does not block).
+TEST(DriversHostilePeer, PeerNotReadingMakesSendTimeOut) {
+  std::atomic<bool> done{false};
+  RawPeer peer([&](asio::ip::tcp::socket& s) {
+    std::string buf;
+    RawPeer::ReadLine(s, buf);
+    RawPeer::Write(s, HelloLine());
+    const auto until = Clock::now() + 20s;
+    while (!done && Clock::now() < until) std::this_thread::sleep_for(5ms);
+  });
+  auto d = Driver(peer, 300ms);
+  d.Connect(1000ms);
+  const RobotCommand big = testing::Follow(1, 10.0, 5000);  // some 0.5 MB a line
+  std::optional<DriverError> err;
+  const auto t0 = Clock::now();
+  try {
+    for (int i = 0; i < 400 && Clock::now() - t0 < 15s; ++i) {
+      const auto t = Clock::now();
+      d.Send(big);
+      EXPECT_LT(Clock::now() - t, 1000ms) << "a Send waited longer than its bound";
+    }
+  } catch (const DriverError& e) {
+    err = e;
+  }
+  done = true;
+  ASSERT_TRUE(err.has_value()) << "200 MB went into a robot that reads nothing";
+  EXPECT_EQ(err->fault, FaultKind::kTimeout) << err->what();
+  EXPECT_NE(std::string(err->what()).find("did not take"), std::string::npos) << err->what();
+  EXPECT_NE(std::string(err->what()).find("within 300 ms"), std::string::npos) << err->what();
 }
 
 TEST(DriversHostilePeer, FloodOfUndroppableEventsIsRefused) {

@@ -328,6 +328,81 @@ TEST(DriversTcp, ConnectionRefusedIsADisconnect) {
   EXPECT_THROW(d->Send(Follow(1, 1.0)), DriverError);
 }
 
+/// A raw client of the fake robot: connected, hello sent and answered.
+asio::ip::tcp::socket RawClient(asio::io_context& io, const FakeRobot& robot) {
+  asio::ip::tcp::socket s(io);
+  s.connect({asio::ip::make_address("127.0.0.1"), robot.port()});
+  asio::write(s, asio::buffer(Encode(ClientHello{kRobotProtocolVersion, "raw"})));
+  return s;
+}
+
+/// Reads from `s` until the robot closes the connection or `limit`; the bytes read, and
+/// whether the connection was closed.
+std::pair<std::string, bool> ReadUntilClosed(asio::ip::tcp::socket& s,
+                                             std::chrono::milliseconds limit) {
+  std::string got;
+  s.non_blocking(true);
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    char chunk[65536];
+    asio::error_code ec;
+    const std::size_t n = s.read_some(asio::buffer(chunk), ec);
+    if (ec == asio::error::would_block) {
+      std::this_thread::sleep_for(1ms);
+      continue;
+    }
+    if (ec) return {got, true};
+    got.append(chunk, n);
+  }
+  return {got, false};
+}
+
+// The fake robot buffers at most one line of 1 MiB from a client: a longer one is answered
+// with an error and the connection is closed.
+TEST(DriversTcp, FakeRobotClosesAClientSendingAnOverlongLine) {
+  Robot r(1.0);
+  asio::io_context io;
+  auto s = RawClient(io, *r.robot);
+  asio::error_code ec;
+  asio::write(s, asio::buffer(std::string(kMaxLineBytes + 128 * 1024, 'x')), ec);
+  const auto [got, closed] = ReadUntilClosed(s, 5000ms);
+  EXPECT_TRUE(closed);
+  EXPECT_NE(got.find("\"type\":\"hello\""), std::string::npos) << got.substr(0, 300);
+  EXPECT_NE(got.find("line exceeds 1048576 bytes; closing the connection"), std::string::npos)
+      << got.substr(0, 600);
+}
+
+// A client that sends but never reads: the fake robot queues at most 16 MiB of answers for it,
+// then drops the connection (it does not buffer without bound).
+TEST(DriversTcp, FakeRobotDropsAClientThatDoesNotRead) {
+  Robot r(1.0);
+  asio::io_context io;
+  auto s = RawClient(io, *r.robot);
+  // Each malformed line is answered with an error of some 250 bytes: 160,000 of them ask for
+  // ~40 MB of answers, far more than the socket buffers and the 16 MiB queue together.
+  std::string bad;
+  for (int i = 0; i < 160000; ++i) bad += "x\n";
+  s.non_blocking(true);
+  std::size_t sent = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  bool dropped = false;
+  while (sent < bad.size() && std::chrono::steady_clock::now() < deadline) {
+    asio::error_code ec;
+    sent += s.write_some(asio::buffer(bad.data() + sent, bad.size() - sent), ec);
+    if (ec == asio::error::would_block) {
+      std::this_thread::sleep_for(1ms);
+    } else if (ec) {
+      dropped = true;  // reset by the robot
+      break;
+    }
+  }
+  std::this_thread::sleep_for(200ms);
+  const auto [got, closed] = ReadUntilClosed(s, 10000ms);
+  EXPECT_TRUE(dropped || closed) << "the robot kept the connection";
+  // What reached this side is what the kernel buffered, not the ~40 MB asked for.
+  EXPECT_LT(got.size(), 16u * 1024 * 1024 + 8u * 1024 * 1024);
+}
+
 TEST(DriversTcp, SpecParsing) {
   const auto o = ParseTcpSpec("tcp://localhost:5050?timeout_ms=250");
   EXPECT_EQ(o.host, "localhost");

@@ -68,11 +68,11 @@ struct Outcome {
   Clock::duration took;
 };
 
-/// Begins a 2 s command and asks for events until the one that ends it; fails the test if that
-/// takes longer than 20 s.
-Outcome RunUntilEnd(RealTimeRobot& robot) {
+/// Begins a command of `seconds` and asks for events until the one that ends it; fails the
+/// test if that takes longer than 20 s.
+Outcome RunUntilEnd(RealTimeRobot& robot, double seconds = 2.0) {
   const auto t0 = Clock::now();
-  robot.Begin(Follow(1, 2.0), SimTime::Zero());
+  robot.Begin(Follow(1, seconds), SimTime::Zero());
   while (Clock::now() - t0 < 20s) {
     auto e = robot.Next(std::nullopt);
     if (e &&
@@ -211,6 +211,60 @@ TEST(HostileRobotRun, LossesWithProgressInBetweenAreRiddenOut) {
   EXPECT_EQ(o.event.event.kind, RobotEvent::Kind::kDone) << o.event.event.reason;
   EXPECT_EQ(robot.reconnections(), kLosses);
   EXPECT_EQ(peer.connections(), kLosses + 1);
+}
+
+/// Answers every ping with its pong until the client closes the connection (or 5 s).
+void PongUntilClosed(ScriptedRobot& r, Socket& s) {
+  std::string buf;
+  for (;;) {
+    const std::string line = r.ReadLine(s, buf);
+    if (line.empty()) return;
+    if (line.find("\"type\":\"ping\"") != std::string::npos) {
+      const auto seq = nlohmann::json::parse(line)["seq"].get<std::uint64_t>();
+      r.Write(s, "{\"v\":1,\"type\":\"pong\",\"seq\":" + std::to_string(seq) + "}\n");
+    }
+  }
+}
+
+// A robot that is alive (it answers pings) but never finishes a command: the answer watchdog
+// (the command's scheduled end + the answer timeout) counts it as not answering, and after
+// --reconnect such losses the run stops with a timeout fault.
+TEST(HostileRobotRun, AliveButNeverDoneGivesUpAfterTheAnswerWatchdog) {
+  ScriptedRobot peer(
+      Greeting([](ScriptedRobot& r, Socket& s, std::uint64_t, int) { PongUntilClosed(r, s); }));
+  auto driver = drivers::OpenDriver(peer.spec("timeout_ms=150"));  // pings every 50 ms
+  std::vector<std::string> notes;
+  RealTimeRobot robot(*driver, Options(&notes));
+  const Outcome o = RunUntilEnd(robot, 0.1);
+  EXPECT_EQ(o.event.event.kind, RobotEvent::Kind::kFailed);
+  EXPECT_EQ(o.event.event.fault, FaultKind::kTimeout);
+  EXPECT_NE(o.event.event.reason.find("within 300 ms of its scheduled end"), std::string::npos)
+      << o.event.event.reason;
+  EXPECT_EQ(peer.connections(), kReconnect + 1);
+  // Each connection waits 0.1 s + 300 ms for the end, a little more for the hello.
+  EXPECT_GE(o.took, (kReconnect + 1) * 400ms);
+  EXPECT_LT(o.took, 5s);
+}
+
+// A robot that never answers a stop (but answers pings): the halt ends after the answer
+// timeout and one reconnection, with the progress the robot confirmed (none).
+TEST(HostileRobotRun, StopNeverAnsweredEndsTheHaltInTime) {
+  ScriptedRobot peer(
+      Greeting([](ScriptedRobot& r, Socket& s, std::uint64_t, int) { PongUntilClosed(r, s); }));
+  auto driver = drivers::OpenDriver(peer.spec());
+  std::vector<std::string> notes;
+  RealTimeRobot robot(*driver, Options(&notes));
+  robot.Begin(Follow(1, 5.0), SimTime::Zero());
+  EXPECT_FALSE(robot.Next(SimTime::Nanoseconds(50'000'000)).has_value());
+  const auto t0 = Clock::now();
+  const TimedRobotEvent halted = robot.Halt(SimTime::Nanoseconds(50'000'000));
+  const auto took = Clock::now() - t0;
+  EXPECT_EQ(halted.event.kind, RobotEvent::Kind::kStopped);
+  EXPECT_EQ(halted.event.progress_ns, 0);
+  EXPECT_GE(took, 300ms);
+  EXPECT_LT(took, 2s);
+  EXPECT_EQ(robot.reconnections(), 1);
+  EXPECT_EQ(peer.connections(), 2);
 }
 
 // Nobody listens: the first connection is bounded by --reconnect attempts too.
