@@ -136,7 +136,9 @@ void RegisterExecuteCommands(CLI::App& app) {
                   "Longest wait for an answer the robot owes, wall seconds (default 3)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--reconnect", a->reconnect_attempts,
-                  "Reconnection attempts after a lost connection (default 5)")
+                  "Reconnection attempts after a lost connection, and losses of one command "
+                  "without progress before the run stops (default 5); a protocol violation is "
+                  "not retried")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--reconnect-delay", a->reconnect_delay_s,
                   "Between reconnection attempts, wall seconds (default 0.2)")
