@@ -84,8 +84,7 @@ std::optional<TimedRobotEvent> RealTimeRobot::GoLive() {
   origin_wall_ = Clock::now();
   try {
     Connect();
-  } catch (const DriverError& e) {
-    Note(e.what());
+  } catch (const DriverError& e) {  // The caller reports it (a fault, or an error at start).
     return LostFault(e.fault, e.what());
   }
   return std::nullopt;
