@@ -24,3 +24,10 @@ robosched_add_test(paper_table_test
 robosched_add_test(golden_trace_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/golden_trace_test.cpp
   LIBS robosched::sim)
+# Byte-identical outputs of the shipped scenarios against tests/golden/reference/ (spawns the
+# command line for `run` and `validate`).
+robosched_add_test(reference_outputs_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/reference_outputs_test.cpp
+  LIBS robosched::experiments)
+target_compile_definitions(reference_outputs_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
+add_dependencies(reference_outputs_test robosched)
