@@ -14,6 +14,7 @@ robosched_add_test(sim_test
           ${CMAKE_CURRENT_LIST_DIR}/sim/simulator_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/textbook_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/tie_rules_test.cpp
   LIBS robosched::sim)
 robosched_add_test(invariants_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/invariants_test.cpp

@@ -845,7 +845,15 @@ class Engine {
   }
 
   // ---- dispatch -----------------------------------------------------------------------------
+  /// One decision per instant. The ready-queue stamp an expired process got for re-entering
+  /// the queue (before or after the processes created now, per rr_arrival_order) is its place
+  /// for the whole instant: its suspension below does not stamp it again.
   void Dispatch() {
+    Decide();
+    for (auto& c : ctx_) c.restamped = false;
+  }
+
+  void Decide() {
     const bool after = sc_.rr_arrival_order == RrArrivalOrder::kAfterPreempted;
     if (slice_expired_ && after) Restamp();
     for (ProcessId p : kernel_.SpawnProcesses()) {
@@ -895,7 +903,6 @@ class Engine {
     ProcessId chosen = policy_.Select(in);
     const bool expired = slice_expired_;
     slice_expired_ = false;
-    for (auto& c : ctx_) c.restamped = false;
 
     if (chosen != kNoProcess && chosen == active_) {
       if (expired) {  // alone in the queue: a fresh slice, no switch

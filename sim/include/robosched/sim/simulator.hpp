@@ -6,7 +6,9 @@
 /// Phase order inside one instant (events at the same time): object arrivals, then robot
 /// completions (a context switch or an action finishing), then time-slice expiries, then one
 /// dispatch: processes are created, statuses refreshed and the policy decides. Within a phase,
-/// events run in the order they were scheduled.
+/// events run in the order they were scheduled. An expired process keeps the ready-queue place
+/// it got at the expiry (before or after the processes created in the instant, per
+/// rr_arrival_order) when it is suspended (docs/paper-reading.md, "Phase order").
 
 #include <functional>
 #include <optional>
