@@ -4,6 +4,17 @@ robosched_add_library(sim
   src/scenario.cpp
   src/sim_time.cpp
   src/simulator.cpp
+  # The engine's parts (docs/architecture.md).
+  src/engine/coordinator.cpp
+  src/engine/coordinator_actions.cpp
+  src/engine/event_loop.cpp
+  src/engine/invariant_checker.cpp
+  src/engine/motion_recorder.cpp
+  src/engine/observer.cpp
+  src/engine/placement_adapter.cpp
+  src/engine/process_context.cpp
+  src/engine/switch_planner.cpp
+  src/engine/workcell_state.cpp
 )
 target_link_libraries(robosched_sim PUBLIC robosched::scheduler robosched::behaviors)
 

@@ -16,6 +16,18 @@ robosched_add_test(sim_test
           ${CMAKE_CURRENT_LIST_DIR}/sim/textbook_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/tie_rules_test.cpp
   LIBS robosched::sim)
+# The simulator engine's parts, one test file each (docs/architecture.md).
+robosched_add_test(engine_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/engine/coordinator_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/event_loop_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/invariant_checker_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/motion_recorder_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/observer_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/placement_adapter_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/process_context_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/switch_planner_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/workcell_state_test.cpp
+  LIBS robosched::sim)
 robosched_add_test(invariants_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/invariants_test.cpp
   LIBS robosched::sim)

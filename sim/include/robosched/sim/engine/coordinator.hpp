@@ -1,0 +1,143 @@
+#pragma once
+/// @file coordinator.hpp
+/// The coordinator of the paper's executor: at each instant it asks the scheduler kernel for
+/// the processes and their status, lets the policy decide, and carries the decision out:
+/// dispatch, preemption (suspend), context switches (planned by the ContextSwitchPlanner and
+/// applied here to the workcell state), task actions as robot commands, the robot's events
+/// (done, faults, perception) and unstable placements (fail, retry, continue). It has no
+/// geometry of its own: paths come from the process context, slots and stacks from the
+/// workcell state, physics from the placement adapter. Part of the simulator engine
+/// (docs/architecture.md).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "robosched/scheduler/kernel.hpp"
+#include "robosched/scheduler/policy.hpp"
+#include "robosched/sim/engine/event_loop.hpp"
+#include "robosched/sim/engine/observer.hpp"
+#include "robosched/sim/engine/placement_adapter.hpp"
+#include "robosched/sim/engine/process_context.hpp"
+#include "robosched/sim/engine/switch_planner.hpp"
+#include "robosched/sim/engine/workcell_state.hpp"
+
+namespace robosched::engine {
+
+/// The parts the coordinator works with; all outlive it.
+struct CoordinatorParts {
+  const Scenario& scenario;
+  const SchedulingPolicy& policy;
+  const MotionModel& motion;
+  Kernel& kernel;
+  WorkcellState& world;
+  const PlacementAdapter& physics;
+  const ContextSwitchPlanner& planner;
+  EventLoop& loop;
+  RobotPort& robot;
+  EngineObserver& observer;
+};
+
+/// One run. Not copyable.
+class Coordinator final : public InstantHandler {
+ public:
+  explicit Coordinator(const CoordinatorParts& parts);
+  Coordinator(const Coordinator&) = delete;
+  Coordinator& operator=(const Coordinator&) = delete;
+
+  /// Runs the episode; fills outcome, report, end time and event count of `result`.
+  void Run(RunResult& result);
+  /// Per process id (for the invariant checks).
+  const std::vector<ProcessContext>& contexts() const { return ctx_; }
+
+  // InstantHandler
+  void OnArrival(std::size_t object) override;
+  void OnRobotEvent(const RobotEvent& event) override;
+  void OnSliceExpiry(std::uint64_t generation) override;
+  bool Decide() override;
+
+ private:
+  enum class Mode { kIdle, kSwitching, kRunning };
+  using Notes = std::vector<std::pair<ResourceIndex, std::string>>;
+
+  SimTime now() const { return loop_.now(); }
+  ProcessContext& Ctx(ProcessId p) { return ctx_.at(static_cast<std::size_t>(p)); }
+  const std::string& Id(ResourceIndex r) const { return kernel_.resources()[r].id; }
+  void Trace(ProcessId p, const char* event, std::string detail = {});
+  void SetStatus(ProcessId p, ProcessStatus s);
+  void Stamp(ProcessId p) { Ctx(p).stamp = next_stamp_++; }
+
+  // ---- the decision (coordinator.cpp) -----------------------------------------------------
+  void Dispatch();
+  void Spawn();
+  void Restamp();
+  Candidate MakeCandidate(ProcessId p);
+  void Suspend(ProcessId p, bool could_continue);
+  void SwitchTo(ProcessId q);
+  void BeginNext(ProcessId p);
+  void PreparePath(ProcessId p);
+  /// The deposit of the held object for a switch to `q`: where it goes and the request part.
+  DeployTarget ChooseDeposit(ProcessId q) const;
+  /// Applies the deposit of a plan: the object settles in its slot for its holder.
+  void ApplyDeposit(const DeployTarget& target, const SwitchPlan& plan);
+  /// Applies a regrasp of a plan: `obj` is in the gripper for `p`.
+  void ApplyRegrasp(ProcessId p, ResourceIndex obj, const Pose& offset, const SwitchPlan& plan);
+  void NewSlice();
+  void EndSlice();
+  void Finish(RunResult& result);
+
+  // ---- the robot's side (coordinator_actions.cpp) -----------------------------------------
+  void BeginCommand(RobotCommand cmd, Notes notes = {});
+  RobotCommand NewCommand(SimTime duration);
+  void StartAction();
+  void FinishAction();
+  void HaltRunning(ProcessId p);
+  void ApplyTools(ProcessId p, std::int64_t upto);
+  void ApplyToolSteps(ProcessId p, std::size_t done);
+  void ApplyTool(ProcessId p);
+  void Fault(const RobotEvent& e);
+  void Perceive(const RobotEvent& e);
+  bool HandleUnstable(ProcessId p);
+  std::string RollBack(ProcessId p);
+  void FailProcess(ProcessId p, const std::string& why, const std::vector<ResourceIndex>& objects);
+  /// Where a released object comes to rest; records the placement and reports instability.
+  Pose Settle(ProcessId p, ResourceIndex obj, const Pose& released,
+              std::optional<PlacementResult> known, bool deploy,
+              std::optional<SimTime> at = std::nullopt);
+
+  const Scenario& sc_;
+  const SchedulingPolicy& policy_;
+  const MotionModel& motion_;
+  Kernel& kernel_;
+  WorkcellState& world_;
+  const PlacementAdapter& physics_;
+  const ContextSwitchPlanner& planner_;
+  EventLoop& loop_;
+  RobotPort& robot_;
+  EngineObserver& obs_;
+  const bool trajectories_;  ///< The robot wants samples and gripper steps with commands.
+  const bool tracing_;       ///< Someone wants trace lines.
+
+  std::vector<ProcessContext> ctx_;  ///< Per process id.
+  Mode mode_ = Mode::kIdle;
+  ProcessId active_ = kNoProcess;
+  ProcessId last_dispatched_ = kNoProcess;
+  SimTime action_start_;
+  std::int64_t run_from_ = 0;  ///< Path progress (ns) when the running action (re)started.
+  std::uint64_t next_command_ = 1;
+  std::uint64_t robot_cmd_ = 0;     ///< The command running on the robot (0: none).
+  std::size_t cmd_first_tool_ = 0;  ///< Running task command: its first path tool.
+  Notes switch_notes_;    ///< Running switch command: what each gripper step means if not done.
+  bool stopped_ = false;  ///< A fault stopped the run.
+  std::uint64_t slice_gen_ = 0;
+  std::uint64_t next_stamp_ = 0;
+  bool slice_running_ = false;
+  bool slice_expired_ = false;
+  std::optional<SimTime> trace_at_;  ///< Time of the trace events being written, if not now.
+  RunOutcome outcome_ = RunOutcome::kCompleted;
+  std::vector<std::string> report_;
+};
+
+}  // namespace robosched::engine

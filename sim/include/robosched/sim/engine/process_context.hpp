@@ -1,0 +1,102 @@
+#pragma once
+/// @file process_context.hpp
+/// A process's execution context, kept apart from its immutable behavior: the action being
+/// executed as a timed path in world coordinates, the progress into it, the saved pose and
+/// what a retry after an unstable placement needs. Part of the simulator engine
+/// (docs/architecture.md).
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "robosched/behaviors/behavior.hpp"
+#include "robosched/scheduler/kernel.hpp"
+#include "robosched/sim/motion_model.hpp"
+#include "robosched/sim/robot_interface.hpp"
+#include "robosched/sim/sim_time.hpp"
+
+namespace robosched::engine {
+
+/// A task action realised in world coordinates and timed by the motion model. Copyable value.
+struct TimedPath {
+  bool abstract = false;             ///< An abstract job: a fixed duration, no motion.
+  std::vector<Pose> poses;           ///< TCP samples, world frame.
+  std::vector<std::int64_t> arrive;  ///< ns from the action start when sample k is reached
+  std::vector<std::int64_t> depart;  ///< ns when the robot leaves sample k (after tool dwell)
+  struct Tool {
+    std::int64_t at = 0;     ///< Effect time (end of the dwell).
+    std::size_t sample = 0;  ///< The sample the TCP rests at meanwhile.
+    ToolCommand::Kind kind = ToolCommand::Kind::kOpen;
+    std::optional<ResourceIndex> object;
+  };
+  std::vector<Tool> tools;
+  std::int64_t duration = 0;  ///< ns.
+
+  /// The TCP pose `t` ns into the action (linear between samples, still during a dwell).
+  Pose PoseAt(std::int64_t t) const;
+};
+
+/// Realises `transition`'s action: `resolve` gives the world pose of each frame ref; `refs`
+/// (optional) names the object each tool command acts on.
+TimedPath BuildTimedPath(const Transition& transition,
+                         const std::function<Pose(const std::string&)>& resolve,
+                         const std::map<std::string, ResourceIndex>* refs,
+                         const MotionModel& motion, const RobotLimits& limits);
+
+/// Fills `cmd` with the rest of a task action from `from` ns as a trajectory: the TCP's
+/// samples (holding still through each tool dwell) and the tool commands from `next_tool` on.
+/// `holding` is the object in the gripper for this process when the command starts.
+void FillTaskCommand(RobotCommand& cmd, const TimedPath& path, std::int64_t from,
+                     std::size_t next_tool, const Pose& tcp, std::optional<ResourceIndex> holding,
+                     const std::vector<Resource>& resources);
+
+/// What the engine keeps per process besides the kernel's process table. Copyable value.
+struct ProcessContext {
+  std::optional<TimedPath> path;   ///< The current action, realised when it began.
+  std::int64_t progress = 0;       ///< ns into the current action.
+  std::size_t next_tool = 0;       ///< First tool command of the path not yet applied.
+  std::optional<Pose> saved_pose;  ///< TCP pose at suspension (restored when resumed).
+  bool buried_noted = false;       ///< The "buried" trace event was written for the deposit.
+  /// Releases of the current transition that did not come to rest stably (object, reason).
+  std::vector<std::pair<ResourceIndex, std::string>> unstable;
+  /// The object this process held when its current transition started, and its grasp offset.
+  std::optional<std::pair<ResourceIndex, Pose>> held_at_start;
+  /// After a rollback: grasp this object again (at its settled pose) before the action.
+  std::optional<std::pair<ResourceIndex, Pose>> grasp_back;
+  int retries = 0;                          ///< Rollbacks of the current transition.
+  std::map<std::string, Pose> frame_poses;  ///< Pose of each bound ref when it was first bound.
+  std::vector<std::int64_t> nominal;        ///< Nominal duration of each transition (ns).
+  std::uint64_t stamp = 0;                  ///< Ready-queue position (FIFO order).
+  bool restamped = false;                   ///< Re-stamped at a slice expiry in this instant.
+  ProcessStatus last_status = ProcessStatus::kReady;
+  SimTime since;  ///< When last_status began.
+
+  /// Forgets the current action (done, rolled back or failed).
+  void ClearAction() {
+    path.reset();
+    progress = 0;
+    next_tool = 0;
+    saved_pose.reset();
+  }
+};
+
+/// The world pose of `ref` for process `p`: the pose when it was first bound (objects), the
+/// resource's current pose (robot components), identity when unbound.
+Pose RefPose(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const std::string& ref);
+
+/// Nominal durations of every transition of process `p` (SJF/SRTF job length), with unbound
+/// refs resolved to the first matching resource (the arm: `home`).
+std::vector<std::int64_t> NominalDurations(const Kernel& kernel, ProcessId p, ProcessContext& ctx,
+                                           const MotionModel& motion, const RobotLimits& limits,
+                                           const Pose& home);
+
+/// Remaining nominal time of `p`: the rest of the current action (`running_ns` of it done
+/// since `ctx.progress` was saved) plus the first-outgoing chain to a final state.
+std::int64_t RemainingNominal(const Kernel& kernel, ProcessId p, const ProcessContext& ctx,
+                              std::int64_t running_ns);
+
+}  // namespace robosched::engine

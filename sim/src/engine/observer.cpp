@@ -1,0 +1,152 @@
+#include "robosched/sim/engine/observer.hpp"
+
+#include <algorithm>
+
+namespace robosched::engine {
+
+void ObserverList::Add(EngineObserver& observer) {
+  all_.push_back(&observer);
+  if (observer.wants_trace()) tracers_.push_back(&observer);
+}
+
+void ObserverList::OnTrace(const TraceEvent& event) {
+  for (auto* o : tracers_) o->OnTrace(event);
+}
+void ObserverList::OnCreated(ProcessId p, const std::string& name, const std::string& behavior,
+                             SimTime now) {
+  for (auto* o : all_) o->OnCreated(p, name, behavior, now);
+}
+void ObserverList::OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) {
+  for (auto* o : all_) o->OnStatusSpent(p, from, spent);
+}
+void ObserverList::OnActivated(ProcessId p, SimTime now) {
+  for (auto* o : all_) o->OnActivated(p, now);
+}
+void ObserverList::OnPreempted(ProcessId p) {
+  for (auto* o : all_) o->OnPreempted(p);
+}
+void ObserverList::OnRetry(ProcessId p) {
+  for (auto* o : all_) o->OnRetry(p);
+}
+void ObserverList::OnTerminated(ProcessId p, SimTime now) {
+  for (auto* o : all_) o->OnTerminated(p, now);
+}
+void ObserverList::OnFailed(ProcessId p, SimTime now, const std::string& why) {
+  for (auto* o : all_) o->OnFailed(p, now, why);
+}
+void ObserverList::OnTaskMotion(SimTime duration) {
+  for (auto* o : all_) o->OnTaskMotion(duration);
+}
+void ObserverList::OnSwitch(const ContextSwitch& sw, SimTime total, bool counted) {
+  for (auto* o : all_) o->OnSwitch(sw, total, counted);
+}
+void ObserverList::OnPlacement(const PlacementRecord& placement) {
+  for (auto* o : all_) o->OnPlacement(placement);
+}
+void ObserverList::OnMove(const PlannedMove& move, SimTime plan_start) {
+  for (auto* o : all_) o->OnMove(move, plan_start);
+}
+void ObserverList::OnTaskBegin(ProcessId p, std::int64_t from_ns, SimTime start) {
+  for (auto* o : all_) o->OnTaskBegin(p, from_ns, start);
+}
+void ObserverList::OnTool(std::int64_t at_ns, bool close, const std::string& object) {
+  for (auto* o : all_) o->OnTool(at_ns, close, object);
+}
+void ObserverList::OnTaskEnd(ProcessId p, const TimedPath& path, std::int64_t to_ns,
+                             const Pose& tcp) {
+  for (auto* o : all_) o->OnTaskEnd(p, path, to_ns, tcp);
+}
+void ObserverList::OnRunEnd() {
+  for (auto* o : all_) o->OnRunEnd();
+}
+void ObserverList::OnInstantEnd(ProcessId active, bool running) {
+  for (auto* o : all_) o->OnInstantEnd(active, running);
+}
+
+void TraceRecorder::OnTrace(const TraceEvent& event) {
+  trace_.push_back(event);
+  if (on_trace_) on_trace_(trace_.back());
+}
+
+void TraceRecorder::OnRunEnd() {
+  std::stable_sort(trace_.begin(), trace_.end(),
+                   [](const TraceEvent& a, const TraceEvent& b) { return a.time < b.time; });
+}
+
+void MetricsRecorder::OnCreated(ProcessId p, const std::string& name, const std::string& behavior,
+                                SimTime now) {
+  if (processes_.size() <= static_cast<std::size_t>(p))
+    processes_.resize(static_cast<std::size_t>(p) + 1);
+  ProcessMetrics& m = At(p);
+  m.process = name;
+  m.behavior = behavior;
+  m.ready = now;
+  m.first_active = SimTime::Nanoseconds(-1);
+}
+
+void MetricsRecorder::OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) {
+  ProcessMetrics& m = At(p);
+  switch (from) {
+    case ProcessStatus::kReady:
+      m.ready_total += spent;
+      break;
+    case ProcessStatus::kActive:
+      m.active_total += spent;
+      break;
+    case ProcessStatus::kBlocked:
+      m.blocked_total += spent;
+      break;
+    case ProcessStatus::kTerminated:
+      break;
+  }
+}
+
+void MetricsRecorder::OnActivated(ProcessId p, SimTime now) {
+  ProcessMetrics& m = At(p);
+  if (m.first_active < SimTime::Zero()) m.first_active = now;
+}
+
+void MetricsRecorder::OnPreempted(ProcessId p) { ++At(p).preemptions; }
+void MetricsRecorder::OnRetry(ProcessId p) { ++At(p).retries; }
+
+void MetricsRecorder::OnTerminated(ProcessId p, SimTime now) {
+  At(p).terminated = now;
+  At(p).finished = true;
+}
+
+void MetricsRecorder::OnFailed(ProcessId p, SimTime now, const std::string& why) {
+  ProcessMetrics& m = At(p);
+  m.terminated = now;
+  m.failed = true;
+  m.failure = why;
+}
+
+void MetricsRecorder::OnSwitch(const ContextSwitch& sw, SimTime total, bool counted) {
+  switch_motion_ += total;
+  if (counted) switches_.push_back(sw);
+}
+
+void MetricsRecorder::OnPlacement(const PlacementRecord& placement) {
+  placements_.push_back(placement);
+}
+
+void MetricsRecorder::Finish(SimTime now, RunResult& result) {
+  SimTime first_ready = SimTime::Nanoseconds(-1);
+  SimTime last = SimTime::Zero();
+  bool any = false;
+  for (auto& m : processes_) {
+    if (!any || m.ready < first_ready) first_ready = m.ready;
+    any = true;
+    if (m.finished || m.failed) last = std::max(last, m.terminated);
+    if (m.first_active < SimTime::Zero()) m.first_active = m.finished ? m.ready : now;
+    if (!m.finished && !m.failed) m.terminated = now;
+    result.processes.push_back(m);
+  }
+  result.total = any ? last - first_ready : SimTime::Zero();
+  result.switches = std::move(switches_);
+  result.placements = std::move(placements_);
+  result.task_motion = task_motion_;
+  result.switch_motion = switch_motion_;
+}
+
+}  // namespace robosched::engine

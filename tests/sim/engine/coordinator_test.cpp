@@ -1,0 +1,115 @@
+#include "robosched/sim/engine/coordinator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "support/test_support.hpp"
+
+namespace robosched::engine {
+namespace {
+
+/// The coordinator's decisions as its observer sees them: "t name what".
+class Decisions final : public EngineObserver {
+ public:
+  explicit Decisions(const EventLoop& loop) : loop_(loop) {}
+  void OnCreated(ProcessId p, const std::string& name, const std::string&, SimTime) override {
+    names_.resize(static_cast<std::size_t>(p) + 1);
+    names_[static_cast<std::size_t>(p)] = name;
+    Log(p, "created");
+  }
+  void OnActivated(ProcessId p, SimTime) override { Log(p, "active"); }
+  void OnPreempted(ProcessId p) override { Log(p, "preempted"); }
+  void OnTerminated(ProcessId p, SimTime) override { Log(p, "terminated"); }
+  void OnSwitch(const ContextSwitch& sw, SimTime, bool counted) override {
+    if (counted) log.push_back(FormatSeconds(loop_.now()) + " switch " + sw.from + "->" + sw.to);
+  }
+  std::vector<std::string> log;
+
+ private:
+  void Log(ProcessId p, const char* what) {
+    log.push_back(FormatSeconds(loop_.now()) + " " + names_[static_cast<std::size_t>(p)] + " " +
+                  what);
+  }
+  const EventLoop& loop_;
+  std::vector<std::string> names_;
+};
+
+std::vector<BehaviorEntry> Entries(const Scenario& sc) {
+  std::vector<BehaviorEntry> out;
+  for (const auto& b : sc.behaviors)
+    out.push_back({b.behavior.get(), b.priority, b.instance_limit});
+  return out;
+}
+
+std::vector<Resource> Robot(const Scenario& sc) {
+  Resource arm;
+  arm.id = arm.type = "arm";
+  arm.kind = ResourceKind::kRobotComponent;
+  arm.preemptive = true;
+  arm.pose = sc.home;
+  Resource gripper = arm;
+  gripper.id = gripper.type = "gripper";
+  return {arm, gripper};
+}
+
+/// Runs `text` under `policy` with the coordinator wired by hand.
+std::pair<RunResult, std::vector<std::string>> RunWired(const std::string& text,
+                                                        const SchedulingPolicy& policy) {
+  const Scenario sc = testing::ScenarioFromText(text);
+  const StraightLineMotionModel motion(sc.limits);
+  Kernel kernel(Entries(sc), Robot(sc));
+  WorkcellState world(sc, kernel);
+  const PlacementAdapter physics(sc, nullptr, kernel, world);
+  SimulatedRobot robot;
+  const ContextSwitchPlanner planner(motion, sc.limits, robot.wants_trajectories());
+  EventLoop loop(robot, SimTime::Seconds(sc.max_time_s));
+  Decisions decisions(loop);
+  Coordinator coordinator(
+      {sc, policy, motion, kernel, world, physics, planner, loop, robot, decisions});
+  RunResult r;
+  coordinator.Run(r);
+  return {r, decisions.log};
+}
+
+TEST(Coordinator, RoundRobinDispatchAndPreemption) {
+  // A (0, 3), B (0, 2), RR(2): | A 0-2 | B 2-4 | A 4-5 |.
+  const auto policy = MakePolicy("rr", 2.0);
+  const auto [r, log] =
+      RunWired("jobs:\n  - {id: A, burst_s: 3}\n  - {id: B, burst_s: 2}\n", *policy);
+  EXPECT_EQ(r.outcome, RunOutcome::kCompleted);
+  // The loop runs until its last timer: A's slice from 4 s expires, void, at 6 s.
+  EXPECT_EQ(r.end_time, SimTime::Seconds(6));
+  EXPECT_EQ(
+      log, (std::vector<std::string>{"0.000000000 A#1 created", "0.000000000 B#1 created",
+                                     "0.000000000 A#1 active", "2.000000000 A#1 preempted",
+                                     "2.000000000 B#1 active", "2.000000000 switch A#1->B#1",
+                                     "4.000000000 B#1 terminated", "4.000000000 A#1 active",
+                                     "4.000000000 switch B#1->A#1", "5.000000000 A#1 terminated"}));
+}
+
+TEST(Coordinator, NonPreemptiveKeepsTheActiveProcess) {
+  // Under FCFS B waits for A however long A takes.
+  const auto policy = MakePolicy("fcfs");
+  const auto [r, log] =
+      RunWired("jobs:\n  - {id: A, burst_s: 3}\n  - {id: B, arrival_s: 1, burst_s: 1}\n", *policy);
+  EXPECT_EQ(r.outcome, RunOutcome::kCompleted);
+  EXPECT_EQ(std::count_if(log.begin(), log.end(),
+                          [](const std::string& l) { return l.find("preempted") != l.npos; }),
+            0);
+  EXPECT_EQ(log.back(), "4.000000000 B#1 terminated");
+}
+
+TEST(Coordinator, ARunPastItsTimeLimitEndsWithAReport) {
+  const auto policy = MakePolicy("fcfs");
+  const auto [r, log] = RunWired("jobs:\n  - {id: A, burst_s: 1}\nmax_time_s: 0.5\n", *policy);
+  // The job is created at 0 and needs 1 s; the limit is half a second.
+  EXPECT_EQ(r.outcome, RunOutcome::kTimeLimit);
+  ASSERT_FALSE(r.report.empty());
+  EXPECT_EQ(r.report.front().rfind("time limit reached", 0), 0u) << r.report.front();
+}
+
+}  // namespace
+}  // namespace robosched::engine
