@@ -14,6 +14,19 @@ robosched_add_test(sim_test
           ${CMAKE_CURRENT_LIST_DIR}/sim/simulator_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/textbook_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/tie_rules_test.cpp
+  LIBS robosched::sim)
+# The simulator engine's parts, one test file each (docs/architecture.md).
+robosched_add_test(engine_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/engine/coordinator_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/event_loop_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/invariant_checker_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/motion_recorder_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/observer_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/placement_adapter_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/process_context_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/switch_planner_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/workcell_state_test.cpp
   LIBS robosched::sim)
 robosched_add_test(invariants_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/invariants_test.cpp
@@ -24,3 +37,10 @@ robosched_add_test(paper_table_test
 robosched_add_test(golden_trace_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/golden_trace_test.cpp
   LIBS robosched::sim)
+# Byte-identical outputs of the shipped scenarios against tests/golden/reference/ (spawns the
+# command line for `run` and `validate`).
+robosched_add_test(reference_outputs_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/reference_outputs_test.cpp
+  LIBS robosched::experiments)
+target_compile_definitions(reference_outputs_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
+add_dependencies(reference_outputs_test robosched)
