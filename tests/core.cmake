@@ -8,6 +8,7 @@ robosched_add_test(scheduler_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/scheduler/status_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/scheduler/policy_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/scheduler/kernel_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/scheduler/kernel_differential_test.cpp
   LIBS robosched::sim)
 robosched_add_test(sim_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/event_queue_test.cpp

@@ -2,8 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
+#include <variant>
 
 namespace robosched {
 
@@ -13,48 +17,181 @@ void Demand(bool ok) {
 }
 }  // namespace
 
+namespace {
+
+constexpr char kSep = '\x1f';
+
+std::string TypeKey(const std::string& type) { return std::string("t") + kSep + type; }
+
+std::string FeatureKey(const std::string& type, const std::string& name, const FeatureValue& v) {
+  std::string key = std::string("f") + kSep + type + kSep + name + kSep;
+  if (const double* d = std::get_if<double>(&v)) {
+    // Exact: the bits of the number (-0 as +0, since they compare equal).
+    const double x = *d == 0.0 ? 0.0 : *d;
+    key += fmt::format("d{:016x}", std::bit_cast<std::uint64_t>(x));
+  } else {
+    key += 's';
+    key += std::get<std::string>(v);
+  }
+  return key;
+}
+
+}  // namespace
+
+Kernel::PoolKey Kernel::KeyOf(const Condition& c) {
+  // The narrowest index a condition can use: a required feature value, else its type.
+  std::string key = TypeKey(c.type);
+  for (const auto& f : c.features) {
+    if (f.op == FeatureRequirement::Op::kEquals) {
+      key = FeatureKey(c.type, f.name, f.value);
+      break;
+    }
+  }
+  return key_ids_.emplace(std::move(key), key_ids_.size()).first->second;
+}
+
 Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resources)
     : behaviors_(std::move(behaviors)),
-      resources_(std::move(resources)),
-      owners_(resources_.size(), kNoProcess),
-      instances_created_(behaviors_.size(), 0) {}
+      instances_created_(behaviors_.size(), 0),
+      live_(behaviors_.size(), 0),
+      failed_on_(behaviors_.size()),
+      outgoing_(behaviors_.size()),
+      start_transition_(behaviors_.size()),
+      dirty_(behaviors_.size(), 1) {
+  const std::size_t nb = behaviors_.size();
+  // Intern every condition's key first: pools_ must not move once pointers into it exist.
+  std::vector<std::vector<std::vector<PoolKey>>> keys(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const Behavior& beh = *behaviors_[b].behavior;
+    outgoing_[b].resize(beh.states().size());
+    for (std::size_t st = 0; st < beh.states().size(); ++st) outgoing_[b][st] = beh.Outgoing(st);
+    const auto& ts = beh.transitions();
+    keys[b].resize(ts.size());
+    for (std::size_t t = 0; t < ts.size(); ++t) {
+      for (const Condition& c : ts[t].conditions) keys[b][t].push_back(KeyOf(c));
+      if (!start_transition_[b] && ts[t].from == beh.initial_state()) start_transition_[b] = t;
+    }
+  }
+  pools_.resize(key_ids_.size());
+  spawners_of_key_.resize(key_ids_.size());
+  transition_pools_.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    transition_pools_[b].resize(keys[b].size());
+    for (std::size_t t = 0; t < keys[b].size(); ++t) {
+      for (PoolKey k : keys[b][t]) transition_pools_[b][t].push_back(&pools_[k]);
+    }
+    if (start_transition_[b]) {
+      for (PoolKey k : keys[b][*start_transition_[b]]) {
+        auto& list = spawners_of_key_[k];
+        if (list.empty() || list.back() != b) list.push_back(b);
+      }
+    }
+    dirty_list_.push_back(b);
+  }
+  for (Resource& r : resources) AddResource(std::move(r));
+}
+
+void Kernel::IndexResource(ResourceIndex r) {
+  const Resource& res = resources_[r];
+  std::vector<PoolKey>& mine = keys_of_resource_.emplace_back();
+  auto enter = [&](const std::string& key) {
+    auto it = key_ids_.find(key);
+    if (it == key_ids_.end()) return;  // no condition asks for it
+    pools_[it->second].push_back(r);
+    mine.push_back(it->second);
+  };
+  enter(TypeKey(res.type));
+  for (const auto& [name, value] : res.features) enter(FeatureKey(res.type, name, value));
+}
+
+void Kernel::MarkDirty(std::size_t behavior) {
+  if (!dirty_[behavior]) {
+    dirty_[behavior] = 1;
+    dirty_list_.push_back(behavior);
+  }
+}
+
+void Kernel::WakeSpawners(ResourceIndex r) {
+  for (PoolKey k : keys_of_resource_[r]) {
+    for (std::size_t b : spawners_of_key_[k]) MarkDirty(b);
+  }
+}
+
+void Kernel::Acquire(ResourceIndex r, ProcessId id) {
+  owners_[r] = id;
+  auto& held = held_[static_cast<std::size_t>(id)];
+  held.insert(std::lower_bound(held.begin(), held.end(), r), r);
+}
+
+void Kernel::Release(ResourceIndex r) {
+  const ProcessId id = owners_[r];
+  auto& held = held_[static_cast<std::size_t>(id)];
+  held.erase(std::lower_bound(held.begin(), held.end(), r));
+  owners_[r] = kNoProcess;
+  // A freed object may let a behavior start; the arm and gripper count as available to a
+  // new process whoever holds them (Eq. 2), so freeing them changes nothing there.
+  if (!resources_[r].preemptive) WakeSpawners(r);
+}
+
+void Kernel::Terminate(Process& p) {
+  p.current_transition.reset();
+  p.status = ProcessStatus::kTerminated;
+  --live_[p.behavior];
+  --live_total_;
+  if (active_ == p.id) active_ = kNoProcess;
+  MarkDirty(p.behavior);  // below its instance limit again
+}
 
 ResourceIndex Kernel::AddResource(Resource r) {
   resources_.push_back(std::move(r));
   owners_.push_back(kNoProcess);
-  return resources_.size() - 1;
+  const ResourceIndex idx = resources_.size() - 1;
+  IndexResource(idx);
+  WakeSpawners(idx);
+  return idx;
 }
 
 void Kernel::SetResourcePose(ResourceIndex r, const Pose& pose) { resources_.at(r).pose = pose; }
 
-int Kernel::LiveInstances(std::size_t behavior) const {
-  int n = 0;
-  for (const auto& p : processes_) {
-    if (p.behavior == behavior && p.status != ProcessStatus::kTerminated) ++n;
-  }
-  return n;
+int Kernel::LiveInstances(std::size_t behavior) const { return live_.at(behavior); }
+
+ConditionCheck Kernel::Check(const Process& p, std::size_t transition) const {
+  const Behavior& beh = *behaviors_[p.behavior].behavior;
+  return CheckConditions(beh.transitions()[transition].conditions, p.bindings, p.id, View(), ws_,
+                         transition_pools_[p.behavior][transition]);
 }
 
 std::vector<ProcessId> Kernel::SpawnProcesses() {
   std::vector<ProcessId> created;
+  if (dirty_list_.empty()) return created;
+  // Only behaviors something changed for since their last check: for the others the check
+  // would fail again (nothing they can match became free, and creating processes only takes
+  // resources). Declared order, as a full scan would visit them.
+  std::vector<std::size_t> todo;
+  todo.swap(dirty_list_);
+  std::sort(todo.begin(), todo.end());
+  for (std::size_t b : todo) dirty_[b] = 0;
   static const std::map<std::string, ResourceIndex> kNoBindings;
-  for (std::size_t b = 0; b < behaviors_.size(); ++b) {
+  static const std::vector<Condition> kNoConditions;
+  static const std::vector<const CandidatePool*> kNoPools;
+  for (std::size_t b : todo) {
     const Behavior& beh = *behaviors_[b].behavior;
-    const auto& start = beh.StartConditions();
+    const std::optional<std::size_t> st = start_transition_[b];
+    const auto& start = st ? beh.transitions()[*st].conditions : kNoConditions;
+    const auto& pools = st ? transition_pools_[b][*st] : kNoPools;
     // Objects a process of this behavior failed on look taken to it (a process id no live
     // process has), so it is not started on them again.
     constexpr ProcessId kMask = std::numeric_limits<ProcessId>::max();
     std::vector<ResourceIndex> masked;
-    if (b < failed_on_.size()) {
-      for (ResourceIndex r = 0; r < failed_on_[b].size() && r < owners_.size(); ++r) {
-        if (failed_on_[b][r] && owners_[r] == kNoProcess) {
-          owners_[r] = kMask;
-          masked.push_back(r);
-        }
+    for (ResourceIndex r : failed_on_[b]) {
+      if (owners_[r] == kNoProcess) {
+        owners_[r] = kMask;
+        masked.push_back(r);
       }
     }
-    while (behaviors_[b].instance_limit < 0 || LiveInstances(b) < behaviors_[b].instance_limit) {
-      const ConditionCheck check = CheckConditions(start, kNoBindings, kNoProcess, View(), ws_);
+    while (behaviors_[b].instance_limit < 0 || live_[b] < behaviors_[b].instance_limit) {
+      const ConditionCheck check =
+          CheckConditions(start, kNoBindings, kNoProcess, View(), ws_, pools);
       if (!check.ready) break;
       // A process needs at least one free non-preemptive resource to bind; otherwise a
       // behavior that needs only robot components would spawn without end.
@@ -70,12 +207,15 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       p.name = fmt::format("{}#{}", beh.name(), p.instance);
       p.state = beh.initial_state();
       p.status = ProcessStatus::kReady;
+      held_.emplace_back();
       for (std::size_t c = 0; c < start.size(); ++c) {
         const ResourceIndex r = check.assignment[c];
         if (resources_[r].preemptive) continue;
-        owners_[r] = p.id;
+        Acquire(r, p.id);
         if (!start[c].ref.empty()) p.bindings[start[c].ref] = r;
       }
+      ++live_[b];
+      ++live_total_;
       processes_.push_back(std::move(p));
       created.push_back(processes_.back().id);
     }
@@ -86,21 +226,18 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
 
 Kernel::NextTransition Kernel::Next(ProcessId id) const {
   const Process& p = process(id);
-  const Behavior& beh = *behaviors_[p.behavior].behavior;
   NextTransition out;
   if (p.current_transition) {
     out.transition = *p.current_transition;
-    out.check =
-        CheckConditions(beh.transitions()[out.transition].conditions, p.bindings, id, View(), ws_);
+    out.check = Check(p, out.transition);
     return out;
   }
-  const auto outgoing = beh.Outgoing(p.state);
+  const auto& outgoing = outgoing_[p.behavior][p.state];
   Demand(!outgoing.empty());
   std::optional<NextTransition> first_ready;
   std::optional<NextTransition> first;
   for (std::size_t t : outgoing) {
-    NextTransition nt{
-        t, CheckConditions(beh.transitions()[t].conditions, p.bindings, id, View(), ws_)};
+    NextTransition nt{t, Check(p, t)};
     if (nt.check.can_run) return nt;
     if (nt.check.ready && !first_ready) first_ready = nt;
     if (!first) first = nt;
@@ -118,7 +255,10 @@ void Kernel::SetStatus(ProcessId id, ProcessStatus status) {
   Process& p = processes_.at(static_cast<std::size_t>(id));
   Demand(p.status != ProcessStatus::kTerminated && status != ProcessStatus::kTerminated);
   if (status == ProcessStatus::kActive) {
-    for (const auto& q : processes_) Demand(q.id == id || q.status != ProcessStatus::kActive);
+    Demand(active_ == kNoProcess || active_ == id);  // one arm: one active process
+    active_ = id;
+  } else if (active_ == id) {
+    active_ = kNoProcess;
   }
   p.status = status;
 }
@@ -131,7 +271,7 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
   for (std::size_t c = 0; c < conds.size(); ++c) {
     const ResourceIndex r = nt.check.assignment[c];
     Demand(owners_[r] == kNoProcess || owners_[r] == id);
-    owners_[r] = id;
+    if (owners_[r] != id) Acquire(r, id);
     if (!conds[c].ref.empty()) p.bindings[conds[c].ref] = r;
   }
   p.current_transition = nt.transition;
@@ -145,12 +285,12 @@ bool Kernel::CompleteTransition(ProcessId id) {
   p.state = beh.transitions()[*p.current_transition].to;
   p.current_transition.reset();
   if (!beh.IsFinal(p.state)) return false;
-  for (ResourceIndex r = 0; r < resources_.size(); ++r) {
-    if (owners_[r] != id) continue;
+  const std::vector<ResourceIndex> held = held_[static_cast<std::size_t>(id)];
+  for (ResourceIndex r : held) {
     if (!resources_[r].preemptive) ++resources_[r].applied[beh.name()];
-    owners_[r] = kNoProcess;
+    Release(r);
   }
-  p.status = ProcessStatus::kTerminated;
+  Terminate(p);
   return true;
 }
 
@@ -163,24 +303,23 @@ void Kernel::AbortTransition(ProcessId id) {
 void Kernel::FailProcess(ProcessId id, const std::vector<ResourceIndex>& not_again) {
   Process& p = processes_.at(static_cast<std::size_t>(id));
   Demand(p.status != ProcessStatus::kTerminated);
-  if (failed_on_.size() < behaviors_.size()) failed_on_.resize(behaviors_.size());
   auto& failed = failed_on_[p.behavior];
-  if (failed.size() < resources_.size()) failed.resize(resources_.size(), false);
   for (ResourceIndex r : not_again) {
-    if (r < resources_.size() && !resources_[r].preemptive) failed[r] = true;
+    if (r >= resources_.size() || resources_[r].preemptive) continue;
+    auto it = std::lower_bound(failed.begin(), failed.end(), r);
+    if (it == failed.end() || *it != r) failed.insert(it, r);
   }
-  for (ResourceIndex r = 0; r < resources_.size(); ++r) {
-    if (owners_[r] == id) owners_[r] = kNoProcess;
-  }
-  p.current_transition.reset();
-  p.status = ProcessStatus::kTerminated;
+  const std::vector<ResourceIndex> held = held_[static_cast<std::size_t>(id)];
+  for (ResourceIndex r : held) Release(r);
+  Terminate(p);
   p.failed = true;
 }
 
 void Kernel::WithdrawPreemptive(ProcessId id) {
   Process& p = processes_.at(static_cast<std::size_t>(id));
-  for (ResourceIndex r = 0; r < resources_.size(); ++r) {
-    if (owners_[r] == id && resources_[r].preemptive) owners_[r] = kNoProcess;
+  const std::vector<ResourceIndex> held = held_[static_cast<std::size_t>(id)];
+  for (ResourceIndex r : held) {
+    if (resources_[r].preemptive) Release(r);
   }
   // Preemptive refs are re-bound on the next acquisition.
   for (auto it = p.bindings.begin(); it != p.bindings.end();) {
@@ -189,11 +328,7 @@ void Kernel::WithdrawPreemptive(ProcessId id) {
 }
 
 std::vector<ResourceIndex> Kernel::Held(ProcessId id) const {
-  std::vector<ResourceIndex> out;
-  for (ResourceIndex r = 0; r < resources_.size(); ++r) {
-    if (owners_[r] == id) out.push_back(r);
-  }
-  return out;
+  return held_.at(static_cast<std::size_t>(id));
 }
 
 std::optional<ResourceIndex> Kernel::Bound(ProcessId id, const std::string& ref) const {
@@ -203,12 +338,7 @@ std::optional<ResourceIndex> Kernel::Bound(ProcessId id, const std::string& ref)
   return it->second;
 }
 
-bool Kernel::AllTerminated() const {
-  for (const auto& p : processes_) {
-    if (p.status != ProcessStatus::kTerminated) return false;
-  }
-  return true;
-}
+bool Kernel::AllTerminated() const { return live_total_ == 0; }
 
 std::vector<std::string> Kernel::DescribeWait(ProcessId id) const {
   std::vector<std::string> out;

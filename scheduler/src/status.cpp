@@ -1,6 +1,7 @@
 #include "robosched/scheduler/status.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace robosched {
 
@@ -50,10 +51,17 @@ bool Augment(std::size_t c, const ResourceView& v, ProcessId self, Avail max_ava
 // number of matched conditions; `assign` receives the matching.
 std::size_t MaxMatching(std::size_t n, const ResourceView& v, ProcessId self, Avail max_avail,
                         StatusWorkspace& ws, std::vector<ResourceIndex>& assign) {
-  std::fill(ws.match_of_resource.begin(), ws.match_of_resource.end(), -1);
+  // Augment only touches the candidates' entries: reset those (they are -1 between checks).
+  for (std::size_t c = 0; c < n; ++c) {
+    for (ResourceIndex r : ws.candidates[c]) ws.match_of_resource[r] = -1;
+  }
   assign.assign(n, kUnassigned);
   std::size_t matched = 0;
   for (std::size_t c = 0; c < n; ++c) {
+    if (ws.visit_epoch == std::numeric_limits<int>::max()) {
+      std::fill(ws.visit_mark.begin(), ws.visit_mark.end(), 0);
+      ws.visit_epoch = 0;
+    }
     ++ws.visit_epoch;
     if (Augment(c, v, self, max_avail, ws, assign)) ++matched;
   }
@@ -64,17 +72,17 @@ std::size_t MaxMatching(std::size_t n, const ResourceView& v, ProcessId self, Av
 
 ConditionCheck CheckConditions(std::span<const Condition> conditions,
                                const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
-                               const ResourceView& view, StatusWorkspace& ws) {
+                               const ResourceView& view, StatusWorkspace& ws,
+                               std::span<const CandidatePool* const> pools) {
   const std::size_t n = conditions.size();
   const std::size_t nr = view.resources.size();
   ConditionCheck out;
   if (ws.candidates.size() < n) ws.candidates.resize(n);
   if (ws.match_of_resource.size() < nr) {
-    ws.match_of_resource.resize(nr);
-    ws.visit_mark.assign(nr, 0);
-    ws.claimed_by_group.resize(nr);
+    ws.match_of_resource.resize(nr, -1);
+    ws.visit_mark.resize(nr, 0);
+    ws.claimed_by_group.resize(nr, -1);
   }
-  if (ws.visit_mark.size() < nr) ws.visit_mark.resize(nr, 0);
 
   // Candidates per condition, in preference order: held, free, withdrawable; then index.
   for (std::size_t c = 0; c < n; ++c) {
@@ -89,9 +97,17 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
       }
       continue;
     }
-    for (ResourceIndex r = 0; r < nr; ++r) {
-      if (Availability(view, r, self) == Avail::kNone) continue;
-      if (Match(cond, view.resources[r])) cand.push_back(r);
+    const CandidatePool* pool = c < pools.size() ? pools[c] : nullptr;
+    if (pool != nullptr) {
+      for (ResourceIndex r : *pool) {
+        if (Availability(view, r, self) == Avail::kNone) continue;
+        if (Match(cond, view.resources[r])) cand.push_back(r);
+      }
+    } else {
+      for (ResourceIndex r = 0; r < nr; ++r) {
+        if (Availability(view, r, self) == Avail::kNone) continue;
+        if (Match(cond, view.resources[r])) cand.push_back(r);
+      }
     }
     std::stable_sort(cand.begin(), cand.end(), [&](ResourceIndex a, ResourceIndex b) {
       return Availability(view, a, self) < Availability(view, b, self);
@@ -117,7 +133,6 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
     ++groups;
   }
   // Fast path: if no resource is a candidate of two groups, counting per group is exact.
-  std::fill(ws.claimed_by_group.begin(), ws.claimed_by_group.begin() + static_cast<long>(nr), -1);
   bool disjoint = true;
   for (std::size_t c = 0; c < n && disjoint; ++c) {
     for (ResourceIndex r : ws.candidates[c]) {
@@ -129,6 +144,9 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
         break;
       }
     }
+  }
+  for (std::size_t c = 0; c < n; ++c) {
+    for (ResourceIndex r : ws.candidates[c]) ws.claimed_by_group[r] = -1;
   }
 
   auto evaluate = [&](Avail max_avail, std::vector<ResourceIndex>& assign) -> bool {

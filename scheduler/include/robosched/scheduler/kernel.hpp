@@ -35,6 +35,14 @@ struct Process {
 };
 
 /// The process table and resource ownership. Not copyable (behaviors are referenced).
+///
+/// Incremental: conditions find their candidates through an index from resource type (and the
+/// feature value a condition requires) to resources, built once per kernel; a behavior is
+/// checked for new processes only after something it depends on changed (a matching resource
+/// arrived or was released, or one of its processes ended); every process keeps the list of
+/// what it holds. So an operation costs what it touches, not the size of the tables; the
+/// answers are those of evaluating Equations (1) and (2) from scratch (the differential tests
+/// hold the kernel to a from-scratch reference).
 class Kernel {
  public:
   Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resources);
@@ -104,13 +112,49 @@ class Kernel {
   std::vector<std::string> DescribeWait(ProcessId id) const;
 
  private:
+  /// Index of a candidate pool: a resource type, or a type with one required feature value.
+  using PoolKey = std::size_t;
   ResourceView View() const { return {resources_, owners_}; }
+  PoolKey KeyOf(const Condition& c);
+  void IndexResource(ResourceIndex r);
+  void Acquire(ResourceIndex r, ProcessId id);
+  void Release(ResourceIndex r);
+  /// Marks the behaviors whose start conditions may match `r` for the next SpawnProcesses.
+  void WakeSpawners(ResourceIndex r);
+  void MarkDirty(std::size_t behavior);
+  void Terminate(Process& p);
+  ConditionCheck Check(const Process& p, std::size_t transition) const;
+
   std::vector<BehaviorEntry> behaviors_;
   std::vector<Resource> resources_;
   std::vector<ProcessId> owners_;
   std::vector<Process> processes_;
   std::vector<int> instances_created_;
-  std::vector<std::vector<bool>> failed_on_;  ///< [behavior][resource]: a process of it failed.
+  std::vector<int> live_;  ///< Live processes per behavior.
+  int live_total_ = 0;
+  ProcessId active_ = kNoProcess;
+  /// Per process, the resources it holds in increasing index order.
+  std::vector<std::vector<ResourceIndex>> held_;
+  /// Per behavior, the objects a process of it failed on, increasing (never started again).
+  std::vector<std::vector<ResourceIndex>> failed_on_;
+
+  // The candidate index. Keys are interned once at construction from the behaviors'
+  // conditions; a resource is entered in the pools of every key it can satisfy.
+  std::map<std::string, PoolKey> key_ids_;
+  std::vector<CandidatePool> pools_;
+  std::vector<std::vector<PoolKey>> keys_of_resource_;
+  /// Per behavior and transition, the pool of each condition (parallel to its conditions).
+  std::vector<std::vector<std::vector<const CandidatePool*>>> transition_pools_;
+  /// Per behavior and state, the outgoing transitions in declared order.
+  std::vector<std::vector<std::vector<std::size_t>>> outgoing_;
+  /// Per behavior, the transition its processes start with (its conditions are the start
+  /// conditions), or none.
+  std::vector<std::optional<std::size_t>> start_transition_;
+  /// Per pool key, the behaviors whose start conditions use it, increasing.
+  std::vector<std::vector<std::size_t>> spawners_of_key_;
+  /// Behaviors to check at the next SpawnProcesses.
+  std::vector<char> dirty_;
+  std::vector<std::size_t> dirty_list_;
   mutable StatusWorkspace ws_;
 };
 

@@ -44,21 +44,32 @@ struct ConditionCheck {
   bool used_matching = false;  ///< True when groups overlapped and bipartite matching decided.
 };
 
-/// Scratch buffers reused across evaluations (keeps the hot path allocation-free).
+/// Scratch buffers reused across evaluations (keeps the hot path allocation-free). A check
+/// touches and resets only the entries of its candidate resources, so it costs what its
+/// candidates cost, not the size of the resource table.
 struct StatusWorkspace {
   std::vector<std::vector<ResourceIndex>> candidates;
-  std::vector<int> match_of_resource;
+  std::vector<int> match_of_resource;  ///< Reset for the candidates at each matching.
   std::vector<int> visit_mark;
   std::vector<int> group_of_condition;
-  std::vector<int> claimed_by_group;
+  std::vector<int> claimed_by_group;  ///< -1 everywhere between checks.
   int visit_epoch = 0;
 };
+
+/// The resources that may match one condition, in increasing index order: every resource of
+/// the condition's type, or of its type with the feature value it requires. A superset of the
+/// matches (each candidate is still checked with Match).
+using CandidatePool = std::vector<ResourceIndex>;
 
 /// Checks `conditions` for process `self` (which holds the resources whose owner is `self`).
 /// `bindings` restrict conditions with a bound ref to that resource. With `spawning` set, the
 /// check is for creating a process: non-preemptive resources must be free.
+///
+/// `pools`, when given, has one entry per condition: the candidate pool of that condition
+/// (nullptr: scan every resource). Without pools every resource is scanned.
 ConditionCheck CheckConditions(std::span<const Condition> conditions,
                                const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
-                               const ResourceView& view, StatusWorkspace& ws);
+                               const ResourceView& view, StatusWorkspace& ws,
+                               std::span<const CandidatePool* const> pools = {});
 
 }  // namespace robosched
