@@ -1,2 +1,4 @@
 # Benchmarks of the core.
 robosched_add_benchmark(bench_core SOURCES core_bench.cpp LIBS robosched::sim)
+# How the engine scales with the number of abstract jobs, beside a bare heap loop.
+robosched_add_benchmark(bench_scaling SOURCES scaling_bench.cpp LIBS robosched::sim)

@@ -137,7 +137,7 @@ void Kernel::Terminate(Process& p) {
   p.current_transition.reset();
   p.status = ProcessStatus::kTerminated;
   --live_[p.behavior];
-  --live_total_;
+  live_ids_.erase(std::lower_bound(live_ids_.begin(), live_ids_.end(), p.id));
   if (active_ == p.id) active_ = kNoProcess;
   MarkDirty(p.behavior);  // below its instance limit again
 }
@@ -215,7 +215,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
         if (!start[c].ref.empty()) p.bindings[start[c].ref] = r;
       }
       ++live_[b];
-      ++live_total_;
+      live_ids_.push_back(p.id);
       processes_.push_back(std::move(p));
       created.push_back(processes_.back().id);
     }
@@ -338,7 +338,7 @@ std::optional<ResourceIndex> Kernel::Bound(ProcessId id, const std::string& ref)
   return it->second;
 }
 
-bool Kernel::AllTerminated() const { return live_total_ == 0; }
+bool Kernel::AllTerminated() const { return live_ids_.empty(); }
 
 std::vector<std::string> Kernel::DescribeWait(ProcessId id) const {
   std::vector<std::string> out;

@@ -190,6 +190,10 @@ void ExpectSame(const Kernel& k, const reference::ReferenceKernel& ref, const st
   for (std::size_t b = 0; b < k.behaviors().size(); ++b)
     EXPECT_EQ(k.LiveInstances(b), ref.LiveInstances(b)) << where;
   EXPECT_EQ(k.AllTerminated(), ref.AllTerminated()) << where;
+  std::vector<ProcessId> live;
+  for (const Process& p : ref.processes())
+    if (p.status != ProcessStatus::kTerminated) live.push_back(p.id);
+  EXPECT_EQ(k.live(), live) << where;
 }
 
 std::vector<ProcessId> Live(const reference::ReferenceKernel& ref) {

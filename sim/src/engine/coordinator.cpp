@@ -88,7 +88,8 @@ bool Coordinator::Decide() {
   // The ready-queue stamp an expired process got for re-entering the queue (before or after
   // the processes created now, per rr_arrival_order) is its place for the whole instant: its
   // suspension in Dispatch did not stamp it again.
-  for (auto& c : ctx_) c.restamped = false;
+  if (restamped_ != kNoProcess) Ctx(restamped_).restamped = false;
+  restamped_ = kNoProcess;
   obs_.OnInstantEnd(active_, mode_ == Mode::kRunning);
   return true;
 }
@@ -114,6 +115,7 @@ void Coordinator::Restamp() {
   if (active_ == kNoProcess) return;
   Stamp(active_);
   Ctx(active_).restamped = true;
+  restamped_ = active_;
 }
 
 Candidate Coordinator::MakeCandidate(ProcessId p) {
@@ -134,10 +136,12 @@ void Coordinator::Dispatch() {
   if (slice_expired_ && !after) Restamp();
   if (mode_ == Mode::kSwitching) return;
 
-  // Refresh the lists of the processes that are not active.
+  // Refresh the lists of the processes that are not active (the live ones only: the cost of
+  // an instant follows the processes alive, not all that ever were).
   std::vector<Candidate> cands;
-  for (const auto& proc : kernel_.processes()) {
-    if (proc.status == ProcessStatus::kTerminated || proc.id == active_) continue;
+  for (const ProcessId id : kernel_.live()) {
+    const Process& proc = kernel_.process(id);
+    if (proc.id == active_) continue;
     const ProcessStatus s = kernel_.EvaluateStatus(proc.id);
     if (s != Ctx(proc.id).last_status) SetStatus(proc.id, s);
     if (s != ProcessStatus::kReady) continue;

@@ -106,6 +106,8 @@ class Kernel {
 
   /// Live processes of a behavior.
   int LiveInstances(std::size_t behavior) const;
+  /// The processes not terminated, in increasing id (creation) order.
+  const std::vector<ProcessId>& live() const { return live_ids_; }
   /// True when every process is terminated.
   bool AllTerminated() const;
   /// One line per blocked condition of a process: what it waits for and who holds it.
@@ -130,8 +132,8 @@ class Kernel {
   std::vector<ProcessId> owners_;
   std::vector<Process> processes_;
   std::vector<int> instances_created_;
-  std::vector<int> live_;  ///< Live processes per behavior.
-  int live_total_ = 0;
+  std::vector<int> live_;            ///< Live processes per behavior.
+  std::vector<ProcessId> live_ids_;  ///< Increasing.
   ProcessId active_ = kNoProcess;
   /// Per process, the resources it holds in increasing index order.
   std::vector<std::vector<ResourceIndex>> held_;

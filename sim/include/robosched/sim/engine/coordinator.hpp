@@ -123,6 +123,8 @@ class Coordinator final : public InstantHandler {
   std::vector<ProcessContext> ctx_;  ///< Per process id.
   Mode mode_ = Mode::kIdle;
   ProcessId active_ = kNoProcess;
+  /// The process whose ready-queue stamp was renewed at this instant's slice expiry.
+  ProcessId restamped_ = kNoProcess;
   ProcessId last_dispatched_ = kNoProcess;
   SimTime action_start_;
   std::int64_t run_from_ = 0;  ///< Path progress (ns) when the running action (re)started.
