@@ -5,6 +5,14 @@ robosched_add_library(experiments
 target_include_directories(robosched_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(robosched_experiments PUBLIC robosched::sim)
 
+add_subdirectory(sweep)
+
+# How every command's errors become exit codes (exit_codes.hpp), shared with its tests.
+add_library(robosched_cli_exit STATIC src/exit_codes.cpp)
+target_include_directories(robosched_cli_exit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(robosched_cli_exit PUBLIC CLI11::CLI11 PRIVATE robosched::behaviors fmt::fmt
+                                                                   robosched_options)
+
 add_executable(robosched
   src/core_commands.cpp
   src/learn_commands.cpp
@@ -13,9 +21,10 @@ add_executable(robosched
   src/cli_shared.cpp
 )
 target_compile_definitions(robosched PRIVATE ROBOSCHED_EXPERIMENTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(robosched PRIVATE robosched::experiments CLI11::CLI11 robosched_options)
+target_link_libraries(robosched PRIVATE robosched::experiments robosched_cli_exit CLI11::CLI11
+                                        robosched_options)
 
-# Command groups of later capabilities add their sources and links here.
+# The command groups: their sources and the libraries they call.
 foreach(part robot sweep validate executor drivers)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
 endforeach()

@@ -7,9 +7,9 @@
 #include <thread>
 #include <vector>
 
-#include "sweep.hpp"
-#include "sweep_io.hpp"
-#include "sweep_runner.hpp"
+#include "robosched/sweep/results.hpp"
+#include "robosched/sweep/runner.hpp"
+#include "robosched/sweep/sweep.hpp"
 
 namespace robosched::sweep {
 namespace {

@@ -4,7 +4,6 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <sstream>
 
 #include "plot_script.hpp"
 #include "robosched/behaviors/json_text.hpp"
@@ -14,6 +13,11 @@ namespace robosched::cli {
 namespace {
 
 std::string Json(const std::string& s) { return JsonString(s); }
+
+/// A value for an error message: at most 80 characters of it.
+std::string QuoteValue(const std::string& text) {
+  return text.size() <= 80 ? text : text.substr(0, 77) + "...";
+}
 const char* OutcomeName(RunOutcome o) { return ToString(o); }
 
 }  // namespace
@@ -90,28 +94,63 @@ std::string PrintRun(const RunResult& r, const std::string& format) {
   return out;
 }
 
-WorkcellBox ParseObstacle(const std::string& text, std::size_t index) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("--add-obstacle",
-                                 fmt::format("'{}': '{}' is not a number", text, item));
-    }
-  }
+CLI::Validator FiniteNumber(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double v = 0.0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || !std::isfinite(v))
+          return fmt::format("'{}' is not a finite number (expected {})", QuoteValue(text), what);
+        return "";
+      },
+      "NUMBER");
+}
+
+CLI::Validator PositiveSeconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double v = 0.0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || !std::isfinite(v) || v <= 0.0 ||
+            v > kMaxOptionSeconds) {
+          return fmt::format("expected seconds > 0 (at most {:g}), got '{}'", kMaxOptionSeconds,
+                             QuoteValue(text));
+        }
+        return "";
+      },
+      "SECONDS>0");
+}
+
+void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
+  cmd.add_option("--scheduler", args.scheduler,
+                 "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
+      ->check(CLI::IsMember(
+          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
+  cmd.add_option("--quantum", args.quantum, "Round-robin time slice, seconds (> 0)")
+      ->check(PositiveSeconds());
+}
+
+void ApplyPolicyOptions(const PolicyArgs& args, Scenario& scenario) {
+  if (args.scheduler) scenario.scheduler = *args.scheduler;
+  if (args.quantum) scenario.quantum_s = *args.quantum;
+}
+
+WorkcellBox MakeObstacle(const std::vector<double>& v, std::size_t index) {
+  const std::string text = fmt::format("{}", fmt::join(v, ","));
   if (v.size() != 6) {
     throw CLI::ValidationError(
         "--add-obstacle",
         fmt::format("'{}': expected x,y,z,sx,sy,sz (6 numbers, metres), got {}", text, v.size()));
-  }
-  for (double x : v) {
-    if (!std::isfinite(x))
-      throw CLI::ValidationError("--add-obstacle", fmt::format("'{}': not finite", text));
   }
   if (!(v[3] > 0 && v[4] > 0 && v[5] > 0)) {
     throw CLI::ValidationError("--add-obstacle",
@@ -128,14 +167,12 @@ void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args) {
   cmd.add_option("scenario", args.scenario, "Scenario file (YAML; see docs/scenario-format.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd.add_option("--scheduler", args.scheduler,
-                 "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
-      ->check(CLI::IsMember(
-          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
-  cmd.add_option("--quantum", args.quantum, "Round-robin time slice, seconds (> 0)");
+  AddPolicyOptions(cmd, args.policy);
   cmd.add_option("--add-obstacle", args.obstacles,
                  "Extra obstacle box x,y,z,sx,sy,sz for validation: centre and full extents in "
-                 "metres, world frame, axis-aligned (repeatable)");
+                 "metres, world frame, axis-aligned (repeatable)")
+      ->delimiter(',')
+      ->check(FiniteNumber("metres"));
   cmd.add_option("--robot", args.robot,
                  "Robot URDF (default: the scenario's robot.urdf, else the project's KUKA LWR 4)")
       ->check(CLI::ExistingFile);
@@ -149,12 +186,9 @@ Schedule LoadSchedule(const ScheduleArgs& args) {
   Schedule s;
   s.scenario = LoadScenario(args.scenario);
   Scenario& sc = s.scenario;
-  if (!args.scheduler.empty()) sc.scheduler = args.scheduler;
-  if (args.quantum < 0.0)
-    throw CLI::ValidationError("--quantum", "the time slice must be > 0 seconds");
-  if (args.quantum != 0.0) sc.quantum_s = args.quantum;
+  ApplyPolicyOptions(args.policy, sc);
   for (std::size_t i = 0; i < args.obstacles.size(); ++i)
-    s.obstacles.push_back(ParseObstacle(args.obstacles[i], i));
+    s.obstacles.push_back(MakeObstacle(args.obstacles[i], i));
   s.policy = MakePolicy(sc.scheduler, sc.quantum_s);
   s.urdf = !args.robot.empty() ? args.robot
            : !sc.workcell.robot_urdf.empty()

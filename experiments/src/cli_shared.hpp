@@ -1,10 +1,12 @@
 #pragma once
 /// @file cli_shared.hpp
-/// What several commands share: how `run` and `execute` print a run's result, how `validate`
-/// and `execute` read an obstacle option.
+/// What several commands share: the schedule options (--scheduler, --quantum, and for
+/// `validate`/`execute` the robot, motion model and obstacles), the validators of option values
+/// and how `run` and `execute` print a run's result.
 
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,18 +21,38 @@ namespace robosched::cli {
 /// Per-process metrics and run totals as text (a table), csv (one row per process) or json.
 std::string PrintRun(const RunResult& r, const std::string& format);
 
-/// "x,y,z,sx,sy,sz" (metres): an axis-aligned obstacle box centred at (x, y, z), named
-/// obstacle_<index + 1>. Throws CLI::ValidationError naming --add-obstacle.
-WorkcellBox ParseObstacle(const std::string& text, std::size_t index);
+/// Largest number of seconds an option takes (the nanosecond clock holds about 9.2e9 s).
+inline constexpr double kMaxOptionSeconds = 1e9;
+
+/// A finite number; `what` says in the message what was expected ("metres").
+CLI::Validator FiniteNumber(const std::string& what);
+/// A duration in seconds: finite, > 0 and at most kMaxOptionSeconds.
+CLI::Validator PositiveSeconds();
+
+/// The scheduler overrides of run, validate and execute: absent = the scenario's.
+struct PolicyArgs {
+  std::optional<std::string> scheduler;
+  std::optional<double> quantum;  ///< Seconds (> 0).
+  bool given() const { return scheduler.has_value() || quantum.has_value(); }
+};
+/// Adds --scheduler (one of kPolicyNames) and --quantum (seconds > 0).
+void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args);
+/// Applies the given overrides to `scenario`.
+void ApplyPolicyOptions(const PolicyArgs& args, Scenario& scenario);
+
+/// x,y,z,sx,sy,sz (metres): an axis-aligned obstacle box centred at (x, y, z), named
+/// obstacle_<index + 1>. Throws CLI::ValidationError naming --add-obstacle for a wrong count
+/// or sizes that are not > 0.
+WorkcellBox MakeObstacle(const std::vector<double>& values, std::size_t index);
 
 /// What `validate` and `execute` take to set up a schedule on the robot model.
 struct ScheduleArgs {
-  std::string scenario, scheduler, robot;
+  std::string scenario, robot;
+  PolicyArgs policy;
   std::string motion = "robot";
-  double quantum = 0.0;
-  std::vector<std::string> obstacles;
+  std::vector<std::vector<double>> obstacles;  ///< One x,y,z,sx,sy,sz list per --add-obstacle.
 };
-/// Adds the positional scenario and --scheduler, --quantum, --robot, --motion, --add-obstacle.
+/// Adds the positional scenario, the policy options, --robot, --motion and --add-obstacle.
 void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args);
 
 /// A scenario set up as ScheduleArgs say: scheduler and quantum applied, the robot loaded (its

@@ -6,11 +6,12 @@
 
 #include "cli_shared.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "paper_table.hpp"
 #include "plot_script.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/sim/simulator.hpp"
-#include "sweep.hpp"
+#include "robosched/sweep/sweep.hpp"
 
 namespace robosched::cli {
 
@@ -19,8 +20,8 @@ void RegisterCoreCommands(CLI::App& app) {
   auto* run = app.add_subcommand(
       "run", "Simulate one scenario and print per-process metrics and run totals.");
   struct RunArgs {
-    std::string scenario, scheduler, trace, gantt, format = "text";
-    double quantum = 0.0;
+    std::string scenario, trace, gantt, format = "text";
+    PolicyArgs policy;
     std::string from_sweep;  // run --from-sweep SWEEP.yaml --point N (docs/sweeps.md)
     std::uint64_t point = 0;
     bool physics = false;
@@ -32,11 +33,7 @@ void RegisterCoreCommands(CLI::App& app) {
                   "Instead of a scenario: point --point of this sweep file (docs/sweeps.md)")
       ->check(CLI::ExistingFile);
   run->add_option("--point", ra->point, "With --from-sweep: the point index");
-  run->add_option("--scheduler", ra->scheduler,
-                  "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
-      ->check(CLI::IsMember(
-          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
-  run->add_option("--quantum", ra->quantum, "Round-robin time slice, seconds (> 0)");
+  AddPolicyOptions(*run, ra->policy);
   run->add_option("--trace", ra->trace,
                   "Write the event trace as CSV (time_s,process,behavior,event,detail)");
   run->add_option("--gantt", ra->gantt,
@@ -54,17 +51,14 @@ void RegisterCoreCommands(CLI::App& app) {
     if (ra->from_sweep.empty() == ra->scenario.empty())
       throw CLI::ValidationError("scenario", "give a scenario file or --from-sweep (not both)");
     if (!ra->from_sweep.empty()) {
-      if (!ra->scheduler.empty() || ra->quantum != 0.0)
+      if (ra->policy.given())
         throw CLI::ValidationError("--from-sweep", "the sweep point fixes scheduler and quantum");
       point = sweep::LoadPoint(ra->from_sweep, ra->point);
     } else if (ra->format == "row") {
       throw CLI::ValidationError("--format", "row needs --from-sweep");
     }
     Scenario sc = point ? point->episode.scenario : LoadScenario(ra->scenario);
-    if (!ra->scheduler.empty()) sc.scheduler = ra->scheduler;
-    if (ra->quantum != 0.0) sc.quantum_s = ra->quantum;
-    if (ra->quantum < 0.0)
-      throw CLI::ValidationError("--quantum", "the time slice must be > 0 seconds");
+    ApplyPolicyOptions(ra->policy, sc);
     const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
     SimOptions opt;
     opt.record_trace = !ra->trace.empty() || !ra->gantt.empty();
@@ -105,7 +99,7 @@ void RegisterCoreCommands(CLI::App& app) {
     }
     if (r.outcome != RunOutcome::kCompleted) {
       for (const auto& line : r.report) fmt::print(stderr, "robosched: {}\n", line);
-      throw CLI::RuntimeError(3);
+      throw CLI::RuntimeError(kExitStuck);
     }
   });
 

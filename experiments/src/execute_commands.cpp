@@ -7,6 +7,7 @@
 
 #include "cli_shared.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "plot_script.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/drivers/open_driver.hpp"
@@ -96,7 +97,7 @@ void RegisterExecuteCommands(CLI::App& app) {
       fmt::print(stderr,
                  "robosched: refusing to execute: the schedule does not complete in "
                  "simulation\n");
-      throw CLI::RuntimeError(3);
+      throw CLI::RuntimeError(kExitStuck);
     }
     ValidationOptions vo;
     vo.extra_obstacles = schedule.obstacles;
@@ -115,7 +116,7 @@ void RegisterExecuteCommands(CLI::App& app) {
         fmt::print(stderr,
                    "robosched: refusing to execute a schedule that failed validation "
                    "(--force executes it anyway)\n");
-        throw CLI::RuntimeError(1);
+        throw CLI::RuntimeError(kExitValidationFailed);
       }
       fmt::print(stderr, "robosched: warning: executing despite failed validation (--force)\n");
     }
@@ -185,11 +186,11 @@ void RegisterExecuteCommands(CLI::App& app) {
                      : fmt::format("fix the cause, then run the same command again to continue "
                                    "from {}",
                                    a->journal));
-      throw CLI::RuntimeError(4);
+      throw CLI::RuntimeError(kExitRobotFault);
     }
     if (r.outcome != RunOutcome::kCompleted) {
       for (const auto& line : r.report) fmt::print(stderr, "robosched: {}\n", line);
-      throw CLI::RuntimeError(3);
+      throw CLI::RuntimeError(kExitStuck);
     }
   });
 }

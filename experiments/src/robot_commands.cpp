@@ -5,11 +5,11 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cli_shared.hpp"
 #include "commands.hpp"
 #include "robosched/behaviors/json_text.hpp"
 #include "robosched/planning/robot_model.hpp"
@@ -25,7 +25,7 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 struct RobotArgs {
   std::string urdf;
-  std::string fk;
+  std::vector<double> fk;
   bool fk_given = false;
   std::string link;
   std::string format = "text";
@@ -45,29 +45,13 @@ const char* TypeName(JointType t) {
   return "?";
 }
 
-/// Joint values in radians (metres for prismatic joints), comma-separated, exactly dof().
-Eigen::VectorXd ParseJointValues(const std::string& text, const RobotModel& robot) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::istringstream in(item);
-    in.imbue(std::locale::classic());
-    double d = 0.0;
-    in >> d;
-    if (in.fail() || !(in >> std::ws).eof() || !std::isfinite(d)) {
-      throw std::invalid_argument(fmt::format("--fk: '{}' is not a finite number", item));
-    }
-    v.push_back(d);
-  }
-  if (!text.empty() && text.back() == ',') {
-    throw std::invalid_argument(fmt::format("--fk '{}': trailing comma", text));
-  }
+/// Joint values in radians (metres for prismatic joints), exactly dof().
+Eigen::VectorXd JointValues(const std::vector<double>& v, const RobotModel& robot) {
   if (static_cast<int>(v.size()) != robot.dof()) {
     throw std::invalid_argument(fmt::format(
         "--fk: robot '{}' has {} movable joints, got {} value(s) in '{}' (radians, or metres for "
         "prismatic joints, in the order `robosched robot {}` lists them)",
-        robot.name(), robot.dof(), v.size(), text, robot.source()));
+        robot.name(), robot.dof(), v.size(), fmt::join(v, ","), robot.source()));
   }
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
@@ -151,7 +135,7 @@ void RunRobot(const RobotArgs& a) {
   for (const auto& w : robot.warnings()) fmt::print(stderr, "robosched: warning: {}\n", w);
   const int link = ResolveLink(robot, a.link);
   Eigen::VectorXd q;
-  if (a.fk_given) q = ParseJointValues(a.fk, robot);
+  if (a.fk_given) q = JointValues(a.fk, robot);
   if (!a.fk_given && !a.link.empty()) {
     throw std::invalid_argument("--link needs --fk (the joint values to compute the pose at)");
   }
@@ -178,15 +162,17 @@ void RegisterRobotCommands(CLI::App& app) {
                   "URDF file, e.g. experiments/robots/kuka_lwr4/kuka_lwr4.urdf (the default "
                   "robot)")
       ->required();
-  cmd->add_option_function<std::string>(
+  cmd->add_option_function<std::vector<double>>(
          "--fk",
-         [args](const std::string& v) {
+         [args](const std::vector<double>& v) {
            args->fk = v;
            args->fk_given = true;
          },
          "Joint values q1,...,qn for forward kinematics: one per movable joint, in the listed "
          "order, radians (metres for prismatic joints)")
-      ->allow_extra_args(false);
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(FiniteNumber("radians, or metres for prismatic joints"));
   cmd->add_option("--link", args->link,
                   "Link whose pose --fk prints; default: the tool/TCP link (the robot's tool "
                   "link: for the default robot 'tcp', otherwise the tip of the longest chain of "

@@ -3,35 +3,72 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
 #include <thread>
+#include <tuple>
 
 #include "commands.hpp"
-#include "sweep.hpp"
-#include "sweep_io.hpp"
-#include "sweep_runner.hpp"
-#include "sweep_summary.hpp"
+#include "exit_codes.hpp"
+#include "robosched/sweep/results.hpp"
+#include "robosched/sweep/runner.hpp"
+#include "robosched/sweep/summary.hpp"
+#include "robosched/sweep/sweep.hpp"
 
 namespace robosched::cli {
 namespace {
 
-std::uint64_t ParseCount(const std::string& opt, const std::string& s) {
-  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 18)
-    throw CLI::ValidationError(opt, fmt::format("expected a non-negative integer, got '{}'", s));
+/// A point index or count: digits only, at most 18 of them.
+std::optional<std::uint64_t> ParseCount(const std::string& s) {
+  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
   return std::stoull(s);
 }
 
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t c = s.find(',', start);
-    const std::string part =
-        s.substr(start, c == std::string::npos ? std::string::npos : c - start);
-    if (!part.empty()) out.push_back(part);
-    if (c == std::string::npos) break;
-    start = c + 1;
-  }
-  return out;
+/// --shard i/N: 0 <= i < N.
+std::optional<std::pair<std::uint64_t, std::uint64_t>> ParseShard(const std::string& s) {
+  const std::size_t slash = s.find('/');
+  if (slash == std::string::npos) return std::nullopt;
+  const auto i = ParseCount(s.substr(0, slash)), n = ParseCount(s.substr(slash + 1));
+  if (!i || !n || *i >= *n) return std::nullopt;
+  return std::make_pair(*i, *n);
+}
+
+/// --points FROM:TO, either end omitted (nullopt); FROM < TO when both are given.
+struct PointRange {
+  std::optional<std::uint64_t> from, to;
+};
+std::optional<PointRange> ParsePoints(const std::string& s) {
+  const std::size_t colon = s.find(':');
+  if (colon == std::string::npos) return std::nullopt;
+  const std::string a = s.substr(0, colon), b = s.substr(colon + 1);
+  PointRange r;
+  if (!a.empty() && !(r.from = ParseCount(a))) return std::nullopt;
+  if (!b.empty() && !(r.to = ParseCount(b))) return std::nullopt;
+  return r;
+}
+
+CLI::Validator ShardValidator() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (ParseShard(s)) return "";
+        return fmt::format("expected 0 <= i < N in i/N (e.g. 0/4), got '{}'", s.substr(0, 80));
+      },
+      "i/N");
+}
+
+CLI::Validator PointsValidator() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        const auto r = ParsePoints(s);
+        if (!r) {
+          return fmt::format("expected FROM:TO (point indices, e.g. 0:1000), got '{}'",
+                             s.substr(0, 80));
+        }
+        if (r->from && r->to && *r->from >= *r->to)
+          return fmt::format("empty range {}: FROM must be below TO", s);
+        return "";
+      },
+      "FROM:TO");
 }
 
 int DefaultJobs() {
@@ -52,7 +89,7 @@ void RegisterSweepCommands(CLI::App& app) {
   struct SweepArgs {
     std::string file, output, shard, points;
     int jobs = 0;
-    bool resume = false, yes = false, quiet = false;
+    bool resume = false, force = false, yes = false, quiet = false;
     std::uint64_t max_points = 100000;
     std::size_t commit_every = 8192;
   };
@@ -64,12 +101,19 @@ void RegisterSweepCommands(CLI::App& app) {
   sw->add_option("--jobs,-j", sa->jobs,
                  "Worker threads per process (default: the cores, divided among local MPI ranks)")
       ->check(CLI::Range(1, 4096));
-  sw->add_flag("--resume", sa->resume,
-               "Keep the rows already in RESULTS and run only the missing points");
+  auto* resume = sw->add_flag("--resume", sa->resume,
+                              "Keep the rows already in RESULTS and run only the missing points");
+  sw->add_flag("--force", sa->force,
+               "Overwrite existing results: a CSV file is started afresh, an SQLite database "
+               "loses this sweep's selected points (without --resume or --force an existing "
+               "RESULTS.csv, or selected points already in RESULTS.sqlite, are refused)")
+      ->excludes(resume);
   sw->add_option("--shard", sa->shard,
-                 "i/N: run only the points with index % N == i (job arrays; join with merge)");
+                 "i/N: run only the points with index % N == i (job arrays; join with merge)")
+      ->check(ShardValidator());
   sw->add_option("--points", sa->points,
-                 "FROM:TO: run only points FROM <= index < TO (either end may be omitted)");
+                 "FROM:TO: run only points FROM <= index < TO (either end may be omitted)")
+      ->check(PointsValidator());
   sw->add_flag("--yes,-y", sa->yes, "Run even if the sweep has more points than --max-points");
   sw->add_option("--max-points", sa->max_points,
                  "Refuse sweeps with more selected points than this without --yes (default "
@@ -88,24 +132,11 @@ void RegisterSweepCommands(CLI::App& app) {
       s = sweep::Sweep::Load(sa->file);
       sweep::Selection& sel = opt.selection;
       sel.to = s->size();
-      if (!sa->shard.empty()) {
-        const std::size_t slash = sa->shard.find('/');
-        if (slash == std::string::npos)
-          throw CLI::ValidationError("--shard", "expected i/N, e.g. 0/4");
-        sel.shard_index = ParseCount("--shard", sa->shard.substr(0, slash));
-        sel.shard_count = ParseCount("--shard", sa->shard.substr(slash + 1));
-        if (sel.shard_count < 1 || sel.shard_index >= sel.shard_count) {
-          throw CLI::ValidationError("--shard",
-                                     fmt::format("expected 0 <= i < N, got {}", sa->shard));
-        }
-      }
+      if (!sa->shard.empty()) std::tie(sel.shard_index, sel.shard_count) = *ParseShard(sa->shard);
       if (!sa->points.empty()) {
-        const std::size_t colon = sa->points.find(':');
-        if (colon == std::string::npos)
-          throw CLI::ValidationError("--points", "expected FROM:TO, e.g. 0:1000");
-        const std::string a = sa->points.substr(0, colon), b = sa->points.substr(colon + 1);
-        sel.from = a.empty() ? 0 : ParseCount("--points", a);
-        sel.to = b.empty() ? s->size() : ParseCount("--points", b);
+        const PointRange r = *ParsePoints(sa->points);
+        sel.from = r.from.value_or(0);
+        sel.to = r.to.value_or(s->size());
         if (sel.to > s->size()) {
           throw CLI::ValidationError(
               "--points", fmt::format("TO {} is beyond the sweep's {} points", sel.to, s->size()));
@@ -125,7 +156,7 @@ void RegisterSweepCommands(CLI::App& app) {
       }
     } catch (...) {
       if (root) throw;
-      throw CLI::RuntimeError(2);  // every rank finds the same error; rank 0 reports it
+      throw CLI::RuntimeError(kExitBadInput);  // every rank finds the same error; rank 0 reports it
     }
     // Rank 0 opens the results and tells the others what is already done.
     std::unique_ptr<sweep::ResultSink> sink;
@@ -133,19 +164,12 @@ void RegisterSweepCommands(CLI::App& app) {
     std::string error;
     if (root) {
       try {
-        sink =
-            sweep::OpenResults(sa->output, {s->id(), s->name(), s->text()}, sa->resume, &opt.done);
-        if (!sa->resume) {
-          const std::uint64_t clash =
-              std::count_if(opt.done.begin(), opt.done.end(),
-                            [&](std::uint64_t p) { return opt.selection.Contains(p); });
-          if (clash > 0) {
-            throw std::runtime_error(fmt::format(
-                "{} already holds {} of the selected points of sweep {}; pass --resume to "
-                "complete the sweep",
-                sa->output, clash, s->id()));
-          }
-        }
+        const sweep::OpenMode mode = sa->resume  ? sweep::OpenMode::kResume
+                                     : sa->force ? sweep::OpenMode::kOverwrite
+                                                 : sweep::OpenMode::kNew;
+        const sweep::Selection& sel = opt.selection;
+        sink = sweep::OpenResults(sa->output, {s->id(), s->name(), s->text()}, mode, &opt.done,
+                                  [&sel](std::uint64_t p) { return sel.Contains(p); });
       } catch (const std::exception& e) {
         ok = false;
         error = e.what();
@@ -153,7 +177,7 @@ void RegisterSweepCommands(CLI::App& app) {
     }
     if (!mpi.ShareStart(ok, &opt.done)) {
       if (root) throw std::runtime_error(error);
-      throw CLI::RuntimeError(2);
+      throw CLI::RuntimeError(kExitBadInput);
     }
     opt.jobs = sa->jobs > 0 ? sa->jobs : DefaultJobs();
     opt.progress = !sa->quiet;
@@ -173,8 +197,8 @@ void RegisterSweepCommands(CLI::App& app) {
       sink.reset();
     } catch (const std::exception& e) {
       fmt::print(stderr, "robosched: error: {}\n", e.what());
-      if (mpi.size() > 1) mpi.Abort(2);
-      throw CLI::RuntimeError(2);
+      if (mpi.size() > 1) mpi.Abort(kExitBadInput);
+      throw CLI::RuntimeError(kExitBadInput);
     }
   });
 
@@ -186,14 +210,16 @@ void RegisterSweepCommands(CLI::App& app) {
   struct MergeArgs {
     std::vector<std::string> inputs;
     std::string output;
+    bool force = false;
   };
   auto ma = std::make_shared<MergeArgs>();
   mg->add_option("inputs", ma->inputs, "Shard results (all .csv or all .sqlite)")
       ->required()
       ->check(CLI::ExistingFile);
   mg->add_option("-o,--output", ma->output, "Merged results (.csv or .sqlite)")->required();
+  mg->add_flag("--force", ma->force, "Overwrite the output if it exists (refused without)");
   mg->callback([ma] {
-    const std::uint64_t rows = sweep::MergeResults(ma->inputs, ma->output);
+    const std::uint64_t rows = sweep::MergeResults(ma->inputs, ma->output, ma->force);
     fmt::print(stderr, "robosched: merged {} rows from {} files into {}\n", rows, ma->inputs.size(),
                ma->output);
   });
@@ -204,24 +230,27 @@ void RegisterSweepCommands(CLI::App& app) {
                          "Mean, standard deviation and 95 % interval of the mean of sweep metrics, "
                          "grouped by parameters (over the seeds and every other axis).");
   struct SummaryArgs {
-    std::string results, by, metrics, sweep, format = "text";
+    std::string results, sweep, format = "text";
+    std::vector<std::string> by, metrics;
   };
   auto ua = std::make_shared<SummaryArgs>();
   su->add_option("results", ua->results, "Results (.csv or .sqlite)")
       ->required()
       ->check(CLI::ExistingFile);
   su->add_option("--by", ua->by,
-                 "Grouping columns, comma-separated, e.g. scheduler,quantum (default: none)");
+                 "Grouping columns, comma-separated, e.g. scheduler,quantum (default: none)")
+      ->delimiter(',');
   su->add_option("--metrics", ua->metrics,
                  "Metrics, comma-separated (default total_s,mean_flow_s,mean_wait_s,"
-                 "context_switches)");
+                 "context_switches)")
+      ->delimiter(',');
   su->add_option("--sweep", ua->sweep, "SQLite: only this sweep id (NAME-HASH)");
   su->add_option("--format", ua->format, "Output: text or csv")
       ->check(CLI::IsMember({"text", "csv"}));
   su->callback([ua] {
     sweep::SummaryOptions o;
-    o.by = SplitList(ua->by);
-    o.metrics = SplitList(ua->metrics);
+    o.by = ua->by;
+    o.metrics = ua->metrics;
     o.sweep = ua->sweep;
     o.format = ua->format;
     fmt::print("{}", sweep::Summarize(ua->results, o));

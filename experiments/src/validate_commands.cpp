@@ -5,6 +5,7 @@
 
 #include "cli_shared.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "plot_script.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/planning/robot_model.hpp"
@@ -64,7 +65,7 @@ void RegisterValidateCommands(CLI::App& app) {
     const RunResult run = Simulate(sc, *policy, so);
     if (run.outcome != RunOutcome::kCompleted) {
       for (const auto& line : run.report) fmt::print(stderr, "robosched: {}\n", line);
-      throw CLI::RuntimeError(3);
+      throw CLI::RuntimeError(kExitStuck);
     }
     const ValidationReport report = ValidateSchedule(sc, run, robot, vo);
     fmt::print("validate {} with {} on {} ({} motions)\n", sc.name, run.scheduler, urdf,
@@ -93,7 +94,7 @@ void RegisterValidateCommands(CLI::App& app) {
       std::filesystem::create_directories(a->export_dir);
       learning::WriteTextFile(a->export_dir + "/trajectory.csv", JointTrajectoryCsv(report));
     }
-    if (!report.passed()) throw CLI::RuntimeError(1);
+    if (!report.passed()) throw CLI::RuntimeError(kExitValidationFailed);
   });
 }
 

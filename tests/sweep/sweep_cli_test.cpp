@@ -14,7 +14,7 @@
 #include <sstream>
 #include <thread>
 
-#include "sweep_io.hpp"
+#include "robosched/sweep/results.hpp"
 
 namespace robosched::sweep {
 namespace {

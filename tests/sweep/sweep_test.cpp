@@ -1,5 +1,5 @@
 // Sweep files, point derivation, seeded randomization, results files and summaries.
-#include "sweep.hpp"
+#include "robosched/sweep/sweep.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -11,9 +11,9 @@
 #include <sstream>
 
 #include "robosched/behaviors/yaml_error.hpp"
-#include "sweep_io.hpp"
-#include "sweep_runner.hpp"
-#include "sweep_summary.hpp"
+#include "robosched/sweep/results.hpp"
+#include "robosched/sweep/runner.hpp"
+#include "robosched/sweep/summary.hpp"
 
 namespace robosched::sweep {
 namespace {
@@ -239,13 +239,13 @@ TEST_F(SweepTest, CsvResumeDropsAPartialLastLine) {
   const SweepIdentity id{"x-1", "x", ""};
   std::vector<std::uint64_t> done;
   {
-    auto sink = OpenResults(path, id, false, &done);
+    auto sink = OpenResults(path, id, OpenMode::kNew, &done);
     sink->Add("0,a\n");
     sink->Add("1,b\n");
     sink->Commit();
   }
   std::ofstream(path, std::ios::app) << "2,trunc";  // the run died mid-line
-  auto sink = OpenResults(path, id, true, &done);
+  auto sink = OpenResults(path, id, OpenMode::kResume, &done);
   EXPECT_EQ(done, (std::vector<std::uint64_t>{0, 1}));
   sink->Add("2,c\n");
   sink.reset();
@@ -261,7 +261,7 @@ axes: {scheduler: [sjf, rr], quantum_s: [20, 40], seeds: {count: 10}}
   for (int j : {1, 2, 3}) {
     const std::string path = (dir_ / fmt::format("r{}.csv", j)).string();
     std::vector<std::uint64_t> done;
-    auto sink = OpenResults(path, {sw->id(), sw->name(), sw->text()}, false, &done);
+    auto sink = OpenResults(path, {sw->id(), sw->name(), sw->text()}, OpenMode::kNew, &done);
     RunOptions opt;
     opt.jobs = j;
     opt.selection = {0, sw->size(), 0, 1};

@@ -1,4 +1,4 @@
-#include "sweep.hpp"
+#include "robosched/sweep/sweep.hpp"
 
 #include <fmt/format.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-/// @file sweep_summary.hpp
+/// @file summary.hpp
 /// Summaries of sweep results: per group of rows (e.g. by scheduler and quantum), the mean,
 /// sample standard deviation and 95 % confidence interval of the mean of each metric, over
 /// the group's seeds (and every axis not named in the grouping).

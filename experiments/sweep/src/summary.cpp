@@ -1,12 +1,13 @@
-#include "sweep_summary.hpp"
+#include "robosched/sweep/summary.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
 
-#include "sweep_io.hpp"
+#include "robosched/sweep/results.hpp"
 
 namespace robosched::sweep {
 
@@ -61,6 +62,18 @@ std::string Alias(const std::string& c) {
   return it == kAlias.end() ? c : it->second;
 }
 
+/// A metric of a completed run: a finite number (a nan or text would spoil every mean).
+double Metric(const std::string& v, const std::string& column, const std::string& where) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (end != v.c_str() + v.size() || !std::isfinite(x)) {
+    throw std::runtime_error(
+        fmt::format("{}: field '{}': expected a finite number in a completed run, got '{}'", where,
+                    column, v.size() > 80 ? v.substr(0, 77) + "..." : v));
+  }
+  return x;
+}
+
 }  // namespace
 
 std::string Summarize(const std::string& path, const SummaryOptions& options) {
@@ -87,7 +100,7 @@ std::string Summarize(const std::string& path, const SummaryOptions& options) {
         for (const auto& m : metrics) metric_col.push_back(find(header, m));
         outcome_col = find(header, "outcome");
       },
-      [&](const std::vector<std::string>& f) {
+      [&](const std::vector<std::string>& f, const std::string& where) {
         key.clear();
         for (std::size_t c : by_col) key.push_back(f.at(c).empty() ? "-" : f.at(c));
         auto [it, fresh] = index.try_emplace(key, groups.size());
@@ -100,7 +113,7 @@ std::string Summarize(const std::string& path, const SummaryOptions& options) {
         }
         for (std::size_t i = 0; i < metric_col.size(); ++i) {
           const std::string& v = f.at(metric_col[i]);
-          if (!v.empty()) g.m[i].Add(std::stod(v));
+          if (!v.empty()) g.m[i].Add(Metric(v, metrics[i], where));
         }
       });
   std::string out;

@@ -1,4 +1,4 @@
-#include "sweep_runner.hpp"
+#include "robosched/sweep/runner.hpp"
 
 #include <fmt/format.h>
 #include <mpi.h>

@@ -1,5 +1,5 @@
 #pragma once
-/// @file sweep_runner.hpp
+/// @file runner.hpp
 /// Runs the points of a sweep on a pool of worker threads (and across MPI ranks) and hands
 /// their rows to a sink in point order, whatever the number of threads or ranks. Memory stays
 /// bounded: workers run at most a fixed window of points ahead of the writer.
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "sweep.hpp"
-#include "sweep_io.hpp"
+#include "robosched/sweep/results.hpp"
+#include "robosched/sweep/sweep.hpp"
 
 namespace robosched::sweep {
 

@@ -1,4 +1,4 @@
-#include "sweep_io.hpp"
+#include "robosched/sweep/results.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -7,13 +7,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <queue>
 #include <stdexcept>
 
-#include "sweep.hpp"
+#include "robosched/sweep/sweep.hpp"
 
 namespace robosched::sweep {
 namespace {
@@ -99,9 +100,17 @@ std::uint64_t ScanCsv(const std::string& path, std::vector<std::uint64_t>* done,
   return good;
 }
 
-std::unique_ptr<ResultSink> OpenCsv(const std::string& path, bool resume,
+std::string Refusal(const std::string& what) {
+  return what + "; use --resume to continue or --force to overwrite";
+}
+
+std::unique_ptr<ResultSink> OpenCsv(const std::string& path, OpenMode mode,
                                     std::vector<std::uint64_t>* done) {
   bool has_header = false;
+  const bool resume = mode == OpenMode::kResume;
+  if (mode == OpenMode::kNew && std::filesystem::exists(path)) {
+    throw std::runtime_error(Refusal(fmt::format("{} already exists", path)));
+  }
   if (resume && std::filesystem::exists(path)) {
     const std::uint64_t good = ScanCsv(path, done, &has_header);
     if (::truncate(path.c_str(), static_cast<off_t>(good)) != 0) IoFail(path, "cannot truncate");
@@ -241,7 +250,8 @@ class SqliteSink final : public ResultSink {
 };
 
 std::unique_ptr<ResultSink> OpenSqlite(const std::string& path, const SweepIdentity& sweep,
-                                       std::vector<std::uint64_t>* done) {
+                                       OpenMode mode, std::vector<std::uint64_t>* done,
+                                       const std::function<bool(std::uint64_t)>& selected) {
   auto db = std::make_unique<Db>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   db->Exec("PRAGMA journal_mode=WAL");
   db->Exec("PRAGMA synchronous=NORMAL");
@@ -257,12 +267,34 @@ std::unique_ptr<ResultSink> OpenSqlite(const std::string& path, const SweepIdent
   sqlite3_bind_text(sel.st, 1, sweep.id.c_str(), -1, SQLITE_TRANSIENT);
   while (sqlite3_step(sel.st) == SQLITE_ROW)
     done->push_back(static_cast<std::uint64_t>(sqlite3_column_int64(sel.st, 0)));
+  if (mode == OpenMode::kResume) return std::make_unique<SqliteSink>(std::move(db), sweep.id);
+  const auto is_selected = [&](std::uint64_t p) { return !selected || selected(p); };
+  const std::uint64_t clash =
+      static_cast<std::uint64_t>(std::count_if(done->begin(), done->end(), is_selected));
+  if (clash > 0 && mode == OpenMode::kNew) {
+    throw std::runtime_error(Refusal(fmt::format(
+        "{} already holds {} of the selected points of sweep {}", path, clash, sweep.id)));
+  }
+  if (clash > 0) {  // kOverwrite: this sweep's selected points go, in one transaction.
+    Stmt del(db->Prepare("DELETE FROM points WHERE sweep = ? AND point = ?"));
+    db->Exec("BEGIN IMMEDIATE");
+    for (std::uint64_t p : *done) {
+      if (!is_selected(p)) continue;
+      sqlite3_bind_text(del.st, 1, sweep.id.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_int64(del.st, 2, static_cast<sqlite3_int64>(p));
+      if (sqlite3_step(del.st) != SQLITE_DONE) db->Fail(fmt::format("cannot delete point {}", p));
+      sqlite3_reset(del.st);
+    }
+    db->Exec("COMMIT");
+    done->erase(std::remove_if(done->begin(), done->end(), is_selected), done->end());
+  }
   return std::make_unique<SqliteSink>(std::move(db), sweep.id);
 }
 
-void ReadSqlite(const std::string& path, const std::string& sweep_filter,
-                const std::function<void(const std::vector<std::string>&)>& on_header,
-                const std::function<void(const std::vector<std::string>&)>& on_row) {
+void ReadSqlite(
+    const std::string& path, const std::string& sweep_filter,
+    const std::function<void(const std::vector<std::string>&)>& on_header,
+    const std::function<void(const std::vector<std::string>&, const std::string&)>& on_row) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
   Db db(path, SQLITE_OPEN_READONLY);
   Stmt st(db.Prepare(sweep_filter.empty()
@@ -275,7 +307,9 @@ void ReadSqlite(const std::string& path, const std::string& sweep_filter,
   for (int i = 0; i < n; ++i) fields[static_cast<std::size_t>(i)] = sqlite3_column_name(st.st, i);
   on_header(fields);
   int rc;
+  std::uint64_t row = 0;
   while ((rc = sqlite3_step(st.st)) == SQLITE_ROW) {
+    ++row;
     for (int i = 0; i < n; ++i) {
       std::string& f = fields[static_cast<std::size_t>(i)];
       if (sqlite3_column_type(st.st, i) == SQLITE_FLOAT) {
@@ -285,7 +319,7 @@ void ReadSqlite(const std::string& path, const std::string& sweep_filter,
         f = t ? reinterpret_cast<const char*>(t) : "";
       }
     }
-    on_row(fields);
+    on_row(fields, fmt::format("{}: row {}", path, row));
   }
   if (rc != SQLITE_DONE) db.Fail("cannot read the points");
 }
@@ -312,15 +346,17 @@ ResultFormat FormatOf(const std::string& path) {
 }
 
 std::unique_ptr<ResultSink> OpenResults(const std::string& path, const SweepIdentity& sweep,
-                                        bool resume, std::vector<std::uint64_t>* done) {
+                                        OpenMode mode, std::vector<std::uint64_t>* done,
+                                        const std::function<bool(std::uint64_t)>& selected) {
   done->clear();
-  if (FormatOf(path) == ResultFormat::kCsv) return OpenCsv(path, resume, done);
-  return OpenSqlite(path, sweep, done);
+  if (FormatOf(path) == ResultFormat::kCsv) return OpenCsv(path, mode, done);
+  return OpenSqlite(path, sweep, mode, done, selected);
 }
 
-void ReadResults(const std::string& path, const std::string& sweep_filter,
-                 const std::function<void(const std::vector<std::string>&)>& on_header,
-                 const std::function<void(const std::vector<std::string>&)>& on_row) {
+void ReadResults(
+    const std::string& path, const std::string& sweep_filter,
+    const std::function<void(const std::vector<std::string>&)>& on_header,
+    const std::function<void(const std::vector<std::string>&, const std::string&)>& on_row) {
   if (FormatOf(path) == ResultFormat::kSqlite) {
     ReadSqlite(path, sweep_filter, on_header, on_row);
     return;
@@ -328,21 +364,66 @@ void ReadResults(const std::string& path, const std::string& sweep_filter,
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
-  bool first = true;
+  std::size_t columns = 0;
+  std::uint64_t lineno = 0;
   while (std::getline(in, line)) {
     if (in.eof()) break;  // partial last line
+    ++lineno;
     const std::vector<std::string> f = SplitCsv(line);
-    if (first) {
+    if (lineno == 1) {
+      columns = f.size();
       on_header(f);
-      first = false;
-    } else {
-      on_row(f);
+      continue;
     }
+    const std::string where = fmt::format("{}:{}", path, lineno);
+    if (f.size() != columns) {
+      throw std::runtime_error(
+          fmt::format("{}: {} fields, the header has {} columns", where, f.size(), columns));
+    }
+    on_row(f, where);
   }
-  if (first) throw std::runtime_error(path + ": empty results file (no header)");
+  if (lineno == 0) throw std::runtime_error(path + ": empty results file (no header)");
 }
 
-std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::string& output) {
+void ReadResults(const std::string& path, const std::string& sweep_filter,
+                 const std::function<void(const std::vector<std::string>&)>& on_header,
+                 const std::function<void(const std::vector<std::string>&)>& on_row) {
+  ReadResults(path, sweep_filter, on_header,
+              [&on_row](const std::vector<std::string>& f, const std::string&) { on_row(f); });
+}
+
+void CheckRow(const std::vector<std::string>& fields, const std::string& where) {
+  const auto& columns = Columns();
+  if (fields.size() != columns.size()) {
+    throw std::runtime_error(fmt::format("{}: {} fields, sweep results have {} columns ({})", where,
+                                         fields.size(), columns.size(),
+                                         CsvHeader().substr(0, CsvHeader().size() - 1)));
+  }
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::string& f = fields[i];
+    const std::string type = columns[i].sql_type;
+    if (f.empty() || type == "TEXT") continue;
+    bool ok = false;
+    if (type == "INTEGER") {
+      const std::size_t digits = f[0] == '-' ? 1 : 0;
+      ok = f.size() > digits && f.size() <= 19 &&
+           f.find_first_not_of("0123456789", digits) == std::string::npos;
+    } else {
+      char* end = nullptr;
+      std::strtod(f.c_str(), &end);
+      ok = end == f.c_str() + f.size();
+    }
+    if (!ok) {
+      throw std::runtime_error(fmt::format("{}: field '{}': expected {}, got '{}'", where,
+                                           columns[i].name,
+                                           type == "INTEGER" ? "an integer" : "a number",
+                                           f.size() > 80 ? f.substr(0, 77) + "..." : f));
+    }
+  }
+}
+
+std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::string& output,
+                           bool overwrite) {
   const ResultFormat fmt_out = FormatOf(output);
   for (const auto& in : inputs) {
     if (FormatOf(in) != fmt_out)
@@ -350,6 +431,8 @@ std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::st
     if (std::filesystem::exists(output) && std::filesystem::equivalent(in, output))
       throw std::runtime_error(fmt::format("'{}' is both an input and the output", in));
   }
+  if (!overwrite && std::filesystem::exists(output))
+    throw std::runtime_error(fmt::format("{} already exists; use --force to overwrite", output));
   std::uint64_t rows = 0;
   if (fmt_out == ResultFormat::kSqlite) {
     std::filesystem::remove(output);
@@ -400,6 +483,7 @@ std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::st
           fmt::format("{}:{}: partial last line (the run was interrupted; resume it first)",
                       in.path, in.lineno));
     }
+    CheckRow(SplitCsv(in.line), fmt::format("{}:{}", in.path, in.lineno));
     const std::uint64_t p = ParsePoint(in.path, in.line, in.lineno);
     if (in.lineno > 2 && p <= in.point) {
       throw std::runtime_error(fmt::format("{}:{}: point {} out of order", in.path, in.lineno, p));
