@@ -327,5 +327,126 @@ TEST_F(SweepCli, SqliteAppendsSweepsAndSummarizes) {
   EXPECT_GT(fs::file_size(P("h.png")), 1000u);
 }
 
+TEST_F(SweepCli, ExistingResultsAreRefusedWithoutResumeOrForce) {
+  const std::string sweep = SmallSweep();
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("r.csv") + " -q").code, 0);
+  const std::string whole = Read(P("r.csv"));
+  // Someone else's file in the way: refused, left alone.
+  const std::string mine = "point,precious\n1,2\n";
+  std::ofstream(P("mine.csv")) << mine;
+  const CliRun refused = Cli("sweep " + sweep + " -o " + P("mine.csv") + " -q");
+  EXPECT_EQ(refused.code, 2) << refused.out;
+  EXPECT_NE(refused.out.find("use --resume to continue or --force to overwrite"), std::string::npos)
+      << refused.out;
+  EXPECT_EQ(Read(P("mine.csv")), mine);
+  // A partial run of the same sweep: refused too (not silently replaced).
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("part.csv") + " --points :10 -q").code, 0);
+  const std::string part = Read(P("part.csv"));
+  EXPECT_EQ(Cli("sweep " + sweep + " -o " + P("part.csv") + " -q").code, 2);
+  EXPECT_EQ(Read(P("part.csv")), part);
+  // --force overwrites, --resume continues; both give the whole sweep.
+  const CliRun forced = Cli("sweep " + sweep + " -o " + P("mine.csv") + " --force -q");
+  ASSERT_EQ(forced.code, 0) << forced.out;
+  EXPECT_EQ(Read(P("mine.csv")), whole);
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("part.csv") + " --resume -q").code, 0);
+  EXPECT_EQ(Read(P("part.csv")), whole);
+  EXPECT_EQ(Cli("sweep " + sweep + " -o " + P("part.csv") + " --resume --force -q").code, 2);
+
+  // SQLite: another sweep's rows stay; this sweep's selected points are refused, or replaced
+  // with --force.
+  const std::string other = Write("other.yaml", "name: other\nbase: " + kSrc +
+                                                    "/experiments/sweeps/base/paper_jobs.yaml\n" +
+                                                    "axes: {scheduler: [fcfs, sjf]}\n");
+  ASSERT_EQ(Cli("sweep " + other + " -o " + P("r.sqlite") + " -q").code, 0);
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("r.sqlite") + " --points :40 -q").code, 0);
+  const std::string before = Rows(P("r.sqlite"));
+  const CliRun again = Cli("sweep " + sweep + " -o " + P("r.sqlite") + " -q");
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.out.find("40 of the selected points"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("--force to overwrite"), std::string::npos) << again.out;
+  EXPECT_EQ(Rows(P("r.sqlite")), before);
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("r.sqlite") + " --force -q").code, 0);
+  ASSERT_EQ(Cli("sweep " + other + " -o " + P("all.sqlite") + " -q").code, 0);
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("all.sqlite") + " -q").code, 0);
+  EXPECT_EQ(Rows(P("r.sqlite")), Rows(P("all.sqlite")));
+
+  // merge writes a new file; an existing output needs --force.
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("b.csv") + " --points 10: -q").code, 0);
+  std::ofstream(P("merged.csv")) << mine;
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("a.csv") + " --points :10 -q").code, 0);
+  const CliRun exists = Cli("merge " + P("a.csv") + " " + P("b.csv") + " -o " + P("merged.csv"));
+  EXPECT_EQ(exists.code, 2);
+  EXPECT_NE(exists.out.find("--force to overwrite"), std::string::npos) << exists.out;
+  EXPECT_EQ(Read(P("merged.csv")), mine);
+  ASSERT_EQ(
+      Cli("merge " + P("a.csv") + " " + P("b.csv") + " -o " + P("merged.csv") + " --force").code,
+      0);
+  EXPECT_EQ(Read(P("merged.csv")), whole);
+}
+
+TEST_F(SweepCli, MergeAndSummarizeCheckEveryRow) {
+  const std::string sweep = SmallSweep();
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("a.csv") + " --points :10 -q").code, 0);
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("b.csv") + " --points 10: -q").code, 0);
+  const std::string good = Read(P("b.csv"));
+  // The third line of b.csv (point 11) spoilt in each way; the file and line are named.
+  std::istringstream lines(good);
+  std::vector<std::string> rows;
+  for (std::string l; std::getline(lines, l);) rows.push_back(l);
+  ASSERT_GT(rows.size(), 3u);
+  const std::vector<std::string> f = SplitCsv(rows[2]);
+  const std::size_t total = 11;  // total_s
+  ASSERT_EQ(f.size(), 22u);
+  ASSERT_EQ(f[9], "completed");
+  auto with = [&](std::size_t col, const std::string& value) {
+    std::vector<std::string> g = f;
+    g[col] = value;
+    return fmt::format("{}", fmt::join(g, ","));
+  };
+  struct Case {
+    std::string name, row, merge_message, summary_message;
+  };
+  const Case cases[] = {
+      {"short", rows[2].substr(0, rows[2].rfind(',')), "21 fields", "21 fields"},
+      {"extra", rows[2] + ",7", "23 fields", "23 fields"},
+      {"text", with(total, "fast"), "field 'total_s': expected a number, got 'fast'",
+       "field 'total_s': expected a finite number in a completed run, got 'fast'"},
+      {"nan", with(total, "nan"), "", "field 'total_s': expected a finite number"},
+      {"integer", with(12, "2.5"), "field 'context_switches': expected an integer", ""},
+  };
+  for (const auto& c : cases) {
+    std::string text = rows[0] + "\n" + rows[1] + "\n" + c.row + "\n";
+    for (std::size_t i = 3; i < rows.size(); ++i) text += rows[i] + "\n";
+    const std::string bad = Write(c.name + ".csv", text);
+    const CliRun merge = Cli("merge " + P("a.csv") + " " + bad + " -o " + P(c.name + "_m.csv"));
+    if (!c.merge_message.empty()) {
+      EXPECT_EQ(merge.code, 2) << c.name << merge.out;
+      EXPECT_NE(merge.out.find(bad + ":3: " + c.merge_message), std::string::npos)
+          << c.name << merge.out;
+      EXPECT_FALSE(fs::exists(P(c.name + "_m.csv"))) << c.name;
+    }
+    const CliRun sum = Cli("summarize " + bad + " --by scheduler,quantum");
+    if (!c.summary_message.empty()) {
+      EXPECT_EQ(sum.code, 2) << c.name << sum.out;
+      EXPECT_NE(sum.out.find(bad + ":3: " + c.summary_message), std::string::npos)
+          << c.name << sum.out;
+      EXPECT_EQ(sum.out.find("rows in"), std::string::npos) << c.name << sum.out;
+    } else {
+      EXPECT_EQ(sum.code, 0) << c.name << sum.out;
+    }
+  }
+  // A metric that is not a column, and grouping lists with their commas.
+  const CliRun unknown = Cli("summarize " + P("b.csv") + " --metrics total_s,speed_of_light");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.out.find("no column 'speed_of_light'"), std::string::npos) << unknown.out;
+  const CliRun listed = Cli("summarize " + P("b.csv") +
+                            " --by scheduler,quantum --metrics "
+                            "total_s,flow --format csv");
+  ASSERT_EQ(listed.code, 0) << listed.out;
+  EXPECT_EQ(listed.out.substr(0, listed.out.find('\n')),
+            "scheduler,quantum_s,n,failed,total_s_mean,total_s_sd,total_s_ci95_lo,total_s_ci95_hi,"
+            "mean_flow_s_mean,mean_flow_s_sd,mean_flow_s_ci95_lo,mean_flow_s_ci95_hi");
+}
+
 }  // namespace
 }  // namespace robosched::sweep
