@@ -68,10 +68,10 @@ void RegisterExecuteCommands(CLI::App& app) {
   cmd->add_flag("--force", a->force, "Execute even when validation fails");
   cmd->add_option("--connect-timeout", a->connect_timeout_s,
                   "Per connection attempt, wall seconds (default 3)")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveSeconds());
   cmd->add_option("--answer-timeout", a->answer_timeout_s,
                   "Longest wait for an answer the robot owes, wall seconds (default 3)")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveSeconds());
   cmd->add_option("--reconnect", a->reconnect_attempts,
                   "Reconnection attempts after a lost connection (default 5)")
       ->check(CLI::NonNegativeNumber);

@@ -24,7 +24,9 @@ double StudentT975(int df);
 
 /// Reads `path` (CSV or SQLite results) in one streaming pass and renders the summary. Groups
 /// appear in the order of their first row. Only completed runs enter the statistics; the
-/// `failed` column counts the others. Throws std::runtime_error for unknown columns.
+/// `failed` column counts the others. Throws std::runtime_error for unknown columns, a row
+/// whose field count differs from the header's, and a metric of a completed run that is not a
+/// finite number (naming file, line and column).
 std::string Summarize(const std::string& path, const SummaryOptions& options);
 
 }  // namespace robosched::sweep
