@@ -53,8 +53,13 @@ void RunFakeRobot(const FakeRobotArgs& args) {
   o.time_scale = args.time_scale;
   for (const auto& f : args.faults) {
     if (f.rfind("random:", 0) == 0) {
-      const int n = std::stoi(f.substr(7));
-      if (n < 0) throw std::invalid_argument("--fault random:N wants N >= 0");
+      const std::string count = f.substr(7);
+      if (count.empty() || count.size() > 6 ||
+          count.find_first_not_of("0123456789") != std::string::npos) {
+        throw std::invalid_argument(fmt::format(
+            "--fault random:N wants a count N in 0..999999, got '{}'", count.substr(0, 80)));
+      }
+      const int n = std::stoi(count);
       for (const auto& r : drivers::RandomFaults(
                args.seed, n, static_cast<std::int64_t>(args.random_horizon_s * 1e9)))
         o.faults.push_back(r);

@@ -70,6 +70,8 @@ TEST(ExitCodesCli, ParserErrorsAreBadInputNamingTheOption) {
       {"sweep " + Sweep() + " -o " + out.string() + " --points x:2", "--points: expected FROM:TO"},
       {"sweep " + Sweep() + " -o " + out.string() + " --resume --force", "--force"},
       {"summarize /nonexistent/r.csv", "File does not exist"},
+      {"fake-robot --listen 127.0.0.1:0 --fault random:99999999999", "--fault random:N wants"},
+      {"fake-robot --listen 127.0.0.1:0 --fault random:x", "--fault random:N wants"},
       {"nonesuch", "A subcommand is required"},
       {"", "A subcommand is required"},
   };

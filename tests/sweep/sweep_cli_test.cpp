@@ -150,7 +150,7 @@ TEST_F(SweepCli, ShardsMergedEqualTheWhole) {
   EXPECT_EQ(Rows(P("all.sqlite")), Rows(P("merged.sqlite")));
   // A shard merged twice is refused.
   const CliRun dup = Cli("merge " + P("s0.csv") + " " + P("s0.csv") + " -o " + P("dup.csv"));
-  EXPECT_NE(dup.code, 0);
+  EXPECT_EQ(dup.code, 2);
   EXPECT_NE(dup.out.find("more than one input"), std::string::npos) << dup.out;
 }
 
@@ -282,12 +282,12 @@ TEST_F(SweepCli, BadInputFailsBeforeAnyWork) {
     const std::string sweep = Write(fmt::format("bad{}.yaml", i), c.sweep);
     const std::string out = P(fmt::format("bad{}.csv", i++));
     const CliRun r = Cli("sweep " + sweep + " -o " + out + " " + c.args);
-    EXPECT_NE(r.code, 0) << c.sweep;
+    EXPECT_EQ(r.code, 2) << c.sweep;
     EXPECT_NE(r.out.find(c.message), std::string::npos) << r.out;
     EXPECT_FALSE(fs::exists(out)) << "work started for " << c.sweep;
   }
   const CliRun txt = Cli("sweep " + Write("ok.yaml", base) + " -o " + P("r.txt"));
-  EXPECT_NE(txt.code, 0);
+  EXPECT_EQ(txt.code, 2);
   EXPECT_NE(txt.out.find("must end in .csv"), std::string::npos) << txt.out;
   const std::string many = Write("many.yaml", base + "axes: {seeds: {count: 40}}\n");
   EXPECT_EQ(Cli("sweep " + many + " -o " + P("y.csv") + " --max-points 10 --yes -q").code, 0);

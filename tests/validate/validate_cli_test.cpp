@@ -123,10 +123,10 @@ TEST(ValidateCli, BadInputIsAClearErrorNotACrash) {
   EXPECT_NE(r.err.find("obstacle_1"), std::string::npos) << r.err;
   // Malformed obstacle boxes.
   r = Validate(Paper() + " --add-obstacle 1,2,3");
-  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("x,y,z,sx,sy,sz"), std::string::npos) << r.err;
   r = Validate(Paper() + " --add-obstacle 0.5,0,0.1,0.1,-0.1,0.1");
-  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("> 0"), std::string::npos) << r.err;
   // An unknown planner.
   r = Validate(Paper() + " --planner NoSuchPlanner --add-obstacle " + BoxOnFirstTransfer());

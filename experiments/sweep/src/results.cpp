@@ -32,9 +32,9 @@ std::uint64_t ParsePoint(const std::string& path, const std::string& line, std::
   const std::size_t comma = line.find(',');
   const std::string f = line.substr(0, comma);
   std::uint64_t v = 0;
-  if (f.empty() || f.find_first_not_of("0123456789") != std::string::npos) {
-    throw std::runtime_error(
-        fmt::format("{}:{}: field 'point': expected a point index, got '{}'", path, lineno, f));
+  if (f.empty() || f.size() > 19 || f.find_first_not_of("0123456789") != std::string::npos) {
+    throw std::runtime_error(fmt::format("{}:{}: field 'point': expected a point index, got '{}'",
+                                         path, lineno, f.substr(0, 80)));
   }
   v = std::stoull(f);
   return v;
