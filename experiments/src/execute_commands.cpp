@@ -12,6 +12,7 @@
 
 #include "cli_shared.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "plot_script.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/drivers/open_driver.hpp"
@@ -131,10 +132,10 @@ void RegisterExecuteCommands(CLI::App& app) {
   cmd->add_flag("--force", a->force, "Execute even when validation fails");
   cmd->add_option("--connect-timeout", a->connect_timeout_s,
                   "Per connection attempt, wall seconds (default 3)")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveSeconds());
   cmd->add_option("--answer-timeout", a->answer_timeout_s,
                   "Longest wait for an answer the robot owes, wall seconds (default 3)")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveSeconds());
   cmd->add_option("--reconnect", a->reconnect_attempts,
                   "Reconnection attempts after a lost connection, and losses of one command "
                   "without progress before the run stops (default 5); a protocol violation is "
@@ -162,7 +163,7 @@ void RegisterExecuteCommands(CLI::App& app) {
       fmt::print(stderr,
                  "robosched: refusing to execute: the schedule does not complete in "
                  "simulation\n");
-      throw CLI::RuntimeError(3);
+      throw CLI::RuntimeError(kExitStuck);
     }
     ValidationOptions vo;
     vo.extra_obstacles = schedule.obstacles;
@@ -181,7 +182,7 @@ void RegisterExecuteCommands(CLI::App& app) {
         fmt::print(stderr,
                    "robosched: refusing to execute a schedule that failed validation "
                    "(--force executes it anyway)\n");
-        throw CLI::RuntimeError(1);
+        throw CLI::RuntimeError(kExitValidationFailed);
       }
       fmt::print(stderr, "robosched: warning: executing despite failed validation (--force)\n");
     }
@@ -255,11 +256,11 @@ void RegisterExecuteCommands(CLI::App& app) {
                      : fmt::format("fix the cause, then run the same command again to continue "
                                    "from {}",
                                    a->journal));
-      throw CLI::RuntimeError(4);
+      throw CLI::RuntimeError(kExitRobotFault);
     }
     if (r.outcome != RunOutcome::kCompleted) {
       for (const auto& line : r.report) fmt::print(stderr, "robosched: {}\n", line);
-      throw CLI::RuntimeError(3);
+      throw CLI::RuntimeError(kExitStuck);
     }
   });
 }
