@@ -4,6 +4,7 @@ robosched_add_library(behaviors
   src/behavior_io.cpp
   src/condition.cpp
   src/frame.cpp
+  src/input_limits.cpp
   src/object_io.cpp
   src/pose.cpp
   src/resource.cpp

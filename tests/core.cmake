@@ -24,3 +24,13 @@ robosched_add_test(paper_table_test
 robosched_add_test(golden_trace_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/golden_trace_test.cpp
   LIBS robosched::sim)
+# Input limits: quoting, bounded files, duplicate YAML keys, times and lengths (lowest layer),
+# and scenario files against the clock and the model (also through the robosched executable).
+robosched_add_test(input_limits_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/behaviors/input_limits_test.cpp
+  LIBS robosched::sim)
+robosched_add_test(scenario_limits_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_limits_test.cpp
+  LIBS robosched::sweep)
+target_compile_definitions(scenario_limits_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
+add_dependencies(scenario_limits_test robosched)

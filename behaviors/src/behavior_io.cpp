@@ -5,10 +5,14 @@
 #include <cmath>
 #include <sstream>
 
+#include "robosched/behaviors/input_limits.hpp"
 #include "robosched/behaviors/yaml_fields.hpp"
 
 namespace robosched {
 namespace {
+
+/// Placement retries beyond this are surely a mistake (each one reruns an action).
+constexpr int kMaxRetries = 1000;
 
 FeatureValue ReadFeatureValue(const YAML::Node& n) {
   // Numbers stay numbers; everything else is a string.
@@ -58,6 +62,12 @@ Trajectory ReadSamples(const std::string& src, const YAML::Node& n, const std::s
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string f = fmt::format("{}[{}] (t, x, y, z, qw, qx, qy, qz, gripper)", field, i);
     const auto v = yaml::Numbers(src, n[i], f, 9);
+    input::CheckSeconds(v[0], src, yaml::Line(n[i][0]), fmt::format("{}[{}][0] (t)", field, i),
+                        -input::kMaxInputSeconds);
+    for (std::size_t k = 1; k <= 3; ++k) {
+      input::CheckRange(v[k], -input::kMaxLengthM, input::kMaxLengthM, src, yaml::Line(n[i][k]),
+                        fmt::format("{}[{}][{}] ({})", field, i, k, "xyz"[k - 1]), "m");
+    }
     const double qn = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
     if (qn < 1e-12) yaml::Fail(src, n[i], f, "quaternion of norm 0");
     TrajectorySample s;
@@ -80,7 +90,7 @@ Action ReadAction(const std::string& src, const YAML::Node& n, const std::string
   yaml::ExpectMap(src, n, field, {"frame", "samples", "tools", "duration_s"});
   Action a;
   if (n["duration_s"]) {
-    a.fixed_duration_s = yaml::NonNegative(src, n["duration_s"], field + ".duration_s");
+    a.fixed_duration_s = yaml::Seconds(src, n["duration_s"], field + ".duration_s");
     if (n["samples"] || n["frame"]) {
       yaml::Fail(src, n, field, "an abstract action (duration_s) has no frame or samples");
     }
@@ -103,15 +113,15 @@ Action ReadAction(const std::string& src, const YAML::Node& n, const std::string
                                 field + ".frame.from");
     a.frame.to = yaml::String(src, yaml::Required(src, frame, "to", field + ".frame.to"),
                               field + ".frame.to");
-    a.frame.from_hull_m = frame["from_hull_m"] ? yaml::NonNegative(src, frame["from_hull_m"],
-                                                                   field + ".frame.from_hull_m")
+    a.frame.from_hull_m = frame["from_hull_m"] ? yaml::Metres(src, frame["from_hull_m"],
+                                                              field + ".frame.from_hull_m", 0.0)
                                                : 0.0;
     a.frame.to_hull_m = frame["to_hull_m"]
-                            ? yaml::NonNegative(src, frame["to_hull_m"], field + ".frame.to_hull_m")
+                            ? yaml::Metres(src, frame["to_hull_m"], field + ".frame.to_hull_m", 0.0)
                             : 0.0;
   } else {
     yaml::Fail(src, frame["kind"], field + ".frame.kind",
-               fmt::format("expected world, object or transfer, got '{}'", kind));
+               fmt::format("expected world, object or transfer, got {}", input::Quote(kind)));
   }
   a.segment =
       ReadSamples(src, yaml::Required(src, n, "samples", field + ".samples"), field + ".samples");
@@ -139,7 +149,7 @@ Action ReadAction(const std::string& src, const YAML::Node& n, const std::string
         tc.kind = ToolCommand::Kind::kClose;
       } else {
         yaml::Fail(src, t["command"], tf + ".command",
-                   fmt::format("expected open or close, got '{}'", cmd));
+                   fmt::format("expected open or close, got {}", input::Quote(cmd)));
       }
       if (t["object"]) tc.object = yaml::String(src, t["object"], tf + ".object");
       a.tools.push_back(tc);
@@ -247,7 +257,7 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
     for (const auto& prev : state_names) {
       if (prev == s)
         yaml::Fail(src, states[i], fmt::format("states[{}]", i),
-                   fmt::format("state '{}' declared twice", s));
+                   fmt::format("state {} declared twice", input::Quote(s)));
     }
     state_names.push_back(s);
   }
@@ -257,7 +267,7 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
     for (std::size_t i = 0; i < state_names.size(); ++i) {
       if (state_names[i] == s) return i;
     }
-    yaml::Fail(src, n, field, fmt::format("unknown state '{}'", s));
+    yaml::Fail(src, n, field, fmt::format("unknown state {}", input::Quote(s)));
   };
   std::vector<bool> finals(state_names.size(), false);
   const YAML::Node fin = yaml::Required(src, root, "final", "final");
@@ -286,18 +296,18 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
       policy.on_unstable = UnstablePlacementPolicy::kContinue;
     } else {
       yaml::Fail(src, n, "on_unstable_placement",
-                 fmt::format("expected fail, retry or continue, got '{}'", v));
+                 fmt::format("expected fail, retry or continue, got {}", input::Quote(v)));
     }
   }
   if (const YAML::Node n = root["max_retries"]) {
     if (policy.on_unstable != UnstablePlacementPolicy::kRetry)
       yaml::Fail(src, n, "max_retries", "only allowed with on_unstable_placement: retry");
-    policy.max_retries = yaml::Integer(src, n, "max_retries");
-    if (policy.max_retries < 1) yaml::Fail(src, n, "max_retries", "expected at least 1");
+    policy.max_retries = yaml::IntegerInRange(src, n, "max_retries", 1, kMaxRetries);
   }
   builder.SetPlacementPolicy(policy);
   const YAML::Node ts = yaml::Required(src, root, "transitions", "transitions");
   yaml::ExpectSequence(src, ts, "transitions");
+  double total_s = 0.0;
   for (std::size_t i = 0; i < ts.size(); ++i) {
     const std::string tf = fmt::format("transitions[{}]", i);
     const YAML::Node t = ts[i];
@@ -314,9 +324,9 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
           ParseCondition(conds[k], src, fmt::format("{}.conditions[{}]", tf, k)));
       for (std::size_t j = 0; j + 1 < tr.conditions.size(); ++j) {
         if (!tr.conditions.back().ref.empty() && tr.conditions[j].ref == tr.conditions.back().ref) {
-          yaml::Fail(
-              src, conds[k], fmt::format("{}.conditions[{}].ref", tf, k),
-              fmt::format("ref '{}' used twice in one transition", tr.conditions.back().ref));
+          yaml::Fail(src, conds[k], fmt::format("{}.conditions[{}].ref", tf, k),
+                     fmt::format("ref {} used twice in one transition",
+                                 input::Quote(tr.conditions.back().ref)));
         }
       }
     }
@@ -331,21 +341,34 @@ Behavior ParseBehaviorNode(const YAML::Node& root, const std::string& src) {
     if (!tr.action.IsAbstract() && fs.kind != FrameSpec::Kind::kWorld) {
       if (!has_ref(fs.from)) {
         yaml::Fail(src, t["action"]["frame"], tf + ".action.frame",
-                   fmt::format("frame object '{}' is not the ref of a condition of this transition",
-                               fs.from));
+                   fmt::format("frame object {} is not the ref of a condition of this transition",
+                               input::Quote(fs.from)));
       }
       if (fs.kind == FrameSpec::Kind::kTransfer && !has_ref(fs.to)) {
         yaml::Fail(src, t["action"]["frame"], tf + ".action.frame.to",
-                   fmt::format("frame object '{}' is not the ref of a condition of this transition",
-                               fs.to));
+                   fmt::format("frame object {} is not the ref of a condition of this transition",
+                               input::Quote(fs.to)));
       }
     }
     for (std::size_t k = 0; k < tr.action.tools.size(); ++k) {
       const auto& tc = tr.action.tools[k];
       if (!tc.object.empty() && !has_ref(tc.object)) {
         yaml::Fail(src, t["action"]["tools"][k], fmt::format("{}.action.tools[{}].object", tf, k),
-                   fmt::format("'{}' is not the ref of a condition of this transition", tc.object));
+                   fmt::format("{} is not the ref of a condition of this transition",
+                               input::Quote(tc.object)));
       }
+    }
+    // The simulator adds action times up in integer nanoseconds (SJF's job length): the sum of
+    // all demonstrated or fixed durations must stay within the limit of one time.
+    const double span = tr.action.IsAbstract() ? *tr.action.fixed_duration_s
+                                               : tr.action.segment.samples.back().t_s -
+                                                     tr.action.segment.samples[0].t_s;
+    total_s += span;
+    if (total_s > input::kMaxInputSeconds) {
+      yaml::Fail(src, t["action"], tf + ".action",
+                 fmt::format("the actions of behavior {} up to here last {} s together, more than "
+                             "the limit of {} s (100 years)",
+                             input::Quote(name), total_s, input::kMaxInputSeconds));
     }
     builder.AddTransition(std::move(tr));
   }

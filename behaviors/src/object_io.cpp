@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "robosched/behaviors/input_limits.hpp"
 #include "robosched/behaviors/yaml_fields.hpp"
 
 namespace robosched {
@@ -31,8 +32,9 @@ Resource ParseObject(const YAML::Node& n, const std::string& src, const std::str
   r.type = yaml::String(src, yaml::Required(src, n, "type", field + ".type"), field + ".type");
   if (n["size"]) {
     const auto s = yaml::Numbers(src, n["size"], field + ".size", 3);
-    for (int i = 0; i < 3; ++i) {
+    for (std::size_t i = 0; i < 3; ++i) {
       if (s[i] < 0.0) yaml::Fail(src, n["size"], field + ".size", "sizes must be >= 0 (metres)");
+      yaml::Metres(src, n["size"][i], fmt::format("{}.size[{}]", field, i), 0.0);
     }
     r.size_m = Eigen::Vector3d(s[0], s[1], s[2]);
   }
@@ -70,7 +72,7 @@ std::vector<Resource> ParseObjects(const YAML::Node& n, const std::string& src,
     out.push_back(ParseObject(n[i], src, f));
     if (!ids.insert(out.back().id).second) {
       yaml::Fail(src, n[i]["id"], f + ".id",
-                 fmt::format("object id '{}' used twice", out.back().id));
+                 fmt::format("object id {} used twice", input::Quote(out.back().id)));
     }
   }
   return out;

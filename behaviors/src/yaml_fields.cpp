@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 namespace robosched::yaml {
 
@@ -65,12 +68,12 @@ double Number(const std::string& source, const YAML::Node& node, const std::stri
     }();
     if (lower == ".nan" || lower == "nan" || lower == ".inf" || lower == "-.inf" ||
         lower == "inf") {
-      Fail(source, node, field, fmt::format("expected a finite number, got '{}'", s));
+      Fail(source, node, field, fmt::format("expected a finite number, got {}", input::Quote(s)));
     }
-    Fail(source, node, field, fmt::format("expected a number, got '{}'", s));
+    Fail(source, node, field, fmt::format("expected a number, got {}", input::Quote(s)));
   }
   if (!std::isfinite(v))
-    Fail(source, node, field, fmt::format("expected a finite number, got '{}'", s));
+    Fail(source, node, field, fmt::format("expected a finite number, got {}", input::Quote(s)));
   return v;
 }
 
@@ -86,12 +89,49 @@ double Positive(const std::string& source, const YAML::Node& node, const std::st
   return v;
 }
 
+double Seconds(const std::string& source, const YAML::Node& node, const std::string& field,
+               double min_s) {
+  return input::CheckSeconds(Number(source, node, field), source, Line(node), field, min_s);
+}
+
+double PositiveSeconds(const std::string& source, const YAML::Node& node,
+                       const std::string& field) {
+  const double v = Seconds(source, node, field);
+  if (!(v > 0.0)) Fail(source, node, field, fmt::format("expected a time > 0 s, got {}", v));
+  return v;
+}
+
+double Metres(const std::string& source, const YAML::Node& node, const std::string& field,
+              double min_m) {
+  return InRange(source, node, field, min_m, input::kMaxLengthM, "m");
+}
+
+double InRange(const std::string& source, const YAML::Node& node, const std::string& field,
+               double lo, double hi, std::string_view unit) {
+  return input::CheckRange(Number(source, node, field), lo, hi, source, Line(node), field, unit);
+}
+
 int Integer(const std::string& source, const YAML::Node& node, const std::string& field) {
   const double v = Number(source, node, field);
   if (v != std::floor(v) || std::abs(v) > 1e9) {
-    Fail(source, node, field, fmt::format("expected an integer, got {}", node.Scalar()));
+    Fail(source, node, field,
+         fmt::format("expected an integer in [-1e9, 1e9], got {}", input::Quote(node.Scalar())));
   }
   return static_cast<int>(v);
+}
+
+int IntegerInRange(const std::string& source, const YAML::Node& node, const std::string& field,
+                   int lo, int hi) {
+  const int v = Integer(source, node, field);
+  if (v < lo) {
+    Fail(source, node, field,
+         fmt::format("expected at least {} (an integer in [{}, {}]), got {}", lo, lo, hi, v));
+  }
+  if (v > hi) {
+    Fail(source, node, field,
+         fmt::format("expected at most {} (an integer in [{}, {}]), got {}", hi, lo, hi, v));
+  }
+  return v;
 }
 
 bool Bool(const std::string& source, const YAML::Node& node, const std::string& field) {
@@ -99,7 +139,7 @@ bool Bool(const std::string& source, const YAML::Node& node, const std::string& 
   const std::string& s = node.Scalar();
   if (s == "true" || s == "True" || s == "yes") return true;
   if (s == "false" || s == "False" || s == "no") return false;
-  Fail(source, node, field, fmt::format("expected true or false, got '{}'", s));
+  Fail(source, node, field, fmt::format("expected true or false, got {}", input::Quote(s)));
 }
 
 std::vector<double> Numbers(const std::string& source, const YAML::Node& node,
@@ -117,6 +157,10 @@ Pose ReadPose(const std::string& source, const YAML::Node& node, const std::stri
   ExpectMap(source, node, field, {"position", "orientation"});
   const auto p = Numbers(source, Required(source, node, "position", field + ".position"),
                          field + ".position", 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    input::CheckRange(p[i], -input::kMaxLengthM, input::kMaxLengthM, source,
+                      Line(node["position"][i]), fmt::format("{}.position[{}]", field, i), "m");
+  }
   Pose pose;
   pose.position = Eigen::Vector3d(p[0], p[1], p[2]);
   if (node["orientation"]) {
@@ -129,20 +173,66 @@ Pose ReadPose(const std::string& source, const YAML::Node& node, const std::stri
   return pose;
 }
 
-YAML::Node LoadText(const std::string& text, const std::string& source) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(syntax)", e.msg);
+namespace {
+
+/// Refuses a key given twice in one map, anywhere in the document. yaml-cpp keeps both pairs
+/// and a lookup silently takes the first, so `quantum_s: 2` then `quantum_s: 3` would run with 2.
+/// Iterative (no recursion on deep documents); a node reached again through an alias is walked
+/// once (yaml-cpp gives an alias the mark of its anchor), so aliases cannot make it blow up.
+void CheckDuplicateKeys(const YAML::Node& root, const std::string& source) {
+  struct Item {
+    YAML::Node node;
+    std::string path;
+  };
+  std::vector<Item> stack{{root, ""}};
+  std::set<std::tuple<int, int, int>> seen;  // (position, line, type) of containers walked.
+  auto child = [](const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  };
+  while (!stack.empty()) {
+    Item item = std::move(stack.back());
+    stack.pop_back();
+    const YAML::Node& n = item.node;
+    if (!n.IsMap() && !n.IsSequence()) continue;
+    const YAML::Mark m = n.Mark();
+    if (!seen.emplace(m.pos, m.line, static_cast<int>(n.Type())).second) continue;
+    if (n.IsSequence()) {
+      for (std::size_t i = 0; i < n.size(); ++i)
+        stack.push_back({n[i], fmt::format("{}[{}]", item.path, i)});
+      continue;
+    }
+    std::map<std::string, int, std::less<>> lines;
+    for (const auto& kv : n) {
+      if (kv.first.IsScalar()) {
+        const std::string& key = kv.first.Scalar();
+        const auto [it, inserted] = lines.emplace(key, Line(kv.first));
+        if (!inserted) {
+          Fail(source, kv.first, child(item.path, key),
+               fmt::format("key {} given twice in one map (lines {} and {})", input::Quote(key),
+                           it->second, Line(kv.first)));
+        }
+      }
+      stack.push_back({kv.second, child(item.path, kv.first.IsScalar() ? kv.first.Scalar() : "?")});
+    }
   }
 }
 
+}  // namespace
+
+YAML::Node LoadText(const std::string& text, const std::string& source) {
+  input::CheckText(text, source, input::kYamlLimits);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(syntax)", e.msg);
+  }
+  CheckDuplicateKeys(root, source);
+  return root;
+}
+
 YAML::Node LoadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "(file)", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return LoadText(ss.str(), path);
+  return LoadText(input::ReadTextFile(path, input::kYamlLimits), path);
 }
 
 }  // namespace robosched::yaml

@@ -3,11 +3,10 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "robosched/behaviors/behavior_io.hpp"
+#include "robosched/behaviors/input_limits.hpp"
 #include "robosched/behaviors/learning/learner.hpp"
 #include "robosched/behaviors/object_io.hpp"
 #include "robosched/behaviors/yaml_fields.hpp"
@@ -23,6 +22,15 @@ Pose DeployArea::SlotPose(int i) const {
 
 namespace {
 
+/// Bounds on counts where a larger number is surely a mistake (and would make the simulator
+/// loop over it): deploy slots per area, objects per slot, placement retries.
+constexpr int kMaxDeploySlots = 10000;
+constexpr int kMaxStack = 1000;
+constexpr int kMaxRetries = 1000;
+/// Physical ranges of --physics properties.
+constexpr double kMaxMassKg = 1e5;
+constexpr double kMaxFriction = 100.0;
+
 void ReadJobs(const std::string& src, const YAML::Node& jobs, Scenario& s) {
   yaml::ExpectSequence(src, jobs, "jobs");
   std::set<std::string> ids;
@@ -32,11 +40,11 @@ void ReadJobs(const std::string& src, const YAML::Node& jobs, Scenario& s) {
     yaml::ExpectMap(src, j, f, {"id", "arrival_s", "burst_s", "priority"});
     const std::string id = yaml::String(src, yaml::Required(src, j, "id", f + ".id"), f + ".id");
     if (!ids.insert(id).second)
-      yaml::Fail(src, j["id"], f + ".id", fmt::format("job id '{}' used twice", id));
+      yaml::Fail(src, j["id"], f + ".id", fmt::format("job id {} used twice", input::Quote(id)));
     const double arrival =
-        j["arrival_s"] ? yaml::NonNegative(src, j["arrival_s"], f + ".arrival_s") : 0.0;
+        j["arrival_s"] ? yaml::Seconds(src, j["arrival_s"], f + ".arrival_s") : 0.0;
     const double burst =
-        yaml::NonNegative(src, yaml::Required(src, j, "burst_s", f + ".burst_s"), f + ".burst_s");
+        yaml::Seconds(src, yaml::Required(src, j, "burst_s", f + ".burst_s"), f + ".burst_s");
     const int priority = j["priority"] ? yaml::Integer(src, j["priority"], f + ".priority") : 0;
     // A job is a behavior with one abstract action that needs its job token and the arm.
     BehaviorBuilder b(id);
@@ -80,8 +88,9 @@ WorkcellBox ReadBox(const std::string& src, const YAML::Node& n, const std::stri
   }
   WorkcellBox b;
   const auto size = yaml::Numbers(src, yaml::Required(src, n, "size", f + ".size"), f + ".size", 3);
-  for (double v : size) {
-    if (!(v > 0.0)) yaml::Fail(src, n["size"], f + ".size", "box sizes must be > 0 (metres)");
+  for (std::size_t i = 0; i < size.size(); ++i) {
+    if (!(size[i] > 0.0)) yaml::Fail(src, n["size"], f + ".size", "box sizes must be > 0 (metres)");
+    yaml::Metres(src, n["size"][i], fmt::format("{}.size[{}]", f, i), 0.0);
   }
   b.size_m = Eigen::Vector3d(size[0], size[1], size[2]);
   b.pose = yaml::ReadPose(src, yaml::Required(src, n, "pose", f + ".pose"), f + ".pose");
@@ -108,14 +117,13 @@ PlacementPolicy ReadPlacementPolicy(const std::string& src, const YAML::Node& n,
       policy.on_unstable = UnstablePlacementPolicy::kContinue;
     } else {
       yaml::Fail(src, v, f + ".on_unstable_placement",
-                 fmt::format("expected fail, retry or continue, got '{}'", name));
+                 fmt::format("expected fail, retry or continue, got {}", input::Quote(name)));
     }
   }
   if (const YAML::Node v = n["max_retries"]) {
     if (policy.on_unstable != UnstablePlacementPolicy::kRetry)
       yaml::Fail(src, v, f + ".max_retries", "only allowed with on_unstable_placement: retry");
-    policy.max_retries = yaml::Integer(src, v, f + ".max_retries");
-    if (policy.max_retries < 1) yaml::Fail(src, v, f + ".max_retries", "expected at least 1");
+    policy.max_retries = yaml::IntegerInRange(src, v, f + ".max_retries", 1, kMaxRetries);
   }
   return policy;
 }
@@ -156,7 +164,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
           std::filesystem::path(base_dir) / yaml::String(src, r["urdf"], "robot.urdf");
       if (!std::filesystem::is_regular_file(path)) {
         yaml::Fail(src, r["urdf"], "robot.urdf",
-                   fmt::format("robot description '{}' not found", path.string()));
+                   fmt::format("robot description {} not found", input::Quote(path.string())));
       }
       s.workcell.robot_urdf = path.lexically_normal().string();
     }
@@ -165,18 +173,24 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
       yaml::ExpectSequence(src, r["home_joints"], "robot.home_joints");
       s.workcell.home_joints =
           yaml::Numbers(src, r["home_joints"], "robot.home_joints", r["home_joints"].size());
+      for (std::size_t i = 0; i < s.workcell.home_joints.size(); ++i) {
+        // Radians or metres (prismatic joints); a joint value beyond this is surely a mistake.
+        yaml::InRange(src, r["home_joints"][i], fmt::format("robot.home_joints[{}]", i),
+                      -input::kMaxLengthM, input::kMaxLengthM, "rad or m");
+      }
     }
     if (r["linear_speed_m_per_s"]) {
       s.limits.linear_speed_m_per_s =
-          yaml::Positive(src, r["linear_speed_m_per_s"], "robot.linear_speed_m_per_s");
+          yaml::InRange(src, r["linear_speed_m_per_s"], "robot.linear_speed_m_per_s",
+                        input::kMinLinearSpeedMPerS, input::kMaxLinearSpeedMPerS, "m/s");
     }
     if (r["angular_speed_rad_per_s"]) {
       s.limits.angular_speed_rad_per_s =
-          yaml::Positive(src, r["angular_speed_rad_per_s"], "robot.angular_speed_rad_per_s");
+          yaml::InRange(src, r["angular_speed_rad_per_s"], "robot.angular_speed_rad_per_s",
+                        input::kMinAngularSpeedRadPerS, input::kMaxAngularSpeedRadPerS, "rad/s");
     }
-    if (r["grasp_s"]) s.limits.grasp_s = yaml::NonNegative(src, r["grasp_s"], "robot.grasp_s");
-    if (r["release_s"])
-      s.limits.release_s = yaml::NonNegative(src, r["release_s"], "robot.release_s");
+    if (r["grasp_s"]) s.limits.grasp_s = yaml::Seconds(src, r["grasp_s"], "robot.grasp_s");
+    if (r["release_s"]) s.limits.release_s = yaml::Seconds(src, r["release_s"], "robot.release_s");
   }
   if (const YAML::Node t = root["table"]) {
     if (t.IsScalar() && t.as<std::string>() == "none") {
@@ -203,17 +217,13 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
       DeployArea a;
       a.id = yaml::String(src, yaml::Required(src, d[i], "id", f + ".id"), f + ".id");
       a.pose = yaml::ReadPose(src, yaml::Required(src, d[i], "pose", f + ".pose"), f + ".pose");
-      if (d[i]["slots"]) {
-        a.slots = yaml::Integer(src, d[i]["slots"], f + ".slots");
-        if (a.slots < 1) yaml::Fail(src, d[i]["slots"], f + ".slots", "expected at least 1 slot");
-      }
-      if (d[i]["pitch_m"]) a.pitch_m = yaml::NonNegative(src, d[i]["pitch_m"], f + ".pitch_m");
-      if (d[i]["stack"]) {
-        a.stack = yaml::Integer(src, d[i]["stack"], f + ".stack");
-        if (a.stack < 1) yaml::Fail(src, d[i]["stack"], f + ".stack", "expected at least 1");
-      }
+      if (d[i]["slots"])
+        a.slots = yaml::IntegerInRange(src, d[i]["slots"], f + ".slots", 1, kMaxDeploySlots);
+      if (d[i]["pitch_m"]) a.pitch_m = yaml::Metres(src, d[i]["pitch_m"], f + ".pitch_m", 0.0);
+      if (d[i]["stack"])
+        a.stack = yaml::IntegerInRange(src, d[i]["stack"], f + ".stack", 1, kMaxStack);
       if (d[i]["surface_z_m"])
-        a.surface_z_m = yaml::Number(src, d[i]["surface_z_m"], f + ".surface_z_m");
+        a.surface_z_m = yaml::Metres(src, d[i]["surface_z_m"], f + ".surface_z_m");
       s.deploy_areas.push_back(a);
     }
   }
@@ -225,7 +235,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
       ScenarioObject o;
       o.resource = ParseObject(objs[i], src, f, {"arrival_s", "physics"});
       if (objs[i]["arrival_s"])
-        o.arrival_s = yaml::NonNegative(src, objs[i]["arrival_s"], f + ".arrival_s");
+        o.arrival_s = yaml::Seconds(src, objs[i]["arrival_s"], f + ".arrival_s");
       if (const YAML::Node ph = objs[i]["physics"]) {
         const std::string pf = f + ".physics";
         yaml::ExpectMap(src, ph, pf, {"shape", "mass_kg", "friction", "restitution"});
@@ -239,13 +249,18 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
           } else if (shape == "sphere") {
             o.physics.shape = K::kSphere;
           } else {
-            yaml::Fail(src, ph["shape"], pf + ".shape",
-                       fmt::format("expected box, cylinder or sphere, got '{}'", shape));
+            yaml::Fail(
+                src, ph["shape"], pf + ".shape",
+                fmt::format("expected box, cylinder or sphere, got {}", input::Quote(shape)));
           }
         }
-        if (ph["mass_kg"]) o.physics.mass_kg = yaml::Positive(src, ph["mass_kg"], pf + ".mass_kg");
+        if (ph["mass_kg"]) {
+          o.physics.mass_kg = yaml::Positive(src, ph["mass_kg"], pf + ".mass_kg");
+          yaml::InRange(src, ph["mass_kg"], pf + ".mass_kg", 0.0, kMaxMassKg, "kg");
+        }
         if (ph["friction"])
-          o.physics.friction = yaml::NonNegative(src, ph["friction"], pf + ".friction");
+          o.physics.friction = yaml::InRange(src, ph["friction"], pf + ".friction", 0.0,
+                                             kMaxFriction, "(friction coefficient)");
         if (ph["restitution"]) {
           o.physics.restitution = yaml::NonNegative(src, ph["restitution"], pf + ".restitution");
           if (o.physics.restitution > 1.0)
@@ -254,7 +269,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
       }
       if (!ids.insert(o.resource.id).second) {
         yaml::Fail(src, objs[i]["id"], f + ".id",
-                   fmt::format("resource id '{}' used twice", o.resource.id));
+                   fmt::format("resource id {} used twice", input::Quote(o.resource.id)));
       }
       s.objects.push_back(o);
     }
@@ -278,7 +293,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
         const std::filesystem::path path = std::filesystem::path(base_dir) / dir;
         if (!std::filesystem::is_directory(path)) {
           yaml::Fail(src, bs[i]["demo"], f + ".demo",
-                     fmt::format("demonstration folder '{}' not found", path.string()));
+                     fmt::format("demonstration folder {} not found", input::Quote(path.string())));
         }
         const std::string name = bs[i]["name"] ? yaml::String(src, bs[i]["name"], f + ".name")
                                                : path.filename().string();
@@ -291,7 +306,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
         const std::filesystem::path path = std::filesystem::path(base_dir) / file;
         if (!std::filesystem::exists(path)) {
           yaml::Fail(src, bs[i]["file"], f + ".file",
-                     fmt::format("behavior file '{}' not found", path.string()));
+                     fmt::format("behavior file {} not found", input::Quote(path.string())));
         }
         sb.behavior = std::make_shared<const Behavior>(LoadBehavior(path.string()));
         sb.source = path.string();
@@ -307,7 +322,8 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
         sb.behavior = std::make_shared<const Behavior>(
             WithPlacementPolicy(*sb.behavior, ReadPlacementPolicy(src, bs[i], f)));
       if (!names.insert(sb.behavior->name()).second) {
-        yaml::Fail(src, bs[i], f, fmt::format("behavior '{}' listed twice", sb.behavior->name()));
+        yaml::Fail(src, bs[i], f,
+                   fmt::format("behavior {} listed twice", input::Quote(sb.behavior->name())));
       }
       s.behaviors.push_back(sb);
     }
@@ -324,11 +340,12 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     for (const char* n : kPolicyNames) known = known || s.scheduler == n;
     if (!known) {
       yaml::Fail(src, root["scheduler"], "scheduler",
-                 fmt::format("unknown scheduler '{}'; expected one of {}", s.scheduler,
+                 fmt::format("unknown scheduler {}; expected one of {}", input::Quote(s.scheduler),
                              fmt::join(kPolicyNames, ", ")));
     }
   }
-  if (root["quantum_s"]) s.quantum_s = yaml::Positive(src, root["quantum_s"], "quantum_s");
+  if (root["quantum_s"])
+    s.quantum_s = yaml::Seconds(src, root["quantum_s"], "quantum_s", input::kMinQuantumS);
   if (s.scheduler == "rr" && !(s.quantum_s > 0.0)) {
     yaml::Fail(src, root["scheduler"], "quantum_s", "scheduler rr needs quantum_s > 0");
   }
@@ -339,20 +356,19 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     } else if (o == "after_preempted") {
       s.rr_arrival_order = RrArrivalOrder::kAfterPreempted;
     } else {
-      yaml::Fail(src, root["rr_arrival_order"], "rr_arrival_order",
-                 fmt::format("expected before_preempted or after_preempted, got '{}'", o));
+      yaml::Fail(
+          src, root["rr_arrival_order"], "rr_arrival_order",
+          fmt::format("expected before_preempted or after_preempted, got {}", input::Quote(o)));
     }
   }
-  if (root["max_time_s"]) s.max_time_s = yaml::Positive(src, root["max_time_s"], "max_time_s");
+  if (root["max_time_s"])
+    s.max_time_s = yaml::PositiveSeconds(src, root["max_time_s"], "max_time_s");
   return s;
 }
 
 Scenario LoadScenario(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "(file)", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseScenario(ss.str(), path, std::filesystem::path(path).parent_path().string());
+  return ParseScenario(input::ReadTextFile(path, input::kYamlLimits), path,
+                       std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace robosched

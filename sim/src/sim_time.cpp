@@ -6,6 +6,11 @@
 
 namespace robosched {
 
+void SimTime::ThrowOutOfRange(double s) {
+  throw std::out_of_range(fmt::format(
+      "a time of {} s is beyond what the nanosecond clock holds (about +-292 years)", s));
+}
+
 std::string FormatSeconds(SimTime t) {
   const std::int64_t ns = t.ns();
   const std::uint64_t mag =

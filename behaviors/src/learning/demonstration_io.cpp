@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "robosched/behaviors/input_limits.hpp"
 #include "robosched/behaviors/object_io.hpp"
 #include "robosched/behaviors/yaml_fields.hpp"
 
@@ -37,7 +38,8 @@ double ParseCell(std::string_view cell, const std::string& source, int line, con
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
   if (ec != std::errc() || ptr != cell.data() + cell.size()) {
-    throw InputError(source, line, column, fmt::format("expected a number, got '{}'", cell));
+    throw InputError(source, line, column,
+                     fmt::format("expected a number, got {}", input::Quote(cell)));
   }
   if (!std::isfinite(v))
     throw InputError(source, line, column, "NaN and infinities are not allowed");
@@ -58,6 +60,7 @@ double DefaultHullRadius(const Eigen::Vector3d& size_m) {
 }
 
 Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& source) {
+  input::CheckText(text, source, input::kTrajectoryCsvLimits);
   Trajectory traj;
   std::size_t pos = 0;
   int line = 0;
@@ -75,7 +78,7 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& source
     if (!header_seen) {
       if (row != kHeader) {
         throw InputError(source, line, "header",
-                         fmt::format("expected exactly '{}', got '{}'", kHeader, row));
+                         fmt::format("expected exactly '{}', got {}", kHeader, input::Quote(row)));
       }
       header_seen = true;
       continue;
@@ -97,6 +100,11 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& source
           row.substr(start, last ? std::string_view::npos : comma - start);
       v[c] = ParseCell(cell, source, line, kColumns[c]);
       start = comma + 1;
+    }
+    input::CheckSeconds(v[0], source, line, "t", -input::kMaxInputSeconds);
+    for (std::size_t c = 1; c <= 3; ++c) {
+      input::CheckRange(v[c], -input::kMaxLengthM, input::kMaxLengthM, source, line, kColumns[c],
+                        "m");
     }
     const double norm = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
     if (norm < 1e-9) throw InputError(source, line, "qw,qx,qy,qz", "quaternion of norm 0");
@@ -136,11 +144,7 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& source
 }
 
 Trajectory LoadTrajectoryCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "(file)", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseTrajectoryCsv(ss.str(), path);
+  return ParseTrajectoryCsv(input::ReadTextFile(path, input::kTrajectoryCsvLimits), path);
 }
 
 std::string FormatTrajectoryCsv(const Trajectory& trajectory) {
@@ -174,6 +178,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& src) {
       yaml::ReadPose(src, yaml::Required(src, root, "tcp_start", "tcp_start"), "tcp_start");
   if (root["tcp_hull_radius_m"]) {
     scene.tcp_hull_radius_m = yaml::Positive(src, root["tcp_hull_radius_m"], "tcp_hull_radius_m");
+    yaml::Metres(src, root["tcp_hull_radius_m"], "tcp_hull_radius_m", 0.0);
   }
   const YAML::Node objects = yaml::Required(src, root, "objects", "objects");
   yaml::ExpectSequence(src, objects, "objects");
@@ -184,27 +189,27 @@ Scene ParseScene(const std::string& yaml_text, const std::string& src) {
     SceneObject o;
     o.resource = ParseObject(objects[i], src, f, {"hull_radius_m"});
     if (o.resource.id == "arm" || o.resource.id == "gripper") {
-      yaml::Fail(src, objects[i]["id"], f + ".id",
-                 fmt::format("'{}' is reserved for the robot's resources", o.resource.id));
+      yaml::Fail(
+          src, objects[i]["id"], f + ".id",
+          fmt::format("{} is reserved for the robot's resources", input::Quote(o.resource.id)));
     }
     if (!ids.insert(o.resource.id).second) {
       yaml::Fail(src, objects[i]["id"], f + ".id",
-                 fmt::format("object id '{}' used twice", o.resource.id));
+                 fmt::format("object id {} used twice", input::Quote(o.resource.id)));
     }
-    o.hull_radius_m = objects[i]["hull_radius_m"]
-                          ? yaml::Positive(src, objects[i]["hull_radius_m"], f + ".hull_radius_m")
-                          : DefaultHullRadius(o.resource.size_m);
+    if (objects[i]["hull_radius_m"]) {
+      o.hull_radius_m = yaml::Positive(src, objects[i]["hull_radius_m"], f + ".hull_radius_m");
+      yaml::Metres(src, objects[i]["hull_radius_m"], f + ".hull_radius_m", 0.0);
+    } else {
+      o.hull_radius_m = DefaultHullRadius(o.resource.size_m);
+    }
     scene.objects.push_back(std::move(o));
   }
   return scene;
 }
 
 Scene LoadScene(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "(file)", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseScene(ss.str(), path);
+  return ParseScene(input::ReadTextFile(path, input::kYamlLimits), path);
 }
 
 namespace {

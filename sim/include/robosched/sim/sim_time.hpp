@@ -5,7 +5,10 @@
 #include <cmath>
 #include <compare>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
+
+#include "robosched/behaviors/input_limits.hpp"
 
 namespace robosched {
 
@@ -14,8 +17,15 @@ class SimTime {
  public:
   constexpr SimTime() = default;
   static constexpr SimTime Nanoseconds(std::int64_t ns) { return SimTime(ns); }
-  /// Rounds seconds to the nearest nanosecond (ties away from zero, as std::llround).
-  static SimTime Seconds(double s) { return SimTime(std::llround(s * 1e9)); }
+  /// Rounds seconds to the nearest nanosecond (ties away from zero, as std::llround). A value
+  /// the clock cannot hold (not finite, or beyond about +-292 years) throws std::out_of_range:
+  /// readers refuse such input with its file and field first (input::CheckSeconds), so this
+  /// only guards values computed from checked ones.
+  static SimTime Seconds(double s) {
+    const auto ns = input::SecondsToNanoseconds(s);
+    if (!ns) ThrowOutOfRange(s);
+    return SimTime(*ns);
+  }
   static constexpr SimTime Zero() { return SimTime(0); }
   static constexpr SimTime Max() { return SimTime(INT64_MAX); }
 
@@ -36,6 +46,7 @@ class SimTime {
 
  private:
   constexpr explicit SimTime(std::int64_t ns) : ns_(ns) {}
+  [[noreturn]] static void ThrowOutOfRange(double s);
   std::int64_t ns_ = 0;
 };
 
