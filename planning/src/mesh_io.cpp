@@ -15,8 +15,34 @@
 #include <sstream>
 #include <string_view>
 
+#include "robosched/behaviors/input_limits.hpp"
+#include "robosched/behaviors/yaml_error.hpp"
+
 namespace robosched::planning {
 namespace {
+
+[[noreturn]] void Fail(const std::string& source, const std::string& what) {
+  throw RobotModelError(fmt::format("{}: {}", source, what));
+}
+
+using input::Quote;
+
+/// Text meshes (ASCII STL, OBJ): lines within kMaxMeshLineBytes.
+void CheckMeshText(std::string_view text, const std::string& source, const char* kind) {
+  try {
+    input::CheckText(text, source, input::TextLimits{kMaxMeshFileBytes, kMaxMeshLineBytes, kind});
+  } catch (const InputError& e) {
+    throw RobotModelError(e.what());
+  }
+}
+
+void CheckTriangles(std::uint64_t n, const std::string& source) {
+  if (n > kMaxMeshTriangles) {
+    Fail(source, fmt::format("more than {} triangles (the mesh limit; collision meshes are "
+                             "usually simplified to a few thousand)",
+                             kMaxMeshTriangles));
+  }
+}
 
 /// Merges bit-identical vertices so the mesh shares them between triangles.
 class MeshBuilder {
@@ -30,7 +56,10 @@ class MeshBuilder {
     if (inserted) mesh_.vertices.emplace_back(x * scale_.x(), y * scale_.y(), z * scale_.z());
     return it->second;
   }
-  void Triangle(int a, int b, int c) { mesh_.triangles.push_back({a, b, c}); }
+  void Triangle(int a, int b, int c) {
+    CheckTriangles(mesh_.triangles.size() + 1, mesh_.source);
+    mesh_.triangles.push_back({a, b, c});
+  }
   TriangleMesh Take() { return std::move(mesh_); }
 
  private:
@@ -39,10 +68,6 @@ class MeshBuilder {
   TriangleMesh mesh_;
   std::map<Key, int> index_;
 };
-
-[[noreturn]] void Fail(const std::string& source, const std::string& what) {
-  throw RobotModelError(fmt::format("{}: {}", source, what));
-}
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
@@ -102,6 +127,7 @@ TriangleMesh ParseBinaryStl(const std::string& bytes, const std::string& source,
 
 TriangleMesh ParseAsciiStl(const std::string& text, const std::string& source,
                            const Eigen::Vector3d& scale) {
+  CheckMeshText(text, source, "ASCII STL file");
   MeshBuilder b(source, scale);
   std::istringstream in(text);
   std::string line;
@@ -118,8 +144,8 @@ TriangleMesh ParseAsciiStl(const std::string& text, const std::string& source,
       if (!in_facet || tok.size() != 4 || !ToDouble(tok[1], &x) || !ToDouble(tok[2], &y) ||
           !ToDouble(tok[3], &z)) {
         Fail(source, fmt::format("ASCII STL line {}: expected 'vertex X Y Z' inside a facet, got "
-                                 "'{}'",
-                                 line_no, Trim(line)));
+                                 "{}",
+                                 line_no, Quote(Trim(line))));
       }
       facet.push_back(b.Vertex(x, y, z));
     } else if (kw == "facet") {
@@ -137,7 +163,7 @@ TriangleMesh ParseAsciiStl(const std::string& text, const std::string& source,
       saw_end = true;
       break;
     } else if (kw != "solid" && kw != "outer" && kw != "endloop") {
-      Fail(source, fmt::format("ASCII STL line {}: unexpected '{}'", line_no, kw));
+      Fail(source, fmt::format("ASCII STL line {}: unexpected {}", line_no, Quote(kw)));
     }
   }
   if (in_facet || !saw_end) {
@@ -149,11 +175,15 @@ TriangleMesh ParseAsciiStl(const std::string& text, const std::string& source,
 }
 
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RobotModelError(fmt::format("{}: cannot open mesh file", path));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RobotModelError(fmt::format("{}: cannot open mesh file", path));
+  }
+  try {
+    return input::ReadTextFile(path, input::TextLimits{kMaxMeshFileBytes, 0, "mesh file"});
+  } catch (const InputError& e) {
+    throw RobotModelError(e.what());
+  }
 }
 
 std::string Lower(std::string s) {
@@ -166,10 +196,15 @@ std::string Lower(std::string s) {
 
 TriangleMesh ParseStl(const std::string& bytes, const std::string& source,
                       const Eigen::Vector3d& scale) {
+  if (bytes.size() > kMaxMeshFileBytes) {
+    Fail(source, fmt::format("{} bytes, more than the mesh file limit of {} bytes", bytes.size(),
+                             kMaxMeshFileBytes));
+  }
   if (bytes.size() >= 84) {
     std::uint32_t n = 0;
     for (int i = 3; i >= 0; --i) n = (n << 8) | static_cast<unsigned char>(bytes[80 + i]);
     if (bytes.size() == 84 + 50 * static_cast<std::uint64_t>(n) && n > 0) {
+      CheckTriangles(n, source);
       return ParseBinaryStl(bytes, source, scale, n);
     }
     const bool ascii = bytes.compare(0, 5, "solid") == 0 &&
@@ -189,6 +224,7 @@ TriangleMesh ParseStl(const std::string& bytes, const std::string& source,
 
 TriangleMesh ParseObj(const std::string& text, const std::string& source,
                       const Eigen::Vector3d& scale) {
+  CheckMeshText(text, source, "OBJ file");
   TriangleMesh mesh;
   mesh.source = source;
   std::istringstream in(text);
@@ -204,13 +240,14 @@ TriangleMesh ParseObj(const std::string& text, const std::string& source,
       double c[3];
       if (tok.size() < 4 || tok.size() > 7 || !ToDouble(tok[1], &c[0]) ||
           !ToDouble(tok[2], &c[1]) || !ToDouble(tok[3], &c[2])) {
-        Fail(source, fmt::format("OBJ line {}: expected 'v X Y Z', got '{}'", line_no, Trim(line)));
+        Fail(source,
+             fmt::format("OBJ line {}: expected 'v X Y Z', got {}", line_no, Quote(Trim(line))));
       }
       mesh.vertices.emplace_back(c[0] * scale.x(), c[1] * scale.y(), c[2] * scale.z());
     } else if (tok[0] == "f") {
       if (tok.size() < 4) {
-        Fail(source, fmt::format("OBJ line {}: a face needs at least 3 vertices, got '{}'", line_no,
-                                 Trim(line)));
+        Fail(source, fmt::format("OBJ line {}: a face needs at least 3 vertices, got {}", line_no,
+                                 Quote(Trim(line))));
       }
       face.clear();
       const long nv = static_cast<long>(mesh.vertices.size());
@@ -218,7 +255,7 @@ TriangleMesh ParseObj(const std::string& text, const std::string& source,
         const std::string_view ref = tok[k].substr(0, tok[k].find('/'));
         long i = 0;
         if (!ToInt(ref, &i) || i == 0) {
-          Fail(source, fmt::format("OBJ line {}: bad vertex reference '{}'", line_no, tok[k]));
+          Fail(source, fmt::format("OBJ line {}: bad vertex reference {}", line_no, Quote(tok[k])));
         }
         const long zero_based = i > 0 ? i - 1 : nv + i;
         if (zero_based < 0 || zero_based >= nv) {
@@ -228,6 +265,7 @@ TriangleMesh ParseObj(const std::string& text, const std::string& source,
         }
         face.push_back(static_cast<int>(zero_based));
       }
+      CheckTriangles(mesh.triangles.size() + face.size() - 2, source);
       for (std::size_t k = 1; k + 1 < face.size(); ++k) {
         mesh.triangles.push_back({face[0], face[k], face[k + 1]});
       }

@@ -15,7 +15,9 @@
 #include <set>
 #include <sstream>
 
+#include "robosched/behaviors/input_limits.hpp"
 #include "robosched/planning/mesh_io.hpp"
+#include "robosched/planning/xml_limits.hpp"
 
 namespace robosched::planning {
 
@@ -57,6 +59,25 @@ namespace fs = std::filesystem;
   throw RobotModelError(fmt::format("{}: {}", source, what));
 }
 
+using input::Quote;
+
+/// urdfdom's own messages quote attribute values whole ("Unable to parse component [VALUE] to
+/// a double"): every word is cut like a quoted value, and the whole text to a readable length.
+std::string ClipUrdfdomLog(std::string_view log) {
+  constexpr std::size_t kMaxChars = 600;
+  std::string out;
+  std::size_t i = 0;
+  while (i < log.size() && out.size() < kMaxChars) {
+    const std::size_t space = log.find(' ', i);
+    const std::size_t end = space == std::string_view::npos ? log.size() : space;
+    out += input::Clip(log.substr(i, end - i));
+    if (end < log.size()) out += ' ';
+    i = end + 1;
+  }
+  if (i < log.size()) out += "...";
+  return out;
+}
+
 /// Collects urdfdom's console_bridge messages while it parses (console_bridge is global, so
 /// parses are serialised).
 class CaptureConsole : public console_bridge::OutputHandler {
@@ -89,7 +110,119 @@ struct XmlFacts {
   std::vector<std::string> link_names;     ///< Document order.
 };
 
+/// The kinematic graph of the document must be a tree: every joint names a parent and a child
+/// link that exist, no link is the child of two joints, exactly one link (the root) is no
+/// joint's child, and every link is reached from the root (else the rest form a cycle).
+void CheckTree(const TiXmlElement* robot, const std::string& source) {
+  struct LinkInfo {
+    int line = 0;
+    int parent_joint = -1;  ///< Index into `joints`.
+    std::vector<int> child_joints;
+  };
+  struct JointInfo {
+    std::string name, parent, child;
+    int line = 0;
+  };
+  std::map<std::string, LinkInfo, std::less<>> links;
+  std::vector<std::string> link_order;
+  for (const TiXmlElement* l = robot->FirstChildElement("link"); l;
+       l = l->NextSiblingElement("link")) {
+    const std::string name = l->Attribute("name");
+    const auto [it, inserted] = links.emplace(name, LinkInfo{l->Row(), -1, {}});
+    if (!inserted) {
+      Fail(source, fmt::format("line {}: link {} is defined twice (first at line {})", l->Row(),
+                               Quote(name), it->second.line));
+    }
+    link_order.push_back(name);
+  }
+  std::vector<JointInfo> joints;
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    JointInfo info;
+    info.name = j->Attribute("name");
+    info.line = j->Row();
+    for (const char* end : {"parent", "child"}) {
+      const TiXmlElement* e = j->FirstChildElement(end);
+      const char* link = e != nullptr ? e->Attribute("link") : nullptr;
+      if (link == nullptr) {
+        Fail(source, fmt::format("joint {} (line {}) has no <{} link=\"...\"/>", Quote(info.name),
+                                 info.line, end));
+      }
+      if (links.find(link) == links.end()) {
+        Fail(source, fmt::format("joint {} (line {}): {} link {} does not exist", Quote(info.name),
+                                 info.line, end, Quote(link)));
+      }
+      (std::string_view(end) == "parent" ? info.parent : info.child) = link;
+    }
+    if (info.parent == info.child) {
+      Fail(source, fmt::format("joint {} (line {}) connects link {} to itself (a cycle)",
+                               Quote(info.name), info.line, Quote(info.child)));
+    }
+    const int index = static_cast<int>(joints.size());
+    LinkInfo& child = links.find(info.child)->second;
+    if (child.parent_joint >= 0) {
+      const JointInfo& first = joints[static_cast<std::size_t>(child.parent_joint)];
+      Fail(source, fmt::format("link {} is the child of two joints, {} (line {}) and {} (line {}): "
+                               "a URDF is a tree, every link but the root has one parent joint",
+                               Quote(info.child), Quote(first.name), first.line, Quote(info.name),
+                               info.line));
+    }
+    child.parent_joint = index;
+    links.find(info.parent)->second.child_joints.push_back(index);
+    joints.push_back(std::move(info));
+  }
+  if (links.empty()) return;  // urdfdom reports a robot without links.
+  std::vector<std::string> roots;
+  for (const auto& name : link_order) {
+    if (links.find(name)->second.parent_joint < 0) roots.push_back(name);
+  }
+  if (roots.size() > 1) {
+    std::vector<std::string> shown;
+    for (std::size_t i = 0; i < roots.size() && i < 4; ++i) {
+      shown.push_back(
+          fmt::format("{} (line {})", Quote(roots[i]), links.find(roots[i])->second.line));
+    }
+    Fail(source,
+         fmt::format("{} root links (no joint's child): {}{}; a URDF has exactly one root "
+                     "(connect the others with joints)",
+                     roots.size(), fmt::join(shown, ", "), roots.size() > 4 ? ", ..." : ""));
+  }
+  // Walk down from the root; a link not reached lies on a cycle of parent joints.
+  std::set<std::string, std::less<>> reached;
+  std::vector<std::string> todo = roots;
+  while (!todo.empty()) {
+    const std::string name = std::move(todo.back());
+    todo.pop_back();
+    if (!reached.insert(name).second) continue;
+    for (int j : links.find(name)->second.child_joints)
+      todo.push_back(joints[static_cast<std::size_t>(j)].child);
+  }
+  for (const auto& name : link_order) {
+    if (reached.count(name) > 0) continue;
+    // Follow parent joints from `name` until a link repeats: that loop is the cycle.
+    std::vector<int> path;
+    std::set<std::string, std::less<>> on_path;
+    std::string at = name;
+    while (on_path.insert(at).second) {
+      const int pj = links.find(at)->second.parent_joint;
+      path.push_back(pj);
+      at = joints[static_cast<std::size_t>(pj)].parent;
+    }
+    // `path` runs up from `name`; the cycle is its part from the joint whose child is `at`.
+    std::size_t first = 0;
+    while (joints[static_cast<std::size_t>(path[first])].child != at) ++first;
+    std::vector<std::string> cycle;
+    for (std::size_t k = first; k < path.size() && cycle.size() < 6; ++k) {
+      const JointInfo& j = joints[static_cast<std::size_t>(path[k])];
+      cycle.push_back(fmt::format("{} (line {})", Quote(j.name), j.line));
+    }
+    Fail(source, fmt::format("joints {}{} form a cycle through link {}: a URDF is a tree",
+                             fmt::join(cycle, ", "), cycle.size() >= 6 ? ", ..." : "", Quote(at)));
+  }
+}
+
 XmlFacts CheckXml(const std::string& xml, const std::string& source) {
+  CheckXmlLimits(xml, source);
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error()) {
@@ -107,6 +240,12 @@ XmlFacts CheckXml(const std::string& xml, const std::string& source) {
     if (name == nullptr) Fail(source, fmt::format("line {}: <link> without a name", l->Row()));
     facts.link_names.emplace_back(name);
   }
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    if (j->Attribute("name") == nullptr)
+      Fail(source, fmt::format("line {}: <joint> without a name", j->Row()));
+  }
+  CheckTree(robot, source);
   int order = 0;
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j;
        j = j->NextSiblingElement("joint")) {
@@ -116,31 +255,31 @@ XmlFacts CheckXml(const std::string& xml, const std::string& source) {
     const char* type_c = j->Attribute("type");
     const std::string type = type_c ? type_c : "";
     if (type == "floating" || type == "planar") {
-      Fail(source, fmt::format("joint '{}' (line {}) has type '{}': robosched supports revolute, "
+      Fail(source, fmt::format("joint {} (line {}) has type '{}': robosched supports revolute, "
                                "continuous, prismatic and fixed joints",
-                               name, j->Row(), type));
+                               Quote(name), j->Row(), type));
     }
     if (type != "revolute" && type != "continuous" && type != "prismatic" && type != "fixed") {
-      Fail(source, fmt::format("joint '{}' (line {}) has unknown type '{}': expected revolute, "
+      Fail(source, fmt::format("joint {} (line {}) has unknown type {}: expected revolute, "
                                "continuous, prismatic or fixed",
-                               name, j->Row(), type));
+                               Quote(name), j->Row(), Quote(type)));
     }
     const TiXmlElement* limit = j->FirstChildElement("limit");
     if ((type == "revolute" || type == "prismatic") && limit == nullptr) {
-      Fail(source, fmt::format("joint '{}' (line {}) is {} but has no <limit lower upper effort "
+      Fail(source, fmt::format("joint {} (line {}) is {} but has no <limit lower upper effort "
                                "velocity> element",
-                               name, j->Row(), type));
+                               Quote(name), j->Row(), type));
     }
     if (limit != nullptr) {
       for (const char* attr : {"effort", "velocity"}) {
         if (limit->Attribute(attr) == nullptr) {
-          Fail(source, fmt::format("joint '{}' (line {}): <limit> needs a '{}' attribute", name,
-                                   limit->Row(), attr));
+          Fail(source, fmt::format("joint {} (line {}): <limit> needs a '{}' attribute",
+                                   Quote(name), limit->Row(), attr));
         }
       }
     }
     if (!facts.joint_order.emplace(name, order++).second) {
-      Fail(source, fmt::format("joint name '{}' is used twice", name));
+      Fail(source, fmt::format("joint name {} is used twice (line {})", Quote(name), j->Row()));
     }
   }
   return facts;
@@ -211,7 +350,7 @@ Geometry ConvertGeometry(const urdf::Geometry& g, const urdf::Pose& origin,
       out.kind = Geometry::Kind::kBox;
       out.box_size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
       if ((out.box_size.array() <= 0.0).any()) {
-        Fail(source, fmt::format("link '{}': box size must be positive", link));
+        Fail(source, fmt::format("link {}: box size must be positive", Quote(link)));
       }
       break;
     }
@@ -221,7 +360,8 @@ Geometry ConvertGeometry(const urdf::Geometry& g, const urdf::Pose& origin,
       out.radius = c.radius;
       out.length = c.length;
       if (c.radius <= 0.0 || c.length <= 0.0) {
-        Fail(source, fmt::format("link '{}': cylinder radius and length must be positive", link));
+        Fail(source,
+             fmt::format("link {}: cylinder radius and length must be positive", Quote(link)));
       }
       break;
     }
@@ -230,7 +370,7 @@ Geometry ConvertGeometry(const urdf::Geometry& g, const urdf::Pose& origin,
       out.kind = Geometry::Kind::kSphere;
       out.radius = s.radius;
       if (s.radius <= 0.0)
-        Fail(source, fmt::format("link '{}': sphere radius must be positive", link));
+        Fail(source, fmt::format("link {}: sphere radius must be positive", Quote(link)));
       break;
     }
     case urdf::Geometry::MESH: {
@@ -239,8 +379,8 @@ Geometry ConvertGeometry(const urdf::Geometry& g, const urdf::Pose& origin,
       std::vector<std::string> tried;
       const std::string path = ResolveMesh(m.filename, base_dir, &tried);
       if (path.empty()) {
-        Fail(source, fmt::format("link '{}': collision mesh '{}' not found (tried {})", link,
-                                 m.filename, JoinTried(tried)));
+        Fail(source, fmt::format("link {}: collision mesh {} not found (tried {})", Quote(link),
+                                 Quote(m.filename), JoinTried(tried)));
       }
       const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
       const std::string key = fmt::format("{}|{}|{}|{}", path, scale.x(), scale.y(), scale.z());
@@ -250,7 +390,7 @@ Geometry ConvertGeometry(const urdf::Geometry& g, const urdf::Pose& origin,
           it = cache->emplace(key, std::make_shared<const TriangleMesh>(LoadMesh(path, scale)))
                    .first;
         } catch (const RobotModelError& e) {
-          Fail(source, fmt::format("link '{}': collision mesh: {}", link, e.what()));
+          Fail(source, fmt::format("link {}: collision mesh: {}", Quote(link), e.what()));
         }
       }
       out.mesh = it->second;
@@ -331,12 +471,13 @@ inline void ComposeStep(const Step& st, const double* q, const Eigen::Isometry3d
 }  // namespace
 
 RobotModel RobotModel::LoadUrdf(const std::string& path, Tool tool) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RobotModelError(fmt::format("{}: cannot open URDF file", path));
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RobotModelError(fmt::format("{}: cannot open URDF file", path));
+  }
+  const std::string xml = ReadXmlFile(path);
   const fs::path p(path);
-  return ParseUrdf(ss.str(), path, p.has_parent_path() ? p.parent_path().string() : ".",
+  return ParseUrdf(xml, path, p.has_parent_path() ? p.parent_path().string() : ".",
                    std::move(tool));
 }
 
@@ -353,7 +494,7 @@ RobotModel RobotModel::ParseUrdf(const std::string& xml, const std::string& sour
   }
   if (!model) {
     Fail(source, fmt::format("not a valid URDF robot: {}",
-                             urdf_log.empty() ? "urdfdom rejected it" : urdf_log));
+                             urdf_log.empty() ? "urdfdom rejected it" : ClipUrdfdomLog(urdf_log)));
   }
   auto data = std::make_shared<Data>();
   data->name = model->getName();
@@ -387,8 +528,8 @@ RobotModel RobotModel::ParseUrdf(const std::string& xml, const std::string& sour
       std::vector<std::string> tried;
       if (ResolveMesh(m.filename, base_dir, &tried).empty()) {
         data->warnings.push_back(fmt::format(
-            "{}: link '{}': visual mesh '{}' not found, ignored (visual geometry is not used)",
-            source, ul.name, m.filename));
+            "{}: link {}: visual mesh {} not found, ignored (visual geometry is not used)", source,
+            Quote(ul.name), Quote(m.filename)));
       }
     }
     data->link_index.emplace(link.name, link_index);
@@ -422,11 +563,11 @@ RobotModel RobotModel::ParseUrdf(const std::string& xml, const std::string& sour
           j.type = JointType::kFixed;
           break;
         default:
-          Fail(source, fmt::format("joint '{}': unsupported joint type", uj->name));
+          Fail(source, fmt::format("joint {}: unsupported joint type", Quote(uj->name)));
       }
       if (j.type != JointType::kFixed) {
         const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-        if (axis.norm() < 1e-9) Fail(source, fmt::format("joint '{}': zero <axis>", j.name));
+        if (axis.norm() < 1e-9) Fail(source, fmt::format("joint {}: zero <axis>", Quote(j.name)));
         j.axis = axis.normalized();
         if (uj->limits) j.velocity = uj->limits->velocity;
         if (j.type == JointType::kContinuous) {
@@ -437,18 +578,19 @@ RobotModel RobotModel::ParseUrdf(const std::string& xml, const std::string& sour
           j.lower = uj->limits->lower;
           j.upper = uj->limits->upper;
           if (!(j.lower <= j.upper)) {
-            Fail(source, fmt::format("joint '{}': lower limit {} is above upper limit {}", j.name,
-                                     j.lower, j.upper));
+            Fail(source, fmt::format("joint {}: lower limit {} is above upper limit {}",
+                                     Quote(j.name), j.lower, j.upper));
           }
         }
         if (j.velocity < 0.0) {
-          Fail(source, fmt::format("joint '{}': negative velocity limit {}", j.name, j.velocity));
+          Fail(source,
+               fmt::format("joint {}: negative velocity limit {}", Quote(j.name), j.velocity));
         }
       }
       const auto child = model->getLink(uj->child_link_name);
       if (!child) {
-        Fail(source, fmt::format("joint '{}': child link '{}' does not exist", j.name,
-                                 uj->child_link_name));
+        Fail(source, fmt::format("joint {}: child link {} does not exist", Quote(j.name),
+                                 Quote(uj->child_link_name)));
       }
       data->joints.push_back(std::move(j));
       pushed.push_back({child, static_cast<int>(data->joints.size()) - 1});
@@ -508,8 +650,8 @@ RobotModel RobotModel::ParseUrdf(const std::string& xml, const std::string& sour
   if (!tool.attach_link.empty()) {
     const auto it = data->link_index.find(tool.attach_link);
     if (it == data->link_index.end()) {
-      Fail(source, fmt::format("tool attach link '{}' does not exist in robot '{}'",
-                               tool.attach_link, data->name));
+      Fail(source, fmt::format("tool attach link {} does not exist in robot {}",
+                               Quote(tool.attach_link), Quote(data->name)));
     }
     data->tool_link = it->second;
   } else {

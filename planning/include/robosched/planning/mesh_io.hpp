@@ -3,14 +3,23 @@
 /// Small, strict readers for the collision-mesh formats that URDF files use: STL (binary and
 /// ASCII) and Wavefront OBJ. Units are whatever the file uses (URDF: metres); `scale` is applied
 /// per axis. Every reader throws RobotModelError naming the file and what was wrong (truncated
-/// data, a malformed number, a face index out of range).
+/// data, a malformed number, a face index out of range, a limit below exceeded).
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "robosched/planning/robot_model.hpp"
 
 namespace robosched::planning {
+
+/// A mesh file may be at most this large (64 MiB); refused from its size before it is read.
+inline constexpr std::uint64_t kMaxMeshFileBytes = 64ULL * 1024 * 1024;
+/// A line of an ASCII STL or OBJ file may be at most this long.
+inline constexpr std::size_t kMaxMeshLineBytes = 64 * 1024;
+/// A mesh may have at most this many triangles (after OBJ polygons are fanned).
+inline constexpr std::uint64_t kMaxMeshTriangles = 2'000'000;
 
 /// Reads a mesh file, choosing the format by extension (.stl or .obj, any case).
 TriangleMesh LoadMesh(const std::string& path,
