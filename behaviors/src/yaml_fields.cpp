@@ -1,6 +1,7 @@
 #include "robosched/behaviors/yaml_fields.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 
 #include <cmath>
 #include <map>
@@ -197,8 +198,12 @@ void CheckDuplicateKeys(const YAML::Node& root, const std::string& source) {
     const YAML::Mark m = n.Mark();
     if (!seen.emplace(m.pos, m.line, static_cast<int>(n.Type())).second) continue;
     if (n.IsSequence()) {
-      for (std::size_t i = 0; i < n.size(); ++i)
-        stack.push_back({n[i], fmt::format("{}[{}]", item.path, i)});
+      std::size_t i = 0;
+      for (const auto& element : n) {
+        if (element.IsMap() || element.IsSequence())
+          stack.push_back({element, fmt::format("{}[{}]", item.path, i)});
+        ++i;
+      }
       continue;
     }
     std::map<std::string, int, std::less<>> lines;
@@ -212,7 +217,9 @@ void CheckDuplicateKeys(const YAML::Node& root, const std::string& source) {
                            it->second, Line(kv.first)));
         }
       }
-      stack.push_back({kv.second, child(item.path, kv.first.IsScalar() ? kv.first.Scalar() : "?")});
+      if (kv.second.IsMap() || kv.second.IsSequence())
+        stack.push_back(
+            {kv.second, child(item.path, kv.first.IsScalar() ? kv.first.Scalar() : "?")});
     }
   }
 }
@@ -224,6 +231,10 @@ YAML::Node LoadText(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw InputError(
+        source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(syntax)",
+        fmt::format("nested {} levels deep, more than the YAML reader allows", e.depth()));
   } catch (const YAML::Exception& e) {
     throw InputError(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(syntax)", e.msg);
   }

@@ -142,6 +142,14 @@ TEST(InputDuplicateKeys, NestedAndInListsWithTheirPath) {
   EXPECT_EQ(b.line(), 3);
 }
 
+TEST(InputFiles, DeepNestingRefusedWithItsLine) {
+  std::string text = "jobs:\n";
+  for (int i = 0; i < 5000; ++i) text += "[\n";
+  const auto e = ExpectInputError([&] { yaml::LoadText(text, "deep.yaml"); });
+  EXPECT_EQ(e.field(), "(syntax)");
+  EXPECT_TRUE(Contains(e.what(), "levels deep")) << e.what();
+}
+
 TEST(InputDuplicateKeys, AliasesAreNotDuplicates) {
   const YAML::Node n = yaml::LoadText("a: &p {k: 1, l: 2}\nb: *p\nc: [*p, *p]\n", "s.yaml");
   EXPECT_EQ(n["c"][1]["l"].as<int>(), 2);
