@@ -1,0 +1,2 @@
+behavior: job
+states: [ready, done
