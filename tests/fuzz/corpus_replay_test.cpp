@@ -81,7 +81,7 @@ TEST_P(CorpusReplay, FixedFindingsStayFixed) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Parsers, CorpusReplay, testing::ValuesIn(Targets()),
+INSTANTIATE_TEST_SUITE_P(FuzzCorpus, CorpusReplay, testing::ValuesIn(Targets()),
                          [](const testing::TestParamInfo<Target>& info) {
                            return std::string(info.param.name);
                          });
