@@ -11,6 +11,7 @@ endif()
 
 option(ROBOSCHED_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROBOSCHED_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(ROBOSCHED_BUILD_PYTHON "Build the Python module (pybind11) into build/python" ON)
 option(ROBOSCHED_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -36,6 +37,9 @@ add_subdirectory(sim)
 add_subdirectory(drivers)
 add_subdirectory(experiments)
 
+# Install rules, the exported CMake package and pkg-config file (docs/library.md).
+include(RoboschedInstall)
+
 if(ROBOSCHED_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -44,4 +48,8 @@ endif()
 if(ROBOSCHED_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
+endif()
+# The Python module (docs/python.md), after enable_testing() for its CTest test.
+if(ROBOSCHED_BUILD_PYTHON)
+  add_subdirectory(experiments/python)
 endif()

@@ -10,10 +10,13 @@ if(ROBOSCHED_SANITIZE)
   target_link_options(robosched_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# robosched_add_library(NAME SOURCES ...) declares robosched::NAME with public headers in include/.
+# robosched_add_library(NAME SOURCES ...) declares robosched::NAME with public headers in include/
+# (installed to <prefix>/include by cmake/RoboschedInstall.cmake; the warning flags stay in the
+# build tree).
 function(robosched_add_library name)
   add_library(robosched_${name} ${ARGN})
   add_library(robosched::${name} ALIAS robosched_${name})
-  target_include_directories(robosched_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(robosched_${name} PRIVATE robosched_options)
+  target_include_directories(robosched_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+  target_link_libraries(robosched_${name} PRIVATE $<BUILD_INTERFACE:robosched_options>)
 endfunction()

@@ -13,7 +13,8 @@ add_executable(robosched
   src/cli_shared.cpp
 )
 target_compile_definitions(robosched PRIVATE ROBOSCHED_EXPERIMENTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(robosched PRIVATE robosched::experiments CLI11::CLI11 robosched_options)
+target_link_libraries(robosched PRIVATE robosched::experiments robosched::sim_physics
+                                         robosched::sim_validation CLI11::CLI11 robosched_options)
 
 # Command groups of later capabilities add their sources and links here.
 foreach(part robot sweep validate executor drivers)

@@ -7,10 +7,17 @@
 # BT_USE_DOUBLE_PRECISION to match (a mismatch changes btScalar and breaks the ABI; a
 # static_assert in bullet_placement.cpp checks it). Everything is PRIVATE: no Bullet header or
 # definition reaches users of robosched::sim.
+#
+# The placement interface, the deploy-slot chooser and the options stay in robosched::sim; the
+# Bullet model (BulletPlacementModel) is robosched::sim_physics, so that users of the event
+# engine alone need no Bullet.
 target_sources(robosched_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/placement.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/bullet_placement.cpp
 )
+add_library(robosched_sim_physics ${CMAKE_CURRENT_LIST_DIR}/src/bullet_placement.cpp)
+add_library(robosched::sim_physics ALIAS robosched_sim_physics)
+target_link_libraries(robosched_sim_physics
+  PUBLIC robosched::sim PRIVATE fmt::fmt $<BUILD_INTERFACE:robosched_options>)
 
 set(_robosched_bullet_libs)
 foreach(_lib LinearMath BulletCollision BulletDynamics)
@@ -30,6 +37,6 @@ foreach(_dir ${BULLET_INCLUDE_DIRS})
   endif()
 endforeach()
 
-target_include_directories(robosched_sim SYSTEM PRIVATE ${_robosched_bullet_includes})
-target_compile_definitions(robosched_sim PRIVATE BT_USE_DOUBLE_PRECISION)
-target_link_libraries(robosched_sim PRIVATE ${_robosched_bullet_libs})
+target_include_directories(robosched_sim_physics SYSTEM PRIVATE ${_robosched_bullet_includes})
+target_compile_definitions(robosched_sim_physics PRIVATE BT_USE_DOUBLE_PRECISION)
+target_link_libraries(robosched_sim_physics PRIVATE ${_robosched_bullet_libs})

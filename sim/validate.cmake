@@ -1,7 +1,11 @@
 # Planner-aware validation and the robot-timed motion model: the simulator's only use of the
-# planning layer.
-target_sources(robosched_sim PRIVATE
+# planning layer, in their own library robosched::sim_validation (robosched::sim itself needs no
+# planning library).
+add_library(robosched_sim_validation
   ${CMAKE_CURRENT_LIST_DIR}/src/validation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot_motion.cpp
 )
-target_link_libraries(robosched_sim PUBLIC robosched::planning)
+add_library(robosched::sim_validation ALIAS robosched_sim_validation)
+target_link_libraries(robosched_sim_validation
+  PUBLIC robosched::sim robosched::planning
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:robosched_options>)

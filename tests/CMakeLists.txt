@@ -31,3 +31,5 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/learning.cmake)
 foreach(part robot collision physics sweep validate executor drivers)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
 endforeach()
+# The installed package.
+include(${CMAKE_CURRENT_SOURCE_DIR}/package.cmake)

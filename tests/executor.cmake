@@ -2,10 +2,10 @@
 # the execute command.
 robosched_add_test(robot_port_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/robot_port_test.cpp
-  LIBS robosched::sim)
+  LIBS robosched::sim_executor)
 robosched_add_test(fake_robot_run_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/fake_robot_run_test.cpp
-  LIBS robosched::sim robosched::drivers)
+  LIBS robosched::sim_executor robosched::drivers)
 robosched_add_test(execute_cli_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/execute_cli_test.cpp
   LIBS robosched::sim nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "robosched/behaviors/yaml_error.hpp"
+#include "robosched/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -12,7 +13,7 @@ int main(int argc, char** argv) {
       "robot manipulator and scheduled like an operating system schedules programs.\n"
       "Units: metres, seconds, radians; quaternions are written (w, x, y, z)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "robosched 0.1.0");
+  app.set_version_flag("--version", "robosched " ROBOSCHED_VERSION_STRING);
   robosched::cli::RegisterCoreCommands(app);
   robosched::cli::RegisterLearningCommands(app);
   robosched::cli::RegisterRobotCommands(app);
