@@ -10,6 +10,7 @@ add_executable(robosched
   src/learn_commands.cpp
   src/main.cpp
   src/plot_script.cpp
+  src/plot_commands.cpp
   src/cli_shared.cpp
 )
 target_compile_definitions(robosched PRIVATE ROBOSCHED_EXPERIMENTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -7,6 +7,11 @@
   plot_sweep.py heatmap RESULTS OUT.png --x quantum_s --y priorities [--metric total_s]
                 [--where COL=VALUE ...]
       the mean of the metric over two axes
+  plot_sweep.py lines RESULTS OUT.png --x quantum_s --y total_s --by scheduler
+                [--where COL=VALUE ...] [--data POINTS.csv]
+      the mean of --y against --x, one line per value of --by, with its 95 % interval band
+      (a group without --x values, e.g. sjf against the quantum, is drawn flat and dashed);
+      --data writes the plotted points (group,x,mean,half,n)
 
 Means and intervals are over every row of a cell: the seeds and every axis not plotted (use
 --where to fix the others). Only completed runs count. Run with /usr/bin/python3 (Debian's
@@ -148,21 +153,70 @@ def heatmap(args):
     fig.savefig(args.out, dpi=120)
 
 
+def lines(args):
+    groups = {}  # by value -> x value -> Stats
+    for r in selected(args.results, args.where):
+        for col in (args.x, args.y, args.by):
+            if col not in r:
+                sys.exit(f"plot_sweep.py: {args.results}: no column '{col}'")
+        groups.setdefault(r[args.by] or "-", {}).setdefault(r[args.x], Stats()).add(
+            float(r[args.y]))
+    if not groups:
+        sys.exit("plot_sweep.py: no completed rows to plot")
+    xs_all = sorted({float(x) for g in groups.values() for x in g if x != ""})
+    fig, ax = plt.subplots(figsize=(8, 5))
+    points = []
+    for name, g in sorted(groups.items(), key=lambda kv: _key(kv[0])):
+        if set(g) == {""}:  # no value on the x axis: flat across it
+            s = g[""]
+            xs = xs_all if len(xs_all) > 1 else [0, 1]
+            ax.plot(xs, [s.mean] * len(xs), "--", label=name)
+            ax.fill_between(xs, s.mean - s.half(), s.mean + s.half(), alpha=0.2)
+            points.append((name, "", s.mean, s.half(), s.n))
+            continue
+        keys = sorted((x for x in g if x != ""), key=_key)
+        xs = [float(x) for x in keys]
+        m = [g[x].mean for x in keys]
+        h = [g[x].half() for x in keys]
+        ax.plot(xs, m, "o-", markersize=3, label=name)
+        ax.fill_between(xs, [a - b for a, b in zip(m, h)], [a + b for a, b in zip(m, h)],
+                        alpha=0.25)
+        points.extend((name, x, g[x].mean, g[x].half(), g[x].n) for x in keys)
+    ax.set_xlabel(args.x)
+    ax.set_ylabel(args.y)
+    ax.set_title(args.title or f"{args.y} against {args.x} by {args.by} (mean, 95 % interval)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(title=args.by)
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=120)
+    if args.data:
+        with open(args.data, "w", newline="") as f:
+            w = csv.writer(f, lineterminator="\n")
+            w.writerow(["group", "x", "mean", "half", "n"])
+            w.writerows(points)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
-    for name in ("curves", "heatmap"):
+    for name in ("curves", "heatmap", "lines"):
         s = sub.add_parser(name)
         s.add_argument("results")
         s.add_argument("out")
-        s.add_argument("--metric", default="mean_flow_s" if name == "curves" else "total_s")
+        if name != "lines":
+            s.add_argument("--metric", default="mean_flow_s" if name == "curves" else "total_s")
         s.add_argument("--where", action="append", default=[], help="COL=VALUE filter")
         s.add_argument("--title")
         if name == "heatmap":
             s.add_argument("--x", default="quantum_s")
             s.add_argument("--y", default="priorities")
+        if name == "lines":
+            s.add_argument("--x", default="quantum_s")
+            s.add_argument("--y", default="total_s")
+            s.add_argument("--by", default="scheduler")
+            s.add_argument("--data", help="write the plotted points as CSV")
     args = p.parse_args()
-    (curves if args.kind == "curves" else heatmap)(args)
+    {"curves": curves, "heatmap": heatmap, "lines": lines}[args.kind](args)
 
 
 if __name__ == "__main__":

@@ -31,5 +31,6 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/learning.cmake)
 foreach(part robot collision physics sweep validate executor drivers)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
 endforeach()
-# The installed package.
+# The installed package; the plot commands.
 include(${CMAKE_CURRENT_SOURCE_DIR}/package.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/plot.cmake)

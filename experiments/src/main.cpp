@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   robosched::cli::RegisterSweepCommands(app);
   robosched::cli::RegisterFakeRobotCommand(app);
   robosched::cli::RegisterExecuteCommands(app);
+  robosched::cli::RegisterPlotCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
