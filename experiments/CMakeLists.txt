@@ -18,11 +18,13 @@ add_executable(robosched
   src/learn_commands.cpp
   src/main.cpp
   src/plot_script.cpp
+  src/plot_commands.cpp
   src/cli_shared.cpp
 )
 target_compile_definitions(robosched PRIVATE ROBOSCHED_EXPERIMENTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(robosched PRIVATE robosched::experiments robosched_cli_exit CLI11::CLI11
-                                        robosched_options)
+target_link_libraries(robosched PRIVATE robosched::experiments robosched::sim_physics
+                                         robosched::sim_validation robosched_cli_exit CLI11::CLI11
+                                         robosched_options)
 
 # The command groups: their sources and the libraries they call.
 foreach(part robot sweep validate executor drivers)

@@ -32,3 +32,6 @@ foreach(part robot collision physics sweep validate executor drivers)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
 endforeach()
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
+# The installed package; the plot commands.
+include(${CMAKE_CURRENT_SOURCE_DIR}/package.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/plot.cmake)

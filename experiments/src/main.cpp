@@ -2,6 +2,7 @@
 // code comes from exit_codes.hpp.
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "robosched/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace robosched::cli;
@@ -10,7 +11,7 @@ int main(int argc, char** argv) {
       "robot manipulator and scheduled like an operating system schedules programs.\n"
       "Units: metres, seconds, radians; quaternions are written (w, x, y, z)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "robosched 0.1.0");
+  app.set_version_flag("--version", "robosched " ROBOSCHED_VERSION_STRING);
   app.footer(kExitCodesHelp);
   RegisterCoreCommands(app);
   RegisterLearningCommands(app);
@@ -19,5 +20,6 @@ int main(int argc, char** argv) {
   RegisterSweepCommands(app);
   RegisterFakeRobotCommand(app);
   RegisterExecuteCommands(app);
+  RegisterPlotCommands(app);
   return RunCommandLine(app, argc, argv);
 }
