@@ -11,7 +11,7 @@
 #include "robosched/sim/scenario.hpp"
 #include "robosched/sim/sim_time.hpp"
 #include "support/test_support.hpp"
-#include "sweep.hpp"
+#include "robosched/sweep/sweep.hpp"
 
 namespace robosched {
 namespace {
