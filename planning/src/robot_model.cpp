@@ -586,11 +586,21 @@ void RobotModel::CheckSize(const Eigen::VectorXd& q) const {
 
 void RobotModel::ForwardKinematics(const Eigen::VectorXd& q,
                                    std::vector<Eigen::Isometry3d>* link_poses) const {
+  ForwardKinematicsFrom(q, Eigen::Isometry3d::Identity(), link_poses);
+}
+
+void RobotModel::ForwardKinematics(const Eigen::VectorXd& q, const Eigen::Isometry3d& root_pose,
+                                   KinematicsWorkspace* workspace) const {
+  ForwardKinematicsFrom(q, root_pose, &workspace->link_poses);
+}
+
+void RobotModel::ForwardKinematicsFrom(const Eigen::VectorXd& q, const Eigen::Isometry3d& root_pose,
+                                       std::vector<Eigen::Isometry3d>* link_poses) const {
   CheckSize(q);
   const Data& d = *data_;
   if (link_poses->size() != d.links.size()) link_poses->resize(d.links.size());
   auto& poses = *link_poses;
-  poses[0].setIdentity();
+  poses[0] = root_pose;
   const double* qd = q.data();
   for (const Step& st : d.steps) {
     ComposeStep(st, qd, poses[static_cast<std::size_t>(st.parent)],

@@ -19,109 +19,47 @@
 /// obstacles added later).
 ///
 /// Continuous checks (CheckMotion, CheckPath) use conservative advancement with a per-body
-/// Lipschitz bound (Schwarzer, Saha, Latombe, "Adaptive dynamic collision checking for single
-/// and multiple articulated robots in complex environments", IEEE T-RO 2005):
+/// Lipschitz bound (Schwarzer, Saha, Latombe, IEEE T-RO 2005): a free result is exact (no
+/// penetration anywhere on the segment), a collision result is conservative (the robot came
+/// within `motion_clearance_m` of something). The bound, the analytic shape-distance bound
+/// it steps with, and their proofs: docs/planning.md, "Continuous collision checking".
 ///
-/// Claim. Along a straight joint-space segment q(s) = q0 + s (q1 - q0), s in [0, 1], no point
-/// of body b moves farther than D_b * |s' - s| between s and s', with
-///     D_b = sum_j |q1_j - q0_j| R_bj,
-/// where j runs over the movable joints between b and the root, R_bj = 1 for a prismatic
-/// joint j, and for a revolute joint j
-///     R_bj = |g_b| + sum_i |t_i| (+ max(|lower_i|, |upper_i|) for prismatic joints i),
-/// i running over the joints after j on the chain to b's link, t_i the translation of joint
-/// i's origin in its parent link, |g_b| the largest distance of b's geometry from its link
-/// origin.
-/// Proof. A point p of b has velocity sum_j qdot_j w_j x (p - o_j) (revolute j; axis w_j
-/// through o_j) plus sum_j qdot_j a_j (prismatic j). |w_j x (p - o_j)| <= |p - o_j|, and
-/// |p - o_j| <= R_bj by the triangle inequality along the chain (rotations keep lengths). On
-/// the segment qdot = q1 - q0 is constant, so |dp/ds| <= D_b; integrate over [s, s'].
+/// Discrete checks go through FCL's broadphase managers (one for the robot's shapes, refitted
+/// per query, one for the obstacles); contacts are reported in the check order below, not in
+/// the order the broadphase finds them.
 ///
-/// For two robot bodies a, b the joints above their deepest common ancestor link move both
-/// rigidly, which keeps their distance; so their distance changes by at most D_ab |s' - s|,
-/// D_ab summing |q1_j - q0_j| R_aj over the joints that move a but not b, and R_bj over those
-/// that move b but not a (the claim, applied in the common ancestor's frame).
-/// Hence if at sample s every checked pair has distance >= d, no pair can touch before
-/// s + d / D (D = D_b against an obstacle, D_ab for a self pair); any lower bound d of the
-/// distance will do. The check steps to the smallest such s over all pairs. Per pair of
-/// shapes it uses the gap between axis-aligned bounding boxes for far pairs (> 5 cm), the
-/// analytic bound below for near ones, and the exact FCL distance where that bound is below
-/// `motion_clearance_m` (the resolution). It reports a collision at the first sample where
-/// some pair's exact distance is below the resolution, so every step is at least
-/// motion_clearance_m / max D and the check ends. A free result is therefore exact (no
-/// penetration anywhere on the segment, not only at samples); a collision result is
-/// conservative: the robot came within motion_clearance_m of something.
-///
-/// Analytic lower bound (ShapeDistanceLowerBound). Claim: for shapes A, B the value
-///     L = max(L_obb, L_capA, L_capB, L_cap2) - 1e-9 m
-/// never exceeds dist(A, B) = min |x - y| over x in A, y in B. The terms:
-/// * L_obb: each shape lies in its oriented bounding box O_A, O_B (the box itself; a
-///   cylinder's box 2r x 2r x l; a mesh's local bounding box). For a unit vector u,
-///     L_u = |u . (c_B - c_A)| - sum_i hA_i |u . a_i| - sum_i hB_i |u . b_i|
-///   (box centres c, half sizes h, axes a_i, b_i) is the gap between the intervals that O_A
-///   and O_B project to on u. Projection is 1-Lipschitz (|u . (x - y)| <= |x - y|), so every
-///   x in O_A, y in O_B has |x - y| >= L_u. L_obb is the largest L_u over the face normals
-///   of both boxes and (box against box) the 9 normalized edge cross products; a subset of
-///   axes still gives a lower bound. Skipped next to a sphere (dominated by L_cap).
-/// * L_capA (A a cylinder of radius r and length l, or a sphere, l = 0): every point of A is
-///   within r of its axis segment S_A (length l; a cylinder point at height z in [-l/2, l/2]
-///   is at radial distance <= r from the axis point at z), so A lies in the capsule
-///   S_A + ball(r). For x in A pick p in S_A with |x - p| <= r; then for y in O_B,
-///   |x - y| >= |p - y| - r >= dist(S_A, O_B) - r. dist(S_A, O_B) is computed exactly: in the
-///   box frame the squared distance of the segment point u(t) = u0 + t e, t in [0, 1], is
-///   g(t) = sum_i max(0, |u_i(t)| - h_i)^2, convex and a fixed quadratic between the at most
-///   6 parameters where u_i(t) = +-h_i; its minimum is the smallest of the minima of these
-///   quadratics on their intervals. L_capB likewise.
-/// * L_cap2 (both capsules): |x - y| >= |p - q| - rA - rB >= dist(S_A, S_B) - rA - rB, with
-///   the exact segment-segment distance (minimum of a convex quadratic over [0, 1]^2,
-///   Ericson, Real-Time Collision Detection 5.1.9).
-/// The 1e-9 m margin covers floating-point rounding of these few dozen operations (the
-/// inputs are metre-sized; FCL's own GJK tolerance is 1e-6 m). Each term is a lower bound, so
-/// their maximum is one. For sphere-sphere and sphere-box pairs L is the exact distance; a
-/// unit test checks L <= the FCL distance on thousands of random shape pairs.
-///
-/// Broadphase: world-frame axis-aligned boxes of every shape, from its local bounding box;
-/// FCL narrowphase only for pairs whose boxes overlap.
-///
-/// Thread safety: queries are const but use scratch space inside the scene; use one scene
-/// per thread (copies are cheap: geometry is shared, immutable).
+/// Thread safety: queries are const but use scratch space inside the scene (the link poses
+/// of RobotModel::ForwardKinematics, the broadphase); use one scene per thread (copies are
+/// cheap: geometry is shared, immutable).
 
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "robosched/planning/allowed_collision_matrix.hpp"
 #include "robosched/planning/robot_model.hpp"
+#include "robosched/planning/shape_distance.hpp"
 
 namespace robosched::planning {
 
-/// Bad scene input (duplicate or unknown id, bad shape) or a start state in collision.
-struct CollisionSceneError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+/// FCL broadphase manager of the discrete checks. Results do not depend on it, only speed
+/// (benchmarks/planning/collision_bench.cpp measures them).
+enum class Broadphase {
+  kDynamicAabbTree,       ///< fcl::DynamicAABBTreeCollisionManager.
+  kDynamicAabbTreeArray,  ///< fcl::DynamicAABBTreeCollisionManager_Array.
+  kSweepAndPrune,         ///< fcl::SaPCollisionManager.
+  kIntervalTree,          ///< fcl::IntervalTreeCollisionManager.
+  kBruteForce,            ///< fcl::NaiveCollisionManager (every pair of shapes).
 };
-
-/// Shape helpers. The pose is the shape's frame (box centre; cylinder centre, axis along z).
-Geometry BoxShape(const Eigen::Vector3d& size_m,
-                  const Eigen::Isometry3d& pose = Eigen::Isometry3d::Identity());
-Geometry CylinderShape(double radius_m, double length_m,
-                       const Eigen::Isometry3d& pose = Eigen::Isometry3d::Identity());
-Geometry SphereShape(double radius_m,
-                     const Eigen::Isometry3d& pose = Eigen::Isometry3d::Identity());
-Geometry MeshShape(std::shared_ptr<const TriangleMesh> mesh,
-                   const Eigen::Isometry3d& pose = Eigen::Isometry3d::Identity());
-
-/// Exact distance (FCL) of two shapes, each placed at its `origin`; <= 0 when touching.
-double ShapeDistance(const Geometry& a, const Geometry& b);
-/// The analytic lower bound of ShapeDistance(a, b) used by the continuous check (see the
-/// file comment; meshes count as their bounding box). Never larger than the true distance.
-double ShapeDistanceLowerBound(const Geometry& a, const Geometry& b);
 
 /// Options fixed at construction.
 struct CollisionSceneOptions {
   /// Resolution of the continuous check: a motion is reported colliding where the robot
   /// comes closer than this to anything it is checked against. > 0.
   double motion_clearance_m = 0.001;
+  Broadphase broadphase = Broadphase::kDynamicAabbTree;
 };
 
 /// Result of a single-configuration check.
@@ -205,6 +143,11 @@ class CollisionScene {
   /// Removes a pair given to AllowCollision (defaults stay).
   void DisallowCollision(const std::string& a, const std::string& b);
   bool IsCollisionAllowed(const std::string& a, const std::string& b) const;
+  /// Adds every explicit pair of `pairs` (e.g. read from a robot's SRDF), by name.
+  void AllowCollisions(const AllowedCollisionMatrix& pairs);
+  /// The matrix over every body name the scene has seen: default pairs (adjacent links, the
+  /// tool, static links on tables, the held object) and explicit ones.
+  const AllowedCollisionMatrix& allowed_collisions() const;
 
   // --- Queries ------------------------------------------------------------------------------
   /// Fast yes/no at configuration q (exact geometry).

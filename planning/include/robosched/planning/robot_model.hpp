@@ -67,6 +67,12 @@ struct Tool {
   std::vector<Geometry> collision;  ///< Gripper shapes in the attach link's frame.
 };
 
+/// Scratch of forward kinematics, owned by the caller (Pinocchio's model/data split): the
+/// model stays const and shareable between threads, each thread keeps its own workspace.
+struct KinematicsWorkspace {
+  std::vector<Eigen::Isometry3d> link_poses;  ///< Per link, in the frame the root was put in.
+};
+
 /// Copyable and cheap to copy: copies share the immutable loaded data.
 class RobotModel {
  public:
@@ -93,6 +99,10 @@ class RobotModel {
   /// Poses of every link in the root frame at joint values q (size dof()).
   void ForwardKinematics(const Eigen::VectorXd& q,
                          std::vector<Eigen::Isometry3d>* link_poses) const;
+  /// Poses of every link at q with the root frame placed at `root_pose` (e.g. the robot's
+  /// base in the world), into `workspace` (no allocation after the first call).
+  void ForwardKinematics(const Eigen::VectorXd& q, const Eigen::Isometry3d& root_pose,
+                         KinematicsWorkspace* workspace) const;
   Eigen::Isometry3d LinkPose(const Eigen::VectorXd& q, int link) const;
   Eigen::Isometry3d TcpPose(const Eigen::VectorXd& q) const;
   /// 6 x dof geometric Jacobian of the TCP in the root frame: rows 0-2 linear, 3-5 angular.
@@ -109,6 +119,8 @@ class RobotModel {
  private:
   struct Data;
   void CheckSize(const Eigen::VectorXd& q) const;  ///< Throws std::invalid_argument.
+  void ForwardKinematicsFrom(const Eigen::VectorXd& q, const Eigen::Isometry3d& root_pose,
+                             std::vector<Eigen::Isometry3d>* link_poses) const;
   std::shared_ptr<const Data> data_;
 };
 

@@ -1,0 +1,422 @@
+#include "collision_world.hpp"
+
+#include <fcl/broadphase/broadphase_SaP.h>
+#include <fcl/broadphase/broadphase_bruteforce.h>
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree_array.h>
+#include <fcl/broadphase/broadphase_interval_tree.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+
+#include "continuous_check.hpp"
+
+namespace robosched::planning::collision {
+namespace {
+
+/// The broadphase's handle of one part. FCL computes an object's box from the bounding
+/// sphere of its local box once rotated; the world sets the tighter box of the part instead
+/// (the rotated local box, the same test the narrowphase is guarded by).
+class PartObject : public fcl::CollisionObjectd {
+ public:
+  PartObject(const Part& part, int body_index, bool robot_body)
+      : fcl::CollisionObjectd(std::const_pointer_cast<fcl::CollisionGeometryd>(part.geometry)),
+        body(body_index),
+        robot(robot_body),
+        part_(&part) {}
+  void SetBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    aabb.min_ = lo;
+    aabb.max_ = hi;
+  }
+  const Part& part() const { return *part_; }
+  int body;
+  bool robot;
+
+ private:
+  const Part* part_;  ///< In the world that built this object.
+};
+
+std::unique_ptr<fcl::BroadPhaseCollisionManagerd> MakeManager(Broadphase kind) {
+  switch (kind) {
+    case Broadphase::kDynamicAabbTree:
+      return std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+    case Broadphase::kDynamicAabbTreeArray:
+      return std::make_unique<fcl::DynamicAABBTreeCollisionManager_Arrayd>();
+    case Broadphase::kSweepAndPrune:
+      return std::make_unique<fcl::SaPCollisionManagerd>();
+    case Broadphase::kIntervalTree:
+      return std::make_unique<fcl::IntervalTreeCollisionManagerd>();
+    case Broadphase::kBruteForce:
+      return std::make_unique<fcl::NaiveCollisionManagerd>();
+  }
+  return std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+}
+
+}  // namespace
+
+/// One FCL manager for the robot's parts (refitted per query) and one for the obstacles'
+/// (static until the scene changes).
+struct CollisionWorld::Broadphase {
+  std::vector<std::unique_ptr<PartObject>> robot_objects, obstacle_objects;
+  std::unique_ptr<fcl::BroadPhaseCollisionManagerd> robot, obstacles;
+};
+
+/// What one broadphase pass collects.
+struct CollisionWorld::Query {
+  const CollisionWorld* world = nullptr;
+  bool stop_at_first = false;
+  std::vector<BodyPair> hits;
+};
+
+CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> robot_model,
+                               const Eigen::Isometry3d& base_pose, CollisionSceneOptions opts)
+    : robot(std::move(robot_model)), base(base_pose), options(opts) {
+  BuildRobot();
+  Rebuild();
+}
+
+CollisionWorld::~CollisionWorld() = default;
+
+CollisionWorld::CollisionWorld(const CollisionWorld& other)
+    : robot(other.robot),
+      base(other.base),
+      options(other.options),
+      robot_bodies(other.robot_bodies),
+      obstacles(other.obstacles),
+      acm(other.acm),
+      tables(other.tables),
+      tool_group(other.tool_group),
+      obstacle_pairs(other.obstacle_pairs),
+      self_pairs(other.self_pairs),
+      self_reach(other.self_reach),
+      checked_obstacle_(other.checked_obstacle_),
+      checked_self_(other.checked_self_) {}
+
+CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
+  if (this == &other) return *this;
+  robot = other.robot;
+  base = other.base;
+  options = other.options;
+  robot_bodies = other.robot_bodies;
+  obstacles = other.obstacles;
+  acm = other.acm;
+  tables = other.tables;
+  tool_group = other.tool_group;
+  obstacle_pairs = other.obstacle_pairs;
+  self_pairs = other.self_pairs;
+  self_reach = other.self_reach;
+  checked_obstacle_ = other.checked_obstacle_;
+  checked_self_ = other.checked_self_;
+  broadphase_.reset();
+  broadphase_stale_ = true;
+  return *this;
+}
+
+Body CollisionWorld::MakeRobotBody(
+    const std::string& name, BodyKind kind, int link,
+    const std::vector<std::pair<Geometry, Eigen::Isometry3d>>& shapes) {
+  Body body;
+  body.name = name;
+  body.kind = kind;
+  body.link = link;
+  body.entry = acm.Add(name);
+  double radius = 0.0;
+  for (const auto& [g, origin] : shapes) {
+    body.parts.push_back(MakePart(g, origin, "body '" + name + "'"));
+    radius = std::max(radius, body.parts.back().radius);
+  }
+  body.reach = BodyReach(*robot, link, radius);
+  body.moves = std::any_of(body.reach.begin(), body.reach.end(), [](double r) { return r > 0; });
+  return body;
+}
+
+Body CollisionWorld::MakeObstacle(const std::string& id, const Geometry& shape) {
+  Body body;
+  body.name = id;
+  body.kind = BodyKind::kObstacle;
+  body.source = shape;
+  body.parts.push_back(MakePart(shape, shape.origin, "obstacle '" + id + "'"));
+  body.entry = acm.Add(id);
+  const Part& part = body.parts.back();
+  // FCL's box of the placed shape; both boxes contain the shape, so does their intersection.
+  fcl::CollisionObjectd object(std::const_pointer_cast<fcl::CollisionGeometryd>(part.geometry),
+                               shape.origin);
+  object.computeAABB();
+  part.Place(Eigen::Isometry3d::Identity());
+  part.lo = object.getAABB().min_.cwiseMax(part.lo);
+  part.hi = object.getAABB().max_.cwiseMin(part.hi);
+  body.UpdateBox();
+  return body;
+}
+
+void CollisionWorld::BuildRobot() {
+  const auto& links = robot->links();
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    if (links[k].collision.empty()) continue;
+    std::vector<std::pair<Geometry, Eigen::Isometry3d>> shapes;
+    for (const Geometry& g : links[k].collision) shapes.emplace_back(g, g.origin);
+    robot_bodies.push_back(
+        MakeRobotBody(links[k].name, BodyKind::kLink, static_cast<int>(k), shapes));
+  }
+  const Tool& tool = robot->tool();
+  const int tool_link = robot->tool_link();
+  if (!tool.collision.empty()) {
+    std::vector<std::pair<Geometry, Eigen::Isometry3d>> shapes;
+    for (const Geometry& g : tool.collision) shapes.emplace_back(g, g.origin);
+    robot_bodies.push_back(MakeRobotBody(kToolBody, BodyKind::kTool, tool_link, shapes));
+  }
+  // Default allowed pairs: adjacent links; the tool with its link and that link's neighbours.
+  const auto allow = [this](const std::string& a, const std::string& b) {
+    acm.SetDefault(acm.Add(a), acm.Add(b), true);
+  };
+  for (const auto& [a, b] : robot->AdjacentLinkPairs()) {
+    const std::string& na = links[static_cast<std::size_t>(a)].name;
+    const std::string& nb = links[static_cast<std::size_t>(b)].name;
+    allow(na, nb);
+    if (a == tool_link) allow(kToolBody, nb);
+    if (b == tool_link) allow(kToolBody, na);
+  }
+  if (tool_link >= 0) allow(kToolBody, links[static_cast<std::size_t>(tool_link)].name);
+  // The tool link's rigid group: up through fixed joints, then every fixed descendant.
+  const auto& joints = robot->joints();
+  const auto fixed_parent = [&](int l) {
+    const int pj = links[static_cast<std::size_t>(l)].parent_joint;
+    return pj >= 0 && joints[static_cast<std::size_t>(pj)].type == JointType::kFixed
+               ? joints[static_cast<std::size_t>(pj)].parent_link
+               : -1;
+  };
+  if (tool_link >= 0) {
+    int root = tool_link;
+    while (fixed_parent(root) >= 0) root = fixed_parent(root);
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      int r = static_cast<int>(l);
+      while (fixed_parent(r) >= 0) r = fixed_parent(r);
+      if (r == root) tool_group.insert(static_cast<int>(l));
+    }
+  }
+}
+
+bool CollisionWorld::NameTaken(const std::string& name) const {
+  for (const Body& b : robot_bodies) {
+    if (b.name == name) return true;
+  }
+  return FindObstacle(name) >= 0;
+}
+
+int CollisionWorld::FindObstacle(const std::string& id) const {
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    if (obstacles[i].name == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int CollisionWorld::RequireObstacle(const std::string& id) const {
+  const int i = FindObstacle(id);
+  if (i < 0) {
+    std::string known;
+    for (const Body& b : obstacles) known += (known.empty() ? "" : ", ") + b.name;
+    throw CollisionSceneError("unknown obstacle '" + id +
+                              "' (known: " + (known.empty() ? "none" : known) + ")");
+  }
+  return i;
+}
+
+void CollisionWorld::Rebuild() {
+  obstacle_pairs.clear();
+  self_pairs.clear();
+  self_reach.clear();
+  const std::size_t nr = robot_bodies.size(), no = obstacles.size();
+  checked_obstacle_.assign(nr * no, 0);
+  checked_self_.assign(nr * nr, 0);
+  for (std::size_t a = 0; a < nr; ++a) {
+    for (std::size_t o = 0; o < no; ++o) {
+      if (!Allowed(robot_bodies[a], obstacles[o])) {
+        obstacle_pairs.emplace_back(static_cast<int>(a), static_cast<int>(o));
+        checked_obstacle_[a * no + o] = 1;
+      }
+    }
+  }
+  for (std::size_t a = 0; a < nr; ++a) {
+    for (std::size_t b = a + 1; b < nr; ++b) {
+      const Body& ba = robot_bodies[a];
+      const Body& bb = robot_bodies[b];
+      if (!ba.moves && !bb.moves) continue;  // Rigidly fixed to each other.
+      if (!Allowed(ba, bb)) {
+        self_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
+        self_reach.push_back(PairReach(*robot, ba, bb));
+        checked_self_[a * nr + b] = checked_self_[b * nr + a] = 1;
+      }
+    }
+  }
+  broadphase_stale_ = true;
+}
+
+void CollisionWorld::CheckQ(const Eigen::VectorXd& q) const {
+  if (q.size() != robot->dof()) {
+    throw CollisionSceneError("joint vector has " + std::to_string(q.size()) + " values, robot '" +
+                              robot->name() + "' has " + std::to_string(robot->dof()) + " joints");
+  }
+}
+
+void CollisionWorld::Update(const Eigen::VectorXd& q) const {
+  robot->ForwardKinematics(q, base, &kinematics_);
+  for (const Body& b : robot_bodies) {
+    const Eigen::Isometry3d& pose = kinematics_.link_poses[static_cast<std::size_t>(b.link)];
+    const Eigen::Matrix3d r = pose.linear();
+    const Eigen::Vector3d t = pose.translation();
+    for (const Part& p : b.parts) {
+      p.world.linear().noalias() = r * p.local.linear();
+      p.world.translation().noalias() = r * p.local.translation();
+      p.world.translation() += t;
+      p.UpdateBox();
+    }
+    b.UpdateBox();
+  }
+}
+
+CollisionWorld::Broadphase& CollisionWorld::broadphase() const {
+  if (broadphase_stale_ || !broadphase_) {
+    auto bp = std::make_unique<Broadphase>();
+    bp->robot = MakeManager(options.broadphase);
+    bp->obstacles = MakeManager(options.broadphase);
+    std::vector<fcl::CollisionObjectd*> robot_objects, obstacle_objects;
+    for (std::size_t b = 0; b < robot_bodies.size(); ++b) {
+      for (const Part& p : robot_bodies[b].parts) {
+        bp->robot_objects.push_back(std::make_unique<PartObject>(p, static_cast<int>(b), true));
+        robot_objects.push_back(bp->robot_objects.back().get());
+      }
+    }
+    for (std::size_t o = 0; o < obstacles.size(); ++o) {
+      for (const Part& p : obstacles[o].parts) {
+        auto object = std::make_unique<PartObject>(p, static_cast<int>(o), false);
+        object->setTransform(p.world);
+        object->SetBox(p.lo, p.hi);
+        obstacle_objects.push_back(object.get());
+        bp->obstacle_objects.push_back(std::move(object));
+      }
+    }
+    for (const auto& object : bp->robot_objects)
+      object->SetBox(object->part().lo, object->part().hi);
+    bp->robot->registerObjects(robot_objects);
+    bp->obstacles->registerObjects(obstacle_objects);
+    bp->robot->setup();
+    bp->obstacles->setup();
+    broadphase_ = std::move(bp);
+    broadphase_stale_ = false;
+    return *broadphase_;
+  }
+  for (const auto& object : broadphase_->robot_objects) {
+    object->SetBox(object->part().lo, object->part().hi);
+  }
+  broadphase_->robot->update();
+  return *broadphase_;
+}
+
+bool CollisionWorld::Callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
+  auto* query = static_cast<Query*>(data);
+  const CollisionWorld& w = *query->world;
+  const auto* p1 = static_cast<const PartObject*>(o1);
+  const auto* p2 = static_cast<const PartObject*>(o2);
+  if (!p1->robot) std::swap(p1, p2);  // p1: a robot part.
+  if (!p1->robot) return false;       // Two obstacles: never checked.
+  BodyPair pair;
+  if (p2->robot) {
+    if (p1->body == p2->body) return false;
+    pair = {std::min(p1->body, p2->body), std::max(p1->body, p2->body), true};
+    if (!w.checked_self_[static_cast<std::size_t>(pair.a) * w.robot_bodies.size() +
+                         static_cast<std::size_t>(pair.b)]) {
+      return false;
+    }
+  } else {
+    pair = {p1->body, p2->body, false};
+    if (!w.checked_obstacle_[static_cast<std::size_t>(pair.a) * w.obstacles.size() +
+                             static_cast<std::size_t>(pair.b)]) {
+      return false;
+    }
+  }
+  if (std::find(query->hits.begin(), query->hits.end(), pair) != query->hits.end()) return false;
+  const Part& a = p1->part();
+  const Part& b = p2->part();
+  w.bool_result_.clear();
+  if (fcl::collide(a.geometry.get(), a.world, b.geometry.get(), b.world, w.bool_request_,
+                   w.bool_result_) == 0) {
+    return false;
+  }
+  query->hits.push_back(pair);
+  return query->stop_at_first;
+}
+
+void CollisionWorld::Collide(Query* query) const {
+  Broadphase& bp = broadphase();
+  query->world = this;
+  bp.robot->collide(bp.obstacles.get(), query, &CollisionWorld::Callback);
+  if (query->stop_at_first && !query->hits.empty()) return;
+  if (!self_pairs.empty()) bp.robot->collide(query, &CollisionWorld::Callback);
+}
+
+bool CollisionWorld::AnyCollision() const {
+  Query query;
+  query.stop_at_first = true;
+  Collide(&query);
+  return !query.hits.empty();
+}
+
+std::vector<BodyPair> CollisionWorld::CollidingPairs() const {
+  Query query;
+  Collide(&query);
+  std::sort(query.hits.begin(), query.hits.end());
+  return std::move(query.hits);
+}
+
+CollisionReport CollisionWorld::Contact(const BodyPair& pair) const {
+  const Body& a = first(pair);
+  const Body& b = second(pair);
+  CollisionReport report;
+  for (const Part& pa : a.parts) {
+    for (const Part& pb : b.parts) {
+      if (!BoxesOverlap(pa, pb)) continue;
+      fcl::CollisionRequestd request(1, true);
+      fcl::CollisionResultd result;
+      if (fcl::collide(pa.geometry.get(), pa.world, pb.geometry.get(), pb.world, request, result) ==
+          0) {
+        continue;
+      }
+      const fcl::Contactd& c = result.getContact(0);
+      if (!report.collision || c.penetration_depth > report.penetration_depth_m) {
+        report.collision = true;
+        report.body_a = a.name;
+        report.body_b = b.name;
+        report.penetration_depth_m = std::max(0.0, c.penetration_depth);
+        report.contact_point = c.pos;
+      }
+    }
+  }
+  if (!report.collision) {  // Boolean and contact queries disagree only at grazing contact.
+    report.collision = true;
+    report.body_a = a.name;
+    report.body_b = b.name;
+  }
+  return report;
+}
+
+ClearanceReport CollisionWorld::Clearance() const {
+  ClearanceReport report;
+  report.distance_m = kInf;
+  ForEachPair([&](const Body& a, const Body& b, int, int) {
+    for (const Part& pa : a.parts) {
+      for (const Part& pb : b.parts) {
+        const double d = ExactDistance(pa, pb);
+        if (d < report.distance_m) {
+          report.distance_m = d;
+          report.body_a = a.name;
+          report.body_b = b.name;
+        }
+      }
+    }
+    return true;
+  });
+  return report;
+}
+
+}  // namespace robosched::planning::collision
