@@ -36,8 +36,12 @@ Eigen::VectorXd AboveTable(double yaw) {
 }
 
 /// Table and `objects` 5 cm cubes and cylinders on it, in x 0.25..0.75, y -0.55..0.55.
-CollisionScene Workcell(int objects) {
-  CollisionScene scene(Robot());
+CollisionScene Workcell(int objects, Broadphase broadphase = CollisionSceneOptions{}.broadphase,
+                        Broadphase self_broadphase = CollisionSceneOptions{}.self_broadphase) {
+  CollisionSceneOptions options;
+  options.broadphase = broadphase;
+  options.self_broadphase = self_broadphase;
+  CollisionScene scene(Robot(), Eigen::Isometry3d::Identity(), options);
   scene.AddTable("table", 0.0, Eigen::Vector3d(1.6, 1.6, 0.05));
   for (int i = 0; i < objects; ++i) {
     const double x = 0.3 + 0.1 * (i % 5), y = -0.5 + 0.25 * (i / 5) + (i % 2) * 0.05;
@@ -79,6 +83,26 @@ void BM_FullRobotCheck(benchmark::State& state) {
       static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_FullRobotCheck);
+
+/// The same check with FCL's broadphase managers (arguments: Broadphase of the obstacles, of
+/// the robot's own shapes), to choose the defaults. Results are identical; only time differs.
+void BM_FullRobotCheckBroadphase(benchmark::State& state) {
+  const auto kind = static_cast<Broadphase>(state.range(0));
+  const auto self_kind = static_cast<Broadphase>(state.range(1));
+  const CollisionScene scene = Workcell(10, kind, self_kind);
+  const std::vector<Eigen::VectorXd> qs = Configurations(1024);
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    hits += scene.InCollision(qs[i++ & 1023]);
+  }
+  static const char* const kNames[] = {"dynamic_aabb_tree", "dynamic_aabb_tree_array",
+                                       "sweep_and_prune", "interval_tree", "brute_force"};
+  state.SetLabel(std::string(kNames[state.range(0)]) + " / " + kNames[state.range(1)]);
+  state.SetItemsProcessed(state.iterations());
+  state.counters["colliding_fraction"] =
+      static_cast<double>(hits) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FullRobotCheckBroadphase)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1, 4}});
 
 void BM_CheckMotionTransfer(benchmark::State& state) {
   const CollisionScene scene = Workcell(6);

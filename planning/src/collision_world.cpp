@@ -15,26 +15,28 @@
 namespace robosched::planning::collision {
 namespace {
 
-/// The broadphase's handle of one part. FCL computes an object's box from the bounding
-/// sphere of its local box once rotated; the world sets the tighter box of the part instead
-/// (the rotated local box, the same test the narrowphase is guarded by).
-class PartObject : public fcl::CollisionObjectd {
+/// The broadphase's handle of one body. Its box is the body's: the union of its shapes'
+/// world boxes, each the rotated local box (FCL's own box of an object would be the bounding
+/// sphere's, looser); the callback then tests shape boxes and runs the narrowphase.
+class BodyObject : public fcl::CollisionObjectd {
  public:
-  PartObject(const Part& part, int body_index, bool robot_body)
-      : fcl::CollisionObjectd(std::const_pointer_cast<fcl::CollisionGeometryd>(part.geometry)),
-        body(body_index),
+  BodyObject(const Body& body, int body_index, bool robot_body)
+      : fcl::CollisionObjectd(
+            std::const_pointer_cast<fcl::CollisionGeometryd>(body.parts.front().geometry)),
+        index(body_index),
         robot(robot_body),
-        part_(&part) {}
-  void SetBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-    aabb.min_ = lo;
-    aabb.max_ = hi;
+        body_(&body) {
+    UpdateBox();
   }
-  const Part& part() const { return *part_; }
-  int body;
+  void UpdateBox() {
+    aabb.min_ = body_->lo;
+    aabb.max_ = body_->hi;
+  }
+  int index;
   bool robot;
 
  private:
-  const Part* part_;  ///< In the world that built this object.
+  const Body* body_;  ///< In the world that built this object.
 };
 
 std::unique_ptr<fcl::BroadPhaseCollisionManagerd> MakeManager(Broadphase kind) {
@@ -55,10 +57,10 @@ std::unique_ptr<fcl::BroadPhaseCollisionManagerd> MakeManager(Broadphase kind) {
 
 }  // namespace
 
-/// One FCL manager for the robot's parts (refitted per query) and one for the obstacles'
-/// (static until the scene changes).
+/// One FCL manager for the obstacles' parts (static until the scene changes), queried with
+/// each robot part, and one for the robot's parts among themselves (refitted per query).
 struct CollisionWorld::Broadphase {
-  std::vector<std::unique_ptr<PartObject>> robot_objects, obstacle_objects;
+  std::vector<std::unique_ptr<BodyObject>> robot_objects, obstacle_objects;
   std::unique_ptr<fcl::BroadPhaseCollisionManagerd> robot, obstacles;
 };
 
@@ -278,26 +280,24 @@ void CollisionWorld::Update(const Eigen::VectorXd& q) const {
 CollisionWorld::Broadphase& CollisionWorld::broadphase() const {
   if (broadphase_stale_ || !broadphase_) {
     auto bp = std::make_unique<Broadphase>();
-    bp->robot = MakeManager(options.broadphase);
+    bp->robot = MakeManager(options.self_broadphase);
     bp->obstacles = MakeManager(options.broadphase);
     std::vector<fcl::CollisionObjectd*> robot_objects, obstacle_objects;
+    std::vector<bool> in_self_pair(robot_bodies.size(), false);
+    for (const auto& [a, b] : self_pairs) {
+      in_self_pair[static_cast<std::size_t>(a)] = in_self_pair[static_cast<std::size_t>(b)] = true;
+    }
     for (std::size_t b = 0; b < robot_bodies.size(); ++b) {
-      for (const Part& p : robot_bodies[b].parts) {
-        bp->robot_objects.push_back(std::make_unique<PartObject>(p, static_cast<int>(b), true));
-        robot_objects.push_back(bp->robot_objects.back().get());
-      }
+      bp->robot_objects.push_back(
+          std::make_unique<BodyObject>(robot_bodies[b], static_cast<int>(b), true));
+      // Only bodies of some checked self pair take part in the self check.
+      if (in_self_pair[b]) robot_objects.push_back(bp->robot_objects.back().get());
     }
     for (std::size_t o = 0; o < obstacles.size(); ++o) {
-      for (const Part& p : obstacles[o].parts) {
-        auto object = std::make_unique<PartObject>(p, static_cast<int>(o), false);
-        object->setTransform(p.world);
-        object->SetBox(p.lo, p.hi);
-        obstacle_objects.push_back(object.get());
-        bp->obstacle_objects.push_back(std::move(object));
-      }
+      bp->obstacle_objects.push_back(
+          std::make_unique<BodyObject>(obstacles[o], static_cast<int>(o), false));
+      obstacle_objects.push_back(bp->obstacle_objects.back().get());
     }
-    for (const auto& object : bp->robot_objects)
-      object->SetBox(object->part().lo, object->part().hi);
     bp->robot->registerObjects(robot_objects);
     bp->obstacles->registerObjects(obstacle_objects);
     bp->robot->setup();
@@ -306,52 +306,61 @@ CollisionWorld::Broadphase& CollisionWorld::broadphase() const {
     broadphase_stale_ = false;
     return *broadphase_;
   }
-  for (const auto& object : broadphase_->robot_objects) {
-    object->SetBox(object->part().lo, object->part().hi);
-  }
-  broadphase_->robot->update();
+  for (const auto& object : broadphase_->robot_objects) object->UpdateBox();
+  if (!self_pairs.empty()) broadphase_->robot->update();
   return *broadphase_;
 }
 
 bool CollisionWorld::Callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
   auto* query = static_cast<Query*>(data);
   const CollisionWorld& w = *query->world;
-  const auto* p1 = static_cast<const PartObject*>(o1);
-  const auto* p2 = static_cast<const PartObject*>(o2);
-  if (!p1->robot) std::swap(p1, p2);  // p1: a robot part.
-  if (!p1->robot) return false;       // Two obstacles: never checked.
+  const auto* b1 = static_cast<const BodyObject*>(o1);
+  const auto* b2 = static_cast<const BodyObject*>(o2);
+  if (!b1->robot) std::swap(b1, b2);  // b1: a robot body.
+  if (!b1->robot) return false;       // Two obstacles: never checked.
   BodyPair pair;
-  if (p2->robot) {
-    if (p1->body == p2->body) return false;
-    pair = {std::min(p1->body, p2->body), std::max(p1->body, p2->body), true};
-    if (!w.checked_self_[static_cast<std::size_t>(pair.a) * w.robot_bodies.size() +
+  if (b2->robot) {
+    pair = {std::min(b1->index, b2->index), std::max(b1->index, b2->index), true};
+    if (pair.a == pair.b ||
+        !w.checked_self_[static_cast<std::size_t>(pair.a) * w.robot_bodies.size() +
                          static_cast<std::size_t>(pair.b)]) {
       return false;
     }
   } else {
-    pair = {p1->body, p2->body, false};
+    pair = {b1->index, b2->index, false};
     if (!w.checked_obstacle_[static_cast<std::size_t>(pair.a) * w.obstacles.size() +
                              static_cast<std::size_t>(pair.b)]) {
       return false;
     }
   }
-  if (std::find(query->hits.begin(), query->hits.end(), pair) != query->hits.end()) return false;
-  const Part& a = p1->part();
-  const Part& b = p2->part();
-  w.bool_result_.clear();
-  if (fcl::collide(a.geometry.get(), a.world, b.geometry.get(), b.world, w.bool_request_,
-                   w.bool_result_) == 0) {
-    return false;
-  }
+  if (!w.CollideBodies(w.first(pair), w.second(pair))) return false;
   query->hits.push_back(pair);
   return query->stop_at_first;
+}
+
+bool CollisionWorld::CollideBodies(const Body& a, const Body& b) const {
+  for (const Part& pa : a.parts) {
+    for (const Part& pb : b.parts) {
+      if (!BoxesOverlap(pa, pb)) continue;
+      bool_result_.clear();
+      if (fcl::collide(pa.geometry.get(), pa.world, pb.geometry.get(), pb.world, bool_request_,
+                       bool_result_) > 0) {
+        return true;
+      }
+    }
+  }
+  return false;
 }
 
 void CollisionWorld::Collide(Query* query) const {
   Broadphase& bp = broadphase();
   query->world = this;
-  bp.robot->collide(bp.obstacles.get(), query, &CollisionWorld::Callback);
-  if (query->stop_at_first && !query->hits.empty()) return;
+  // Each robot body against the obstacles' manager (no refit of a robot tree needed), then
+  // the robot's bodies among themselves.
+  for (const auto& object : bp.robot_objects) {
+    bp.obstacles->collide(object.get(), query, &CollisionWorld::Callback);
+    if (query->stop_at_first && !query->hits.empty()) return;
+  }
   if (!self_pairs.empty()) bp.robot->collide(query, &CollisionWorld::Callback);
 }
 

@@ -149,6 +149,8 @@ class CollisionWorld {
   void BuildRobot();
   Broadphase& broadphase() const;  ///< Built when stale; robot boxes from the last Update.
   void Collide(Query* query) const;
+  /// Narrowphase of two bodies: FCL on every shape pair whose boxes overlap.
+  bool CollideBodies(const Body& a, const Body& b) const;
 
   mutable KinematicsWorkspace kinematics_;
   mutable std::unique_ptr<Broadphase> broadphase_;

@@ -44,8 +44,8 @@
 
 namespace robosched::planning {
 
-/// FCL broadphase manager of the discrete checks. Results do not depend on it, only speed
-/// (benchmarks/planning/collision_bench.cpp measures them).
+/// An FCL broadphase manager of the discrete checks. Results do not depend on it, only speed
+/// (benchmarks/planning/collision_bench.cpp measures them; docs/planning.md).
 enum class Broadphase {
   kDynamicAabbTree,       ///< fcl::DynamicAABBTreeCollisionManager.
   kDynamicAabbTreeArray,  ///< fcl::DynamicAABBTreeCollisionManager_Array.
@@ -59,7 +59,10 @@ struct CollisionSceneOptions {
   /// Resolution of the continuous check: a motion is reported colliding where the robot
   /// comes closer than this to anything it is checked against. > 0.
   double motion_clearance_m = 0.001;
+  /// Manager of the obstacles, queried with each robot shape.
   Broadphase broadphase = Broadphase::kDynamicAabbTree;
+  /// Manager of the robot's own shapes (self-collision pairs), refitted per query.
+  Broadphase self_broadphase = Broadphase::kBruteForce;
 };
 
 /// Result of a single-configuration check.
