@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -85,9 +86,31 @@ std::string Validate(const std::string& scenario, const std::optional<std::strin
   if (scheduler) Check(SchedulerNames(), "--scheduler", *scheduler);
   cli::ScheduleArgs args;
   args.scenario = scenario;
-  args.scheduler = scheduler.value_or("");
-  args.quantum = QuantumArg(quantum_s);
-  args.obstacles = obstacles;
+  args.policy.scheduler = scheduler;
+  if (QuantumArg(quantum_s) != 0.0) args.policy.quantum = quantum_s;
+  for (const std::string& text : obstacles) {
+    // "x,y,z,sx,sy,sz" as --add-obstacle takes it; MakeObstacle checks the count and sizes.
+    std::vector<double> values;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+      const std::size_t comma = std::min(text.find(',', start), text.size());
+      const std::string item = text.substr(start, comma - start);
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != item.size() || !std::isfinite(v))
+        throw CLI::ValidationError("--add-obstacle",
+                                   fmt::format("expected numbers x,y,z,sx,sy,sz, got '{}'", text));
+      values.push_back(v);
+      start = comma + 1;
+    }
+    cli::MakeObstacle(values, args.obstacles.size());
+    args.obstacles.push_back(std::move(values));
+  }
   py::gil_scoped_release release;
   cli::Schedule schedule = cli::LoadSchedule(args);
   ValidationOptions vo;  // the validate command's defaults (RRTConnect, seed 1, 20000 iterations)

@@ -14,7 +14,7 @@ target_include_directories(robosched_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(robosched_fuzz_targets PRIVATE
   ROBOSCHED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(robosched_fuzz_targets
-  PUBLIC robosched::sim robosched::planning robosched::drivers
+  PUBLIC robosched::sim_executor robosched::planning robosched::drivers
   PRIVATE robosched_options)
 
 # The seeded mutation loop: the same targets without libFuzzer, for a compiler without it.
