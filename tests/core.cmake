@@ -8,12 +8,26 @@ robosched_add_test(scheduler_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/scheduler/status_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/scheduler/policy_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/scheduler/kernel_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/scheduler/kernel_differential_test.cpp
   LIBS robosched::sim)
 robosched_add_test(sim_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/event_queue_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/simulator_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/textbook_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/tie_rules_test.cpp
+  LIBS robosched::sim)
+# The simulator engine's parts, one test file each (docs/architecture.md).
+robosched_add_test(engine_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/engine/coordinator_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/event_loop_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/invariant_checker_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/motion_recorder_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/observer_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/placement_adapter_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/process_context_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/switch_planner_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/workcell_state_test.cpp
   LIBS robosched::sim)
 robosched_add_test(invariants_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/invariants_test.cpp
@@ -24,3 +38,20 @@ robosched_add_test(paper_table_test
 robosched_add_test(golden_trace_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/golden_trace_test.cpp
   LIBS robosched::sim)
+# Byte-identical outputs of the shipped scenarios against tests/golden/reference/ (spawns the
+# command line for `run` and `validate`).
+robosched_add_test(reference_outputs_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/reference_outputs_test.cpp
+  LIBS robosched::experiments)
+target_compile_definitions(reference_outputs_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
+add_dependencies(reference_outputs_test robosched)
+# Input limits: quoting, bounded files, duplicate YAML keys, times and lengths (lowest layer),
+# and scenario files against the clock and the model (also through the robosched executable).
+robosched_add_test(input_limits_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/behaviors/input_limits_test.cpp
+  LIBS robosched::sim)
+robosched_add_test(scenario_limits_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_limits_test.cpp
+  LIBS robosched::sweep)
+target_compile_definitions(scenario_limits_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
+add_dependencies(scenario_limits_test robosched)
