@@ -23,10 +23,12 @@ deploy_areas:
     pose: {position: [0.542, -0.325, 0.03], orientation: [0.8191520, 0, 0, 0.5735764]}   # yaw 70 deg: slots along the arc; z = the tallest object's half height
     slots: 4
     pitch_m: 0.08
+# transfer: paper learns the transfers in the paper's own frame (Sec. 3.2); this workcell and
+# the table are laid out for it (docs/paper-reading.md). New demonstrations default to progress.
 behaviors:
-  - {demo: ../demos/pick_red, priority: 3, instance_limit: 1}
-  - {demo: ../demos/pick_green, priority: 2, instance_limit: 1}
-  - {demo: ../demos/pick_blue, priority: 1, instance_limit: 1}
+  - {demo: ../demos/pick_red, transfer: paper, priority: 3, instance_limit: 1}
+  - {demo: ../demos/pick_green, transfer: paper, priority: 2, instance_limit: 1}
+  - {demo: ../demos/pick_blue, transfer: paper, priority: 1, instance_limit: 1}
 objects:
   - {id: bin_red, type: bin, size: [0.2, 0.2, 0.08], pose: {position: [0.155, 0.58, 0.04]}, features: {color: red}}
   - {id: bin_green, type: bin, size: [0.2, 0.2, 0.08], pose: {position: [0.65, 0.115, 0.04]}, features: {color: green}}

@@ -280,7 +280,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     for (std::size_t i = 0; i < bs.size(); ++i) {
       const std::string f = fmt::format("behaviors[{}]", i);
       yaml::ExpectMap(src, bs[i], f,
-                      {"file", "demo", "name", "priority", "instance_limit",
+                      {"file", "demo", "name", "transfer", "priority", "instance_limit",
                        "on_unstable_placement", "max_retries"});
       ScenarioBehavior sb;
       if (bs[i]["file"] && bs[i]["demo"]) {
@@ -297,10 +297,25 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
         }
         const std::string name = bs[i]["name"] ? yaml::String(src, bs[i]["name"], f + ".name")
                                                : path.filename().string();
-        sb.behavior = std::make_shared<const Behavior>(learning::LearnTask(path.string(), name));
+        // The transfer representation of the learned segments (docs/learning.md): progress
+        // by default, paper for the paper's own transfer frame.
+        TransferRepresentation transfer = TransferRepresentation::kProgress;
+        if (bs[i]["transfer"]) {
+          const std::string t = yaml::String(src, bs[i]["transfer"], f + ".transfer");
+          if (t == "paper") {
+            transfer = TransferRepresentation::kPaper;
+          } else if (t != "progress") {
+            yaml::Fail(src, bs[i]["transfer"], f + ".transfer",
+                       fmt::format("expected paper or progress, got {}", input::Quote(t)));
+          }
+        }
+        sb.behavior =
+            std::make_shared<const Behavior>(learning::LearnTask(path.string(), name, transfer));
         sb.source = path.string();
       } else {
         if (bs[i]["name"]) yaml::Fail(src, bs[i]["name"], f + ".name", "name goes with demo");
+        if (bs[i]["transfer"])
+          yaml::Fail(src, bs[i]["transfer"], f + ".transfer", "transfer goes with demo");
         const std::string file = yaml::String(
             src, yaml::Required(src, bs[i], "file", f + ".file (or demo)"), f + ".file");
         const std::filesystem::path path = std::filesystem::path(base_dir) / file;

@@ -275,16 +275,19 @@ LearnedDemonstration Learn(const Trajectory& demo, const Scene& scene, const Lea
   return out;
 }
 
-Behavior LearnBehavior(const Trajectory& demo, const Scene& scene, const std::string& name) {
+Behavior LearnBehavior(const Trajectory& demo, const Scene& scene, const std::string& name,
+                       TransferRepresentation transfer) {
   LearnOptions opt;
   opt.name = name;
+  opt.transfer = transfer;
   return Learn(demo, scene, opt).behavior;
 }
 
-Behavior LearnTask(const std::string& task_dir, const std::string& name) {
+Behavior LearnTask(const std::string& task_dir, const std::string& name,
+                   TransferRepresentation transfer) {
   const Trajectory demo = LoadTrajectoryCsv(task_dir + "/demo.csv");
   const Scene scene = LoadScene(task_dir + "/scene.yaml");
-  return LearnBehavior(demo, scene, name);
+  return LearnBehavior(demo, scene, name, transfer);
 }
 
 std::string DescribeSegments(const LearnedDemonstration& learned, const Trajectory& demo) {

@@ -51,13 +51,15 @@ std::vector<ReferenceFrame> BuildReferenceFrames(const Scene& scene);
 LearnedDemonstration Learn(const Trajectory& demo, const Scene& scene,
                            const LearnOptions& options = {});
 
-/// Learn(...).behavior with default options and the given name.
-Behavior LearnBehavior(const Trajectory& demo, const Scene& scene, const std::string& name);
+/// Learn(...).behavior with default options, the given name and transfer representation.
+Behavior LearnBehavior(const Trajectory& demo, const Scene& scene, const std::string& name,
+                       TransferRepresentation transfer = TransferRepresentation::kProgress);
 
 /// Reads `<task_dir>/demo.csv` and `<task_dir>/scene.yaml` and learns a behavior named `name`
 /// (e.g. LearnTask(".../experiments/demos/pick_red", "pick_red")). Throws InputError on bad
 /// files (file and line/field named), std::invalid_argument when learning fails.
-Behavior LearnTask(const std::string& task_dir, const std::string& name);
+Behavior LearnTask(const std::string& task_dir, const std::string& name,
+                   TransferRepresentation transfer = TransferRepresentation::kProgress);
 
 /// One line per segment: index, sample range, kind, frame(s) and object ids.
 std::string DescribeSegments(const LearnedDemonstration& learned, const Trajectory& demo);
