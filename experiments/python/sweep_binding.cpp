@@ -12,9 +12,9 @@
 #include <optional>
 #include <string>
 
-#include "robosched/sweep/sweep.hpp"
 #include "robosched/sweep/results.hpp"
 #include "robosched/sweep/runner.hpp"
+#include "robosched/sweep/sweep.hpp"
 
 namespace py = pybind11;
 

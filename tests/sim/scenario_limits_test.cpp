@@ -10,8 +10,8 @@
 #include "robosched/behaviors/input_limits.hpp"
 #include "robosched/sim/scenario.hpp"
 #include "robosched/sim/sim_time.hpp"
-#include "support/test_support.hpp"
 #include "robosched/sweep/sweep.hpp"
+#include "support/test_support.hpp"
 
 namespace robosched {
 namespace {
