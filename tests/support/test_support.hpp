@@ -5,6 +5,7 @@
 /// same numbers; std::uniform_*_distribution is implementation-defined and not used).
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -33,6 +34,8 @@ class TempDir {
     for (char& c : name) {
       if (c == '/') c = '_';
     }
+    // The process id too: two checkouts testing on one machine must not share a directory.
+    name += "_" + std::to_string(::getpid());
     path_ = std::filesystem::temp_directory_path() / name;
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
