@@ -35,7 +35,8 @@ class TempDir {
       if (c == '/') c = '_';
     }
     // The process id too: two checkouts testing on one machine must not share a directory.
-    name += "_" + std::to_string(::getpid());
+    name += '_';
+    name += std::to_string(::getpid());
     path_ = std::filesystem::temp_directory_path() / name;
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
