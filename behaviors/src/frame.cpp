@@ -1,6 +1,7 @@
 #include "robosched/behaviors/frame.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace robosched {
 
@@ -26,6 +27,27 @@ Pose Frame::ToWorld(const Pose& local) const {
   return world;
 }
 
+namespace {
+
+/// y and z completing the unit x axis to a right-handed frame: z the unit vector orthogonal to
+/// x with the smallest angle to `up`; when x is parallel to `up`, the world x axis (or y)
+/// projected orthogonal to x.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> CompleteAxes(const Eigen::Vector3d& x_unit,
+                                                         const Eigen::Vector3d& up) {
+  const Eigen::Vector3d up_unit = up.normalized();
+  Eigen::Vector3d z = up_unit - up_unit.dot(x_unit) * x_unit;
+  if (z.norm() < 1e-9) {
+    Eigen::Vector3d ref = std::abs(x_unit.dot(Eigen::Vector3d::UnitX())) < 0.9
+                              ? Eigen::Vector3d::UnitX()
+                              : Eigen::Vector3d::UnitY();
+    z = ref - ref.dot(x_unit) * x_unit;
+  }
+  z.normalize();
+  return {z.cross(x_unit), z};
+}
+
+}  // namespace
+
 Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3d& o_s, double d_s,
                     const Eigen::Vector3d& up) {
   constexpr double kMinLength = 1e-6;
@@ -37,17 +59,7 @@ Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3
   Eigen::Vector3d x = p_cut_s - p_cut_p;
   if (x.dot(dir) < kMinLength) x = kMinLength * dir;  // overlapping hulls
   const Eigen::Vector3d x_unit = x.normalized();
-  const Eigen::Vector3d up_unit = up.normalized();
-  Eigen::Vector3d z = up_unit - up_unit.dot(x_unit) * x_unit;
-  if (z.norm() < 1e-9) {
-    // x parallel to gravity: take the world x axis (or y) projected orthogonal to x.
-    Eigen::Vector3d ref = std::abs(x_unit.dot(Eigen::Vector3d::UnitX())) < 0.9
-                              ? Eigen::Vector3d::UnitX()
-                              : Eigen::Vector3d::UnitY();
-    z = ref - ref.dot(x_unit) * x_unit;
-  }
-  z.normalize();
-  const Eigen::Vector3d y = z.cross(x_unit);
+  const auto [y, z] = CompleteAxes(x_unit, up);
   Frame f;
   f.origin = p_cut_p;
   f.axes.col(0) = x;
@@ -70,16 +82,7 @@ Frame ProgressFrame(const Eigen::Vector3d& exit, const Eigen::Vector3d& entry,
     if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
   }
   const Eigen::Vector3d x_unit = x.normalized();
-  const Eigen::Vector3d up_unit = up.normalized();
-  Eigen::Vector3d z = up_unit - up_unit.dot(x_unit) * x_unit;
-  if (z.norm() < 1e-9) {
-    Eigen::Vector3d ref = std::abs(x_unit.dot(Eigen::Vector3d::UnitX())) < 0.9
-                              ? Eigen::Vector3d::UnitX()
-                              : Eigen::Vector3d::UnitY();
-    z = ref - ref.dot(x_unit) * x_unit;
-  }
-  z.normalize();
-  const Eigen::Vector3d y = z.cross(x_unit);
+  const auto [y, z] = CompleteAxes(x_unit, up);
   Frame f;
   f.origin = exit;
   f.axes.col(0) = x_unit;

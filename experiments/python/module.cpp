@@ -89,25 +89,10 @@ std::string Validate(const std::string& scenario, const std::optional<std::strin
   args.policy.scheduler = scheduler;
   if (QuantumArg(quantum_s) != 0.0) args.policy.quantum = quantum_s;
   for (const std::string& text : obstacles) {
-    // "x,y,z,sx,sy,sz" as --add-obstacle takes it; MakeObstacle checks the count and sizes.
-    std::vector<double> values;
-    std::size_t start = 0;
-    while (start <= text.size()) {
-      const std::size_t comma = std::min(text.find(',', start), text.size());
-      const std::string item = text.substr(start, comma - start);
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(item, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != item.size() || !std::isfinite(v))
-        throw CLI::ValidationError("--add-obstacle",
-                                   fmt::format("expected numbers x,y,z,sx,sy,sz, got '{}'", text));
-      values.push_back(v);
-      start = comma + 1;
-    }
+    // "x,y,z,sx,sy,sz" as --add-obstacle takes it: the numbers here, their count and the sizes
+    // in MakeObstacle, with the command line's messages.
+    const auto count = static_cast<std::size_t>(std::count(text.begin(), text.end(), ',')) + 1;
+    std::vector<double> values = cli::ParseNumbers(text, count, "--add-obstacle");
     cli::MakeObstacle(values, args.obstacles.size());
     args.obstacles.push_back(std::move(values));
   }
@@ -150,27 +135,6 @@ LearnedBehavior Learn(const std::string& demo, const std::string& scene,
   return {opt.name, SaveBehavior(learned.behavior)};
 }
 
-std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  ss.imbue(std::locale::classic());
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::istringstream in(item);
-    in.imbue(std::locale::classic());
-    double d = 0.0;
-    in >> d;
-    if (in.fail() || !(in >> std::ws).eof() || !std::isfinite(d))
-      throw std::invalid_argument(fmt::format("{}: '{}' is not a finite number", what, item));
-    v.push_back(d);
-  }
-  if (v.size() != n) {
-    throw std::invalid_argument(
-        fmt::format("{}: expected {} comma-separated numbers, got '{}'", what, n, text));
-  }
-  return v;
-}
-
 /// `robosched generalize`: the reproduced trajectory as its CSV text.
 std::string Generalize(const std::string& behavior_yaml, const std::string& source,
                        const std::string& scene_path, const std::vector<std::string>& shifts,
@@ -188,11 +152,11 @@ std::string Generalize(const std::string& behavior_yaml, const std::string& sour
     if (eq == std::string::npos || eq == 0)
       throw std::invalid_argument(fmt::format("--shift '{}': expected ID=dx,dy,dz,dyaw_deg", s));
     const std::string id = s.substr(0, eq);
-    const auto v = ParseNumbers(s.substr(eq + 1), 4, fmt::format("--shift {}", id));
+    const auto v = cli::ParseNumbers(s.substr(eq + 1), 4, fmt::format("--shift {}", id));
     scene = learning::ShiftObject(scene, id, {v[0], v[1], v[2]}, v[3] * kDegToRad);
   }
   if (transform) {
-    const auto v = ParseNumbers(*transform, 4, "--transform-scene");
+    const auto v = cli::ParseNumbers(*transform, 4, "--transform-scene");
     scene = learning::TransformScene(scene, {v[0], v[1], v[2]}, v[3] * kDegToRad);
   }
   learning::GeneralizeOptions opt;

@@ -4,6 +4,9 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <locale>
+#include <sstream>
+#include <stdexcept>
 
 #include "plot_script.hpp"
 #include "robosched/behaviors/json_text.hpp"
@@ -201,6 +204,28 @@ Schedule LoadSchedule(const ScheduleArgs& args) {
                                                  HomeJoints(sc, *s.robot));
   }
   return s;
+}
+
+std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  ss.imbue(std::locale::classic());
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::istringstream in(item);
+    in.imbue(std::locale::classic());
+    double d = 0.0;
+    in >> d;
+    if (in.fail() || !(in >> std::ws).eof() || !std::isfinite(d)) {
+      throw std::invalid_argument(fmt::format("{}: '{}' is not a finite number", what, item));
+    }
+    v.push_back(d);
+  }
+  if (v.size() != n) {
+    throw std::invalid_argument(
+        fmt::format("{}: expected {} comma-separated numbers, got '{}'", what, n, text));
+  }
+  return v;
 }
 
 }  // namespace robosched::cli

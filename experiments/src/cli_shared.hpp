@@ -45,6 +45,10 @@ void ApplyPolicyOptions(const PolicyArgs& args, Scenario& scenario);
 /// or sizes that are not > 0.
 WorkcellBox MakeObstacle(const std::vector<double>& values, std::size_t index);
 
+/// Exactly `n` comma-separated finite numbers (C locale). Throws std::invalid_argument naming
+/// `what` otherwise.
+std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const std::string& what);
+
 /// What `validate` and `execute` take to set up a schedule on the robot model.
 struct ScheduleArgs {
   std::string scenario, robot;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_shared.hpp"
 #include "commands.hpp"
 #include "plot_script.hpp"
 #include "robosched/behaviors/behavior_io.hpp"
@@ -28,28 +29,6 @@ namespace fs = std::filesystem;
 using namespace robosched::learning;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-
-std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  ss.imbue(std::locale::classic());
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::istringstream in(item);
-    in.imbue(std::locale::classic());
-    double d = 0.0;
-    in >> d;
-    if (in.fail() || !(in >> std::ws).eof() || !std::isfinite(d)) {
-      throw std::invalid_argument(fmt::format("{}: '{}' is not a finite number", what, item));
-    }
-    v.push_back(d);
-  }
-  if (v.size() != n) {
-    throw std::invalid_argument(
-        fmt::format("{}: expected {} comma-separated numbers, got '{}'", what, n, text));
-  }
-  return v;
-}
 
 /// Runs experiments/plot_segments.py; throws with a clear message when the plot cannot be made.
 void RunPlot(const std::vector<std::string>& args, const std::string& png) {
