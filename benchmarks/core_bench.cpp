@@ -2,8 +2,7 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
-#include <random>
-
+#include "robosched/common/random.hpp"
 #include "robosched/scheduler/kernel.hpp"
 #include "robosched/scheduler/policy.hpp"
 #include "robosched/sim/event_queue.hpp"
@@ -74,9 +73,9 @@ void BM_EventEngine(benchmark::State& state) {
   const auto pending = static_cast<std::size_t>(state.range(0));
   EventQueue<std::uint32_t> q;
   q.Reserve(pending + 1);
-  std::mt19937_64 rng(42);
+  Random rng(42);
   for (std::size_t i = 0; i < pending; ++i)
-    q.Push(SimTime::Nanoseconds(static_cast<std::int64_t>(rng() % 1000000)), 0);
+    q.Push(SimTime::Nanoseconds(static_cast<std::int64_t>(rng.BelowByModulo(1000000))), 0);
   std::uint64_t x = 88172645463325252ULL;
   for (auto _ : state) {
     auto e = q.Pop();

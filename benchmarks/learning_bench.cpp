@@ -7,6 +7,7 @@
 #include "robosched/behaviors/learning/generalization.hpp"
 #include "robosched/behaviors/learning/learner.hpp"
 #include "robosched/behaviors/learning/segmentation.hpp"
+#include "robosched/common/random.hpp"
 
 namespace {
 
@@ -20,7 +21,7 @@ struct Problem {
 };
 
 Problem MakeProblem(std::size_t n, std::size_t m) {
-  PortableRandom rng(11);
+  Random rng(11);
   Problem p;
   for (std::size_t i = 0; i < m; ++i) {
     ReferenceFrame f;

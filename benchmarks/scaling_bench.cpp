@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "robosched/common/random.hpp"
 #include "robosched/scheduler/policy.hpp"
 #include "robosched/sim/scenario.hpp"
 #include "robosched/sim/simulator.hpp"
@@ -20,24 +21,18 @@ namespace robosched {
 namespace {
 
 // The workload: Poisson arrivals with a 6 s mean gap, bursts uniform in 0.5-10.5 s, on a
-// millisecond grid (exact in the integer clock); splitmix64 with portable transforms.
+// millisecond grid (exact in the integer clock); SplitMixRandom (robosched/common/random.hpp).
 struct Job {
   std::int64_t arrival_ms, burst_ms;
 };
 
-std::uint64_t SplitMix(std::uint64_t& s) {
-  std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 std::vector<Job> Workload(int n, std::uint64_t seed) {
   std::vector<Job> jobs;
   std::int64_t t = 0;
+  SplitMixRandom rng(seed);
   for (int i = 0; i < n; ++i) {
-    const double u = static_cast<double>(SplitMix(seed) >> 11) * 0x1.0p-53;
-    jobs.push_back({t, 500 + static_cast<std::int64_t>(SplitMix(seed) % 10001)});
+    const double u = rng.Uniform01();
+    jobs.push_back({t, 500 + static_cast<std::int64_t>(rng.BelowByModulo(10001))});
     t += static_cast<std::int64_t>(std::llround(-std::log1p(-u) * 6000.0));
   }
   return jobs;

@@ -6,4 +6,4 @@ robosched_add_test(collision_test
           ${CMAKE_CURRENT_LIST_DIR}/planning/collision_shape_bounds_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/planning/collision_world_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/planning/joint_planner_test.cpp
-  LIBS robosched::planning)
+  LIBS robosched::planning robosched::behaviors)

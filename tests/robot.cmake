@@ -4,7 +4,7 @@ robosched_add_test(robot_model_tests
     ${CMAKE_CURRENT_LIST_DIR}/planning/robot_model_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/planning/inverse_kinematics_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/planning/mesh_io_test.cpp
-  LIBS robosched::planning
+  LIBS robosched::planning robosched::behaviors
 )
 
 # The robot command, driven through the robosched executable.

@@ -7,10 +7,10 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "robosched/common/random.hpp"
 #include "robosched/planning/collision_scene.hpp"
 #include "robosched/planning/joint_planner.hpp"
 
@@ -58,10 +58,8 @@ CollisionScene Workcell(int objects, Broadphase broadphase = CollisionSceneOptio
 
 /// Configurations spread over the workspace above the table (seeded, portable transform).
 std::vector<Eigen::VectorXd> Configurations(int n) {
-  std::mt19937_64 rng(42);
-  const auto uniform = [&rng](double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  };
+  Random rng(42);
+  const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
   std::vector<Eigen::VectorXd> qs;
   for (int i = 0; i < n; ++i) {
     Eigen::VectorXd q = AboveTable(uniform(-1.5, 1.5));

@@ -3,10 +3,10 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "robosched/common/random.hpp"
 #include "robosched/planning/robot_model.hpp"
 
 namespace {
@@ -23,13 +23,12 @@ const RobotModel& Lwr() {
 /// 1024 seeded configurations within the limits (53-bit uniform, portable).
 std::vector<Eigen::VectorXd> Configurations() {
   const RobotModel& r = Lwr();
-  std::mt19937_64 rng(7);
+  robosched::Random rng(7);
   std::vector<Eigen::VectorXd> qs;
   for (int i = 0; i < 1024; ++i) {
     Eigen::VectorXd q(r.dof());
     for (int k = 0; k < r.dof(); ++k) {
-      const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-      q[k] = r.lower_limits()[k] + (r.upper_limits()[k] - r.lower_limits()[k]) * u;
+      q[k] = r.lower_limits()[k] + (r.upper_limits()[k] - r.lower_limits()[k]) * rng.Uniform01();
     }
     qs.push_back(q);
   }

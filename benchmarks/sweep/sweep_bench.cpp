@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "robosched/common/random.hpp"
 #include "robosched/sweep/results.hpp"
 #include "robosched/sweep/runner.hpp"
 #include "robosched/sweep/sweep.hpp"

@@ -10,10 +10,10 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <random>
 #include <stdexcept>
 #include <thread>
 
+#include "robosched/common/random.hpp"
 #include "robosched/drivers/protocol.hpp"
 
 namespace robosched::drivers {
@@ -58,13 +58,12 @@ FaultSpec ParseFault(const std::string& text) {
 std::vector<FaultSpec> RandomFaults(std::uint64_t seed, int count, std::int64_t horizon_ns) {
   static constexpr FaultKind kKinds[] = {FaultKind::kDisconnect, FaultKind::kTimeout,
                                          FaultKind::kMotion, FaultKind::kGrasp, FaultKind::kEStop};
-  std::mt19937_64 rng(seed);
+  Random rng(seed);
   std::vector<FaultSpec> out;
   for (int i = 0; i < count; ++i) {
     FaultSpec f;
-    f.kind = kKinds[rng() % 5];
-    // 53 random bits -> [0, 1): exact in a double, the same everywhere.
-    const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    f.kind = kKinds[rng.BelowByModulo(5)];
+    const double u = rng.Uniform01();
     f.at_ns =
         static_cast<std::int64_t>(u * static_cast<double>(std::max<std::int64_t>(horizon_ns, 1)));
     out.push_back(f);

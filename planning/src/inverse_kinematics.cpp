@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <stdexcept>
 
+#include "robosched/common/random.hpp"
 #include "robosched/planning/robot_model.hpp"
 
 namespace robosched::planning {
@@ -168,9 +168,6 @@ struct Solver {
   }
 };
 
-/// Uniform double in [0, 1) from 53 random bits (portable, unlike std::uniform_real_distribution).
-double Unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
 double Score(const IkResult& r) {
   return r.position_error_m * r.position_error_m +
          r.orientation_error_rad * r.orientation_error_rad;
@@ -227,7 +224,7 @@ IkResult SolveImpl(const RobotModel& robot, const Eigen::Isometry3d& target,
   Solver solver(robot, options);
   IkResult best = solver.Run(target, seed, true);
   if (best.ok) return best;
-  std::mt19937_64 rng(0x5eed1c0ffeeULL);
+  Random rng(0x5eed1c0ffeeULL);
   for (int k = 0; k < restarts; ++k) {
     Eigen::VectorXd start = solver.posture;
     if (k > 0) {
@@ -236,7 +233,7 @@ IkResult SolveImpl(const RobotModel& robot, const Eigen::Isometry3d& target,
             solver.bounded[static_cast<std::size_t>(i)] ? solver.lower[i] : -std::numbers::pi;
         const double hi =
             solver.bounded[static_cast<std::size_t>(i)] ? solver.upper[i] : std::numbers::pi;
-        start[i] = lo + (hi - lo) * (0.1 + 0.8 * Unit(rng));
+        start[i] = lo + (hi - lo) * (0.1 + 0.8 * rng.Uniform01());
       }
     }
     IkResult r = solver.Run(target, start, true);

@@ -6,6 +6,7 @@
 #include "robosched/behaviors/learning/demo_generator.hpp"
 #include "robosched/behaviors/learning/learner.hpp"
 #include "robosched/behaviors/learning/segmentation.hpp"
+#include "robosched/common/random.hpp"
 
 namespace robosched::learning {
 namespace {
@@ -30,7 +31,7 @@ void ExpectEqualsReference(const std::vector<ReferenceFrame>& frames, const Samp
 // Random samples around frames, with exact ties planted: samples on frame origins, samples
 // equidistant to two frames, and a duplicated frame.
 TEST(LearningSegmentation, OptimizedEqualsScalarReferenceExactly) {
-  PortableRandom rng(7);
+  Random rng(7);
   std::vector<ReferenceFrame> frames;
   for (int i = 0; i < 10; ++i) {
     ReferenceFrame f;
@@ -184,9 +185,6 @@ TEST(LearningGenerator, SeededAndPortable) {
   for (std::size_t j = 0; j < a.size(); ++j)
     EXPECT_EQ(a.samples[j].pose.position, b.samples[j].pose.position);
   EXPECT_NE(a.samples[10].pose.position, c.samples[10].pose.position);
-  // Our own transforms: fixed values for a fixed seed, whatever the standard library.
-  PortableRandom r(1);
-  EXPECT_EQ(r.Uniform(), static_cast<double>(std::mt19937_64(1)() >> 11) * 0x1.0p-53);
   // Gripper closes once and opens once; starts at home, ends with the detach above the bin.
   int closes = 0, opens = 0;
   for (std::size_t j = 1; j < a.size(); ++j) {

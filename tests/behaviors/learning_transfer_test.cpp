@@ -13,7 +13,7 @@
 #include "robosched/behaviors/learning/demo_generator.hpp"
 #include "robosched/behaviors/learning/generalization.hpp"
 #include "robosched/behaviors/learning/learner.hpp"
-#include "support/rng.hpp"
+#include "robosched/common/random.hpp"
 
 namespace robosched::learning {
 namespace {
@@ -171,18 +171,18 @@ Outcome Check(const Trajectory& demo, const Scene& scene, const Scene& moved,
 // the cube moved up to 40 cm in any direction and turned by any yaw (scenes where the moved
 // hulls would overlap are redrawn).
 TEST(LearningTransfer, ProgressTransferHoldsOnRandomScenes) {
-  robosched::testing::Rng rng(17);
+  robosched::Random rng(17);
   int paper_failures = 0, checked = 0;
   for (int i = 0; i < 60; ++i) {
     SCOPED_TRACE(i);
     const double gap = rng.Uniform(0.0, 0.5);
     const Scene scene = PickPlaceScene(gap, rng.Uniform(-std::numbers::pi, std::numbers::pi),
                                        rng.Uniform(-std::numbers::pi, std::numbers::pi));
-    DemoTask task{"pick", scene, "cube", "bin", static_cast<TransferShape>(rng.Int(0, 2))};
+    DemoTask task{"pick", scene, "cube", "bin", static_cast<TransferShape>(rng.UniformInt(0, 2))};
     const Trajectory demo = GenerateDemo(task, DemoParams{}, 1000 + static_cast<std::uint64_t>(i));
     Scene moved;
     do {
-      const double r = 0.4 * std::sqrt(rng.Unit()),
+      const double r = 0.4 * std::sqrt(rng.Uniform01()),
                    a = rng.Uniform(-std::numbers::pi, std::numbers::pi);
       moved = ShiftObject(scene, "cube", {r * std::cos(a), r * std::sin(a), 0.0},
                           rng.Uniform(-std::numbers::pi, std::numbers::pi));

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "executor/gripper_steps.hpp"
+#include "robosched/common/random.hpp"
 #include "robosched/drivers/fake_robot.hpp"
 #include "robosched/drivers/open_driver.hpp"
 #include "robosched/scheduler/policy.hpp"
@@ -146,7 +147,7 @@ struct FaultCase {
 // to two processes, and every gripper step is done exactly once on the robot.
 TEST(FakeRobotRun, FaultsAtRandomPointsAreRecovered) {
   const Scenario sc = Paper();
-  testing::Rng rng(20261214);
+  Random rng(20261214);
   std::vector<FaultCase> cases;
   for (FaultKind k : {FaultKind::kDisconnect, FaultKind::kTimeout, FaultKind::kMotion,
                       FaultKind::kGrasp, FaultKind::kEStop}) {

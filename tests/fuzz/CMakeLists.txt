@@ -13,13 +13,15 @@ add_library(robosched_fuzz_targets STATIC
 target_include_directories(robosched_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(robosched_fuzz_targets PRIVATE
   ROBOSCHED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# targets.hpp needs no robosched header: the libraries stay PRIVATE.
 target_link_libraries(robosched_fuzz_targets
-  PUBLIC robosched::sim_executor robosched::planning robosched::drivers
-  PRIVATE robosched_options)
+  PRIVATE robosched::sim_executor robosched::planning robosched::drivers robosched_options)
 
-# The seeded mutation loop: the same targets without libFuzzer, for a compiler without it.
+# The seeded mutation loop: the same targets without libFuzzer, for a compiler without it (its
+# generator is robosched::SplitMixRandom).
 add_executable(robosched_fuzz_mutate mutation_driver.cpp)
-target_link_libraries(robosched_fuzz_mutate PRIVATE robosched_fuzz_targets robosched_options)
+target_link_libraries(robosched_fuzz_mutate
+  PRIVATE robosched_fuzz_targets robosched::behaviors robosched_options)
 
 if(ROBOSCHED_FUZZ)
   foreach(target_entry scenario:FuzzScenarioYaml behavior:FuzzBehaviorYaml demo_csv:FuzzDemoCsv

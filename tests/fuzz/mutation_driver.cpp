@@ -1,6 +1,7 @@
 // The seeded mutation loop: `./robosched fuzz` uses it when no clang with libFuzzer is found.
 // It runs one target on mutations of its corpus for a bounded time, with a portable seeded
-// generator (splitmix64), so the same seed tries the same inputs in the same order.
+// generator (robosched::SplitMixRandom: the splitmix64 sequence, choices by Next() % n), so the
+// same seed tries the same inputs in the same order.
 //
 //   robosched_fuzz_mutate TARGET SECONDS SEED FINDINGS_DIR CORPUS_DIR...
 //
@@ -25,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "robosched/common/random.hpp"
 #include "targets.hpp"
 
 namespace {
@@ -33,23 +35,6 @@ namespace fs = std::filesystem;
 using robosched::fuzz::Target;
 
 constexpr unsigned kHangSeconds = 10;
-
-/// splitmix64: portable, the same sequence on every platform.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t Next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, n) for n >= 1 (modulo bias is irrelevant here, and portable).
-  std::size_t Below(std::size_t n) { return static_cast<std::size_t>(Next() % n); }
-
- private:
-  std::uint64_t state_;
-};
 
 // Tokens the text formats are made of; inserting them reaches deeper than random bytes.
 const char* const kTokens[] = {
@@ -91,40 +76,40 @@ const char* const kTokens[] = {
 };
 
 std::string Mutate(const std::string& input, const std::vector<std::string>& corpus,
-                   std::size_t max_len, SplitMix64& rng) {
+                   std::size_t max_len, robosched::SplitMixRandom& rng) {
   std::string s = input;
-  const std::size_t rounds = 1 + rng.Below(4);
+  const std::size_t rounds = 1 + rng.BelowByModulo(4);
   for (std::size_t r = 0; r < rounds; ++r) {
-    const std::size_t pos = s.empty() ? 0 : rng.Below(s.size() + 1);
-    switch (rng.Below(7)) {
+    const std::size_t pos = s.empty() ? 0 : rng.BelowByModulo(s.size() + 1);
+    switch (rng.BelowByModulo(7)) {
       case 0:  // flip a bit
-        if (!s.empty()) s[pos % s.size()] ^= static_cast<char>(1u << rng.Below(8));
+        if (!s.empty()) s[pos % s.size()] ^= static_cast<char>(1u << rng.BelowByModulo(8));
         break;
       case 1:  // a random byte
-        s.insert(pos, 1, static_cast<char>(rng.Below(256)));
+        s.insert(pos, 1, static_cast<char>(rng.BelowByModulo(256)));
         break;
       case 2:  // erase a run
-        if (!s.empty()) s.erase(pos % s.size(), 1 + rng.Below(16));
+        if (!s.empty()) s.erase(pos % s.size(), 1 + rng.BelowByModulo(16));
         break;
       case 3:  // a token
-        s.insert(pos, kTokens[rng.Below(sizeof(kTokens) / sizeof(kTokens[0]))]);
+        s.insert(pos, kTokens[rng.BelowByModulo(sizeof(kTokens) / sizeof(kTokens[0]))]);
         break;
       case 4: {  // duplicate a run (nesting, repetition)
         if (s.empty()) break;
-        const std::size_t from = rng.Below(s.size());
-        const std::string run = s.substr(from, 1 + rng.Below(64));
-        for (std::size_t k = 1 + rng.Below(8); k > 0; --k) s.insert(pos, run);
+        const std::size_t from = rng.BelowByModulo(s.size());
+        const std::string run = s.substr(from, 1 + rng.BelowByModulo(64));
+        for (std::size_t k = 1 + rng.BelowByModulo(8); k > 0; --k) s.insert(pos, run);
         break;
       }
       case 5: {  // splice in a piece of another corpus input
-        const std::string& other = corpus[rng.Below(corpus.size())];
+        const std::string& other = corpus[rng.BelowByModulo(corpus.size())];
         if (other.empty()) break;
-        const std::size_t from = rng.Below(other.size());
-        s.insert(pos, other.substr(from, 1 + rng.Below(256)));
+        const std::size_t from = rng.BelowByModulo(other.size());
+        s.insert(pos, other.substr(from, 1 + rng.BelowByModulo(256)));
         break;
       }
       default:  // overwrite a digit
-        if (!s.empty()) s[pos % s.size()] = static_cast<char>('0' + rng.Below(10));
+        if (!s.empty()) s[pos % s.size()] = static_cast<char>('0' + rng.BelowByModulo(10));
         break;
     }
   }
@@ -210,15 +195,15 @@ int main(int argc, char** argv) {
   for (int s : {SIGSEGV, SIGABRT, SIGBUS, SIGFPE, SIGILL}) std::signal(s, OnCrash);
   std::signal(SIGALRM, OnHang);
 
-  SplitMix64 rng(seed);
+  robosched::SplitMixRandom rng(seed);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
   std::uint64_t execs = 0, found = 0;
   std::size_t next = 0;
   while (std::chrono::steady_clock::now() < deadline) {
     // Every corpus input once as it is, then mutations of randomly chosen ones.
-    g_current = next < corpus.size()
-                    ? corpus[next++]
-                    : Mutate(corpus[rng.Below(corpus.size())], corpus, target->max_len, rng);
+    g_current = next < corpus.size() ? corpus[next++]
+                                     : Mutate(corpus[rng.BelowByModulo(corpus.size())], corpus,
+                                              target->max_len, rng);
     ::alarm(kHangSeconds);
     try {
       target->run(g_current);

@@ -8,7 +8,6 @@
 
 #include "planning_fixture.hpp"
 #include "robosched/planning/allowed_collision_matrix.hpp"
-#include "support/rng.hpp"
 
 namespace robosched::planning {
 namespace {

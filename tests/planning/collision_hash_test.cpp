@@ -2,7 +2,6 @@
 
 #include "planning_fixture.hpp"
 #include "robosched/planning/collision_scene.hpp"
-#include "support/rng.hpp"
 
 namespace robosched::planning {
 namespace {

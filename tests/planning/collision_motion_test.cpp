@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "planning_fixture.hpp"
+#include "robosched/common/random.hpp"
 #include "robosched/planning/collision_scene.hpp"
-#include "support/rng.hpp"
 
 namespace robosched::planning {
 namespace {
@@ -57,7 +57,7 @@ TEST(ContinuousCheckTest, FreeMotionIsFreeAtEveryDenseSample) {
   // The continuous check says free => dense discrete samples are free too (random motions).
   CollisionScene scene = TableScene();
   scene.AddObstacle("box", BoxShape(Eigen::Vector3d(0.15, 0.15, 0.3), At(0.5, 0.0, 0.15)));
-  robosched::testing::Rng rng(7);
+  robosched::Random rng(7);
   const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
   int free_motions = 0, colliding = 0;
   for (int trial = 0; trial < 60; ++trial) {
@@ -87,7 +87,7 @@ TEST(ContinuousCheckTest, ContinuousCheckNearCylindersIsExactOnDenseSamples) {
   scene.AddObstacle("post", CylinderShape(0.03, 0.5, At(0.45, 0.0, 0.25)));
   scene.AddObstacle("ball", SphereShape(0.06, At(0.3, 0.3, 0.35)));
   scene.AddObstacle("crate", BoxShape(Eigen::Vector3d(0.1, 0.1, 0.1), At(0.35, -0.35, 0.05)));
-  robosched::testing::Rng rng(3);
+  robosched::Random rng(3);
   const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
   int free_motions = 0, colliding = 0;
   for (int trial = 0; trial < 60; ++trial) {
@@ -117,7 +117,7 @@ TEST(ContinuousCheckTest, MotionBoundBoundsHowFarTheRobotMoves) {
   // MotionBound on a segment; checked on the TCP and every link origin at dense samples.
   CollisionScene scene(DefaultRobot());
   const RobotModel& robot = scene.robot();
-  robosched::testing::Rng rng(9);
+  robosched::Random rng(9);
   for (int trial = 0; trial < 40; ++trial) {
     Eigen::VectorXd a = AboveTable(rng.Uniform(-2.0, 2.0)), b = AboveTable(rng.Uniform(-2.0, 2.0));
     for (int j = 1; j < 7; ++j) {

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "planning_fixture.hpp"
+#include "robosched/common/random.hpp"
 #include "robosched/planning/shape_distance.hpp"
-#include "support/rng.hpp"
 
 namespace robosched::planning {
 namespace {
@@ -82,7 +82,7 @@ TEST(CollisionShapeBoundsTest, MeshesCountAsTheirBoundingBox) {
 TEST(CollisionShapeBoundsTest, AnalyticDistanceBoundNeverExceedsTheExactDistance) {
   // The continuous check's cheap bound (capsules, oriented boxes, segment-box) against FCL's
   // exact distance, for random boxes, cylinders and spheres in random poses.
-  robosched::testing::Rng rng(11);
+  robosched::Random rng(11);
   const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
   const auto random_shape = [&]() {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "planning_fixture.hpp"
+#include "robosched/common/random.hpp"
 #include "robosched/planning/collision_scene.hpp"
-#include "support/rng.hpp"
 
 namespace robosched::planning {
 namespace {
@@ -213,7 +213,7 @@ TEST(CollisionWorldTest, EveryBroadphaseManagerReportsTheSameContacts) {
                                          Broadphase::kDynamicAabbTreeArray,
                                          Broadphase::kSweepAndPrune, Broadphase::kIntervalTree};
   const CollisionScene reference = Cluttered(Broadphase::kBruteForce);
-  robosched::testing::Rng rng(5);
+  robosched::Random rng(5);
   std::vector<Eigen::VectorXd> qs;
   for (int i = 0; i < 300; ++i) {
     Eigen::VectorXd q = AboveTable(rng.Uniform(-2.5, 2.5));

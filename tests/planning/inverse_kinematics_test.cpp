@@ -8,8 +8,8 @@
 #include <numbers>
 #include <string>
 
+#include "robosched/common/random.hpp"
 #include "robosched/planning/robot_model.hpp"
-#include "support/rng.hpp"
 
 namespace robosched::planning {
 namespace {
@@ -22,12 +22,11 @@ const RobotModel& Lwr() {
   return robot;
 }
 
-Eigen::VectorXd RandomConfiguration(const RobotModel& r, robosched::testing::Rng& rng,
-                                    double margin) {
+Eigen::VectorXd RandomConfiguration(const RobotModel& r, robosched::Random& rng, double margin) {
   Eigen::VectorXd q(r.dof());
   for (int k = 0; k < r.dof(); ++k) {
     const double lo = r.lower_limits()[k] + margin, hi = r.upper_limits()[k] - margin;
-    q[k] = lo + (hi - lo) * rng.Unit();
+    q[k] = lo + (hi - lo) * rng.Uniform01();
   }
   return q;
 }
@@ -53,14 +52,14 @@ Eigen::VectorXd Ready() {
 
 TEST(InverseKinematics, RoundTripsFromPerturbedSeeds) {
   const RobotModel& r = Lwr();
-  robosched::testing::Rng rng(20261213);
+  robosched::Random rng(20261213);
   int solved = 0;
   constexpr int kSamples = 300;
   for (int i = 0; i < kSamples; ++i) {
     const Eigen::VectorXd q = RandomConfiguration(r, rng, 0.05);
     const Eigen::Isometry3d target = r.TcpPose(q);
     Eigen::VectorXd seed = q;
-    for (int k = 0; k < 7; ++k) seed[k] += 0.3 * (2.0 * rng.Unit() - 1.0);
+    for (int k = 0; k < 7; ++k) seed[k] += 0.3 * (2.0 * rng.Uniform01() - 1.0);
     const IkResult res = SolveIk(r, target, seed);
     ASSERT_TRUE(res.ok) << "sample " << i << ": " << res.message;
     EXPECT_TRUE(res.message.empty());

@@ -9,17 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "robosched/common/random.hpp"
 #include "robosched/scheduler/kernel.hpp"
 #include "support/reference_kernel.hpp"
 #include "support/resource_builders.hpp"
-#include "support/rng.hpp"
 
 namespace robosched {
 namespace {
 
 using testing::Cond;
 using testing::Object;
-using testing::Rng;
 using testing::Robot;
 
 const char* const kColors[] = {"red", "blue", "green"};
@@ -32,9 +31,9 @@ Resource Job(const std::string& id) {
   return r;
 }
 
-Resource Cube(Rng& rng, int n) {
-  Resource r = Object(fmt::format("cube{}", n), "cube", kColors[rng.Int(0, 2)]);
-  r.features["mass"] = static_cast<double>(rng.Int(1, 3));
+Resource Cube(Random& rng, int n) {
+  Resource r = Object(fmt::format("cube{}", n), "cube", kColors[rng.UniformInt(0, 2)]);
+  r.features["mass"] = static_cast<double>(rng.UniformInt(1, 3));
   return r;
 }
 
@@ -60,7 +59,7 @@ Behavior JobBehavior(const std::string& id) {
 // a set of colours), optionally a second part that overlaps the first (bipartite matching),
 // optionally requiring another behavior to have been applied first; a second transition
 // carrying the part to a bin with the arm and the gripper, or an alternative transition.
-Behavior PickBehavior(Rng& rng, const std::string& name, const std::string& before) {
+Behavior PickBehavior(Random& rng, const std::string& name, const std::string& before) {
   BehaviorBuilder b(name);
   const auto s0 = b.AddState("start");
   const auto s1 = b.AddState("carried");
@@ -68,27 +67,28 @@ Behavior PickBehavior(Rng& rng, const std::string& name, const std::string& befo
   b.SetInitial(s0);
   auto part_condition = [&](const std::string& ref) {
     Condition c = Cond("cube", "", ref);
-    switch (rng.Int(0, 3)) {
+    switch (rng.UniformInt(0, 3)) {
       case 0:
         break;
       case 1:
-        c = Cond("cube", kColors[rng.Int(0, 2)], ref);
+        c = Cond("cube", kColors[rng.UniformInt(0, 2)], ref);
         break;
       case 2:
         c.features.push_back({"mass",
                               FeatureRequirement::Op::kRange,
                               0.0,
                               1.0,
-                              static_cast<double>(rng.Int(1, 3)),
+                              static_cast<double>(rng.UniformInt(1, 3)),
                               {}});
         break;
       default:
-        c.features.push_back({"color",
-                              FeatureRequirement::Op::kOneOf,
-                              0.0,
-                              0,
-                              0,
-                              {std::string(kColors[0]), std::string(kColors[rng.Int(1, 2)])}});
+        c.features.push_back(
+            {"color",
+             FeatureRequirement::Op::kOneOf,
+             0.0,
+             0,
+             0,
+             {std::string(kColors[0]), std::string(kColors[rng.UniformInt(1, 2)])}});
     }
     c.applied = {{name, 0, 0}};
     if (!before.empty() && rng.Chance(0.3)) c.applied.push_back({before, 1, std::nullopt});
@@ -116,7 +116,7 @@ Behavior PickBehavior(Rng& rng, const std::string& name, const std::string& befo
     Transition alt = t0;
     // Two unbound cube conditions whose candidates overlap: decided by bipartite matching.
     alt.conditions = {t0.conditions[0], Cond("arm", "", "arm"), Cond("cube"),
-                      Cond("cube", kColors[rng.Int(0, 2)])};
+                      Cond("cube", kColors[rng.UniformInt(0, 2)])};
     b.AddTransition(alt);
   }
   b.AddTransition(t1);
@@ -129,10 +129,10 @@ struct World {
   std::vector<Resource> initial;
 };
 
-World RandomWorld(Rng& rng, int& next_object) {
+World RandomWorld(Random& rng, int& next_object) {
   World w;
-  const int n_jobs = rng.Int(0, 4);
-  const int n_picks = rng.Int(n_jobs == 0 ? 1 : 0, 4);
+  const int n_jobs = rng.UniformInt(0, 4);
+  const int n_picks = rng.UniformInt(n_jobs == 0 ? 1 : 0, 4);
   for (int j = 0; j < n_jobs; ++j)
     w.behaviors.push_back(std::make_unique<Behavior>(JobBehavior(fmt::format("J{}", j))));
   for (int p = 0; p < n_picks; ++p) {
@@ -141,14 +141,14 @@ World RandomWorld(Rng& rng, int& next_object) {
         std::make_unique<Behavior>(PickBehavior(rng, fmt::format("pick{}", p), before)));
   }
   for (const auto& b : w.behaviors) {
-    const int limit = rng.Chance(0.5) ? -1 : rng.Int(1, 2);
-    w.entries.push_back({b.get(), rng.Int(0, 3), limit});
+    const int limit = rng.Chance(0.5) ? -1 : rng.UniformInt(1, 2);
+    w.entries.push_back({b.get(), rng.UniformInt(0, 3), limit});
   }
   w.initial = {Robot("arm"), Robot("gripper"), Object("bin", "bin", "grey"),
                Object("bin2", "bin", rng.Chance(0.5) ? "grey" : "white")};
   for (int j = 0; j < n_jobs; ++j)
     if (rng.Chance(0.5)) w.initial.push_back(Job(fmt::format("J{}", j)));
-  const int cubes = rng.Int(0, 4);
+  const int cubes = rng.UniformInt(0, 4);
   for (int c = 0; c < cubes; ++c) w.initial.push_back(Cube(rng, next_object++));
   return w;
 }
@@ -212,7 +212,7 @@ bool AnyActive(const reference::ReferenceKernel& ref) {
 TEST(KernelDifferential, SameAnswersAsTheFromScratchReference) {
   int begun = 0, completed = 0, failed = 0, matched = 0;
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
-    Rng rng(seed);
+    Random rng(seed);
     int next_object = 0;
     World w = RandomWorld(rng, next_object);
     Kernel k(w.entries, w.initial);
@@ -221,10 +221,10 @@ TEST(KernelDifferential, SameAnswersAsTheFromScratchReference) {
         w.behaviors.begin(), w.behaviors.end(), [](const auto& b) { return b->name()[0] == 'J'; }));
     for (int step = 0; step < 80 && !::testing::Test::HasFailure(); ++step) {
       const std::string where = fmt::format("seed {} step {}", seed, step);
-      const int op = rng.Int(0, 9);
+      const int op = rng.UniformInt(0, 9);
       if (op == 0) {  // an arrival
         const Resource r = n_jobs > 0 && rng.Chance(0.4)
-                               ? Job(fmt::format("J{}", rng.Int(0, n_jobs - 1)))
+                               ? Job(fmt::format("J{}", rng.UniformInt(0, n_jobs - 1)))
                                : Cube(rng, next_object++);
         EXPECT_EQ(k.AddResource(r), ref.AddResource(r)) << where;
       } else if (op == 1) {
@@ -236,7 +236,7 @@ TEST(KernelDifferential, SameAnswersAsTheFromScratchReference) {
           continue;
         }
         const ProcessId p =
-            live[static_cast<std::size_t>(rng.Int(0, static_cast<int>(live.size()) - 1))];
+            live[static_cast<std::size_t>(rng.UniformInt(0, static_cast<int>(live.size()) - 1))];
         const Process& rp = ref.process(p);
         if (op <= 4) {
           if (rp.current_transition) {
@@ -296,9 +296,9 @@ TEST(KernelDifferential, ArrivalsOfManyJobsMatchTheReference) {
   }
   Kernel k(entries, {Robot("arm")});
   reference::ReferenceKernel ref(entries, {Robot("arm")});
-  Rng rng(7);
+  Random rng(7);
   for (int step = 0; step < 300; ++step) {
-    const Resource r = Job(fmt::format("J{}", rng.Int(0, 299)));
+    const Resource r = Job(fmt::format("J{}", rng.UniformInt(0, 299)));
     k.AddResource(r);
     ref.AddResource(r);
     ASSERT_EQ(k.SpawnProcesses(), ref.SpawnProcesses()) << step;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../support/test_support.hpp"
+#include "robosched/common/random.hpp"
 
 namespace robosched {
 namespace {
@@ -24,13 +25,13 @@ TEST(EventQueue, EqualTimesComeOutInSchedulingOrder) {
 }
 
 TEST(EventQueue, MatchesAStableSortOfRandomEvents) {
-  testing::Rng rng(7);
+  Random rng(7);
   for (int round = 0; round < 20; ++round) {
     EventQueue<int> q;
     std::vector<std::pair<std::int64_t, int>> ref;
-    const int n = rng.Int(1, 300);
+    const int n = rng.UniformInt(1, 300);
     for (int i = 0; i < n; ++i) {
-      const std::int64_t t = rng.Int(0, 15);  // many ties
+      const std::int64_t t = rng.UniformInt(0, 15);  // many ties
       q.Push(SimTime::Nanoseconds(t), i);
       ref.emplace_back(t, i);
       // Interleave pops with pushes, as the engine does.

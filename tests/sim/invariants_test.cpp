@@ -1,6 +1,6 @@
 // Randomized scenarios run with SimOptions::check_invariants (checked after every event):
 // they must complete without InvariantViolation, and their metrics must add up. The random
-// source is std::mt19937_64 with our own transforms (tests/support), so every platform runs
+// source is robosched::Random (std::mt19937_64 with portable transforms), so every platform runs
 // the same scenarios.
 
 #include <gtest/gtest.h>
@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "../support/test_support.hpp"
+#include "robosched/common/random.hpp"
 
 namespace robosched {
 namespace {
 
-using testing::Rng;
 using testing::S;
 using testing::SourceDir;
 
@@ -36,7 +36,7 @@ void ExpectConsistentMetrics(const RunResult& r) {
 
 // ---- pick-and-place with the shipped behaviors ---------------------------------------------
 
-Scenario RandomPickPlace(const Scenario& base, Rng& rng, int* parts) {
+Scenario RandomPickPlace(const Scenario& base, Random& rng, int* parts) {
   Scenario s = base;
   s.objects.clear();
   for (const auto& o : base.objects) {
@@ -49,7 +49,7 @@ Scenario RandomPickPlace(const Scenario& base, Rng& rng, int* parts) {
   } kinds[] = {{"cube", "red", 0.05}, {"cylinder", "green", 0.06}, {"box", "blue", 0.05}};
   *parts = 0;
   for (const auto& k : kinds) {
-    const int n = rng.Int(0, 3);
+    const int n = rng.UniformInt(0, 3);
     for (int i = 0; i < n; ++i) {
       ScenarioObject o;
       o.resource.id = std::string(k.type) + "_" + k.color + "_" + std::to_string(i);
@@ -64,11 +64,11 @@ Scenario RandomPickPlace(const Scenario& base, Rng& rng, int* parts) {
     }
   }
   for (auto& b : s.behaviors) {
-    b.priority = rng.Int(0, 3);
+    b.priority = rng.UniformInt(0, 3);
     b.instance_limit = rng.Chance(0.5) ? 1 : -1;
   }
   s.deploy_areas.clear();
-  const int slots = rng.Int(0, 3);  // 0: no deploy area at all (preemption is then refused)
+  const int slots = rng.UniformInt(0, 3);  // 0: no deploy area at all (preemption is then refused)
   if (slots > 0) {
     DeployArea a = base.deploy_areas.at(0);
     a.slots = slots;
@@ -77,7 +77,7 @@ Scenario RandomPickPlace(const Scenario& base, Rng& rng, int* parts) {
   s.limits.linear_speed_m_per_s = rng.Uniform(0.01, 0.1);
   s.limits.grasp_s = rng.Uniform(0, 3);
   s.limits.release_s = rng.Uniform(0, 3);
-  s.scheduler = kPolicies[rng.Int(0, 5)];
+  s.scheduler = kPolicies[rng.UniformInt(0, 5)];
   s.quantum_s = std::floor(rng.Uniform(5, 120));
   s.rr_arrival_order =
       rng.Chance(0.5) ? RrArrivalOrder::kBeforePreempted : RrArrivalOrder::kAfterPreempted;
@@ -87,7 +87,7 @@ Scenario RandomPickPlace(const Scenario& base, Rng& rng, int* parts) {
 TEST(Invariants, RandomPickAndPlaceScenariosComplete) {
   const Scenario base =
       LoadScenario((SourceDir() / "experiments/scenarios/paper_setting1.yaml").string());
-  Rng rng(20240611);
+  Random rng(20240611);
   int runs_with_switches = 0, runs_with_deploys = 0, runs_refused = 0, completed = 0, stuck = 0;
   for (int i = 0; i < 150; ++i) {
     int parts = 0;
@@ -202,20 +202,21 @@ std::vector<SimTime> NonPreemptiveStarts(const std::vector<Job>& jobs, const std
 }
 
 TEST(Invariants, RandomJobScenariosAreWorkConservingAndExact) {
-  Rng rng(77);
+  Random rng(77);
   for (int i = 0; i < 300; ++i) {
-    std::vector<Job> jobs(static_cast<std::size_t>(rng.Int(1, 8)));
+    std::vector<Job> jobs(static_cast<std::size_t>(rng.UniformInt(1, 8)));
     std::string text = "jobs:\n";
     for (std::size_t j = 0; j < jobs.size(); ++j) {
-      jobs[j].arrival_ms = rng.Chance(0.3) ? 0 : rng.Int(0, 20) * (rng.Chance(0.5) ? 1000 : 250);
-      jobs[j].burst_ms = rng.Chance(0.05) ? 0 : rng.Int(1, 10000);
-      jobs[j].priority = rng.Int(-2, 3);
+      jobs[j].arrival_ms =
+          rng.Chance(0.3) ? 0 : rng.UniformInt(0, 20) * (rng.Chance(0.5) ? 1000 : 250);
+      jobs[j].burst_ms = rng.Chance(0.05) ? 0 : rng.UniformInt(1, 10000);
+      jobs[j].priority = rng.UniformInt(-2, 3);
       text += "  - {id: J" + std::to_string(j) + ", arrival_s: " + Seconds3(jobs[j].arrival_ms) +
               ", burst_s: " + Seconds3(jobs[j].burst_ms) +
               ", priority: " + std::to_string(jobs[j].priority) + "}\n";
     }
-    const std::string sched = kPolicies[rng.Int(0, 5)];
-    text += "scheduler: " + sched + "\nquantum_s: " + Seconds3(rng.Int(100, 5000)) + "\n";
+    const std::string sched = kPolicies[rng.UniformInt(0, 5)];
+    text += "scheduler: " + sched + "\nquantum_s: " + Seconds3(rng.UniformInt(100, 5000)) + "\n";
     text += std::string("rr_arrival_order: ") +
             (rng.Chance(0.5) ? "before_preempted" : "after_preempted") + "\n";
     SCOPED_TRACE("scenario " + std::to_string(i) + ":\n" + text);

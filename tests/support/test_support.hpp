@@ -1,8 +1,7 @@
 #pragma once
 /// @file test_support.hpp
-/// Helpers shared by the core tests: temporary files, small scenario builders and a portable
-/// seeded random source (std::mt19937_64 plus our own transforms, so every platform draws the
-/// same numbers; std::uniform_*_distribution is implementation-defined and not used).
+/// Helpers shared by the core tests: temporary files and small scenario builders. Random
+/// numbers come from robosched::Random (robosched/common/random.hpp).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,14 +9,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 
 #include "robosched/behaviors/yaml_error.hpp"
 #include "robosched/sim/scenario.hpp"
 #include "robosched/sim/simulator.hpp"
-#include "support/rng.hpp"
 
 namespace robosched::testing {
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "robosched/behaviors/yaml_error.hpp"
+#include "robosched/common/random.hpp"
 #include "robosched/sweep/results.hpp"
 #include "robosched/sweep/runner.hpp"
 #include "robosched/sweep/summary.hpp"
@@ -49,29 +50,6 @@ class SweepTest : public ::testing::Test {
 
 const std::string kJobsBase = kSrc + "/experiments/sweeps/base/paper_jobs.yaml";
 const std::string kGeoBase = kSrc + "/experiments/scenarios/paper_setting1.yaml";
-
-TEST(SweepRng, SplitMix64IsTheReferenceSequence) {
-  // splitmix64 seeded with 0: the first outputs of the reference implementation.
-  Rng r(0);
-  EXPECT_EQ(r.Next(), 0xe220a8397b1dcdafULL);
-  EXPECT_EQ(r.Next(), 0x6e789e6aa1b965f4ULL);
-  EXPECT_EQ(r.Next(), 0x06c45d188009454fULL);
-  EXPECT_EQ(PointRngSeed(1, 2), SplitMix64(SplitMix64(1) ^ 2));
-}
-
-TEST(SweepRng, UniformAndExponentialStayInRange) {
-  Rng r(42);
-  double sum = 0.0;
-  for (int i = 0; i < 10000; ++i) {
-    const double u = r.Uniform01();
-    ASSERT_GE(u, 0.0);
-    ASSERT_LT(u, 1.0);
-    const double e = r.Exponential(0.5);
-    ASSERT_GE(e, 0.0);
-    sum += e;
-  }
-  EXPECT_NEAR(sum / 10000, 2.0, 0.1);  // mean 1 / rate
-}
 
 TEST_F(SweepTest, PointsFollowFromTheIndexSeedsFastest) {
   const auto sw = Sweep::Load(Write("s.yaml", "base: " + kJobsBase + R"(
@@ -145,7 +123,9 @@ axes:
   sw->Build(sw->Params(0), b);
   sw->Build(sw->Params(1), c);
   const Scenario base = LoadScenario(kGeoBase);
-  Rng rng(PointRngSeed(7, 5));
+  // The point's numbers: splitmix64 from the documented seed derivation.
+  EXPECT_EQ(PointRngSeed(7, 5), DeriveSeed(7, 5));
+  SplitMixRandom rng(PointRngSeed(7, 5));
   for (std::size_t k = 0; k < 6; ++k) {
     const ScenarioObject& o = a.scenario.objects[3 + k];  // after the three bins
     const double arrival = 20.0 * static_cast<double>(k) + rng.Uniform(0.0, 2.0);

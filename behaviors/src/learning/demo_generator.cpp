@@ -8,23 +8,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "robosched/common/random.hpp"
+
 namespace robosched::learning {
-
-double PortableRandom::Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-
-double PortableRandom::Normal() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  const double u1 = 1.0 - Uniform();  // (0, 1]
-  const double u2 = Uniform();
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  const double a = 2.0 * std::numbers::pi * u2;
-  spare_ = r * std::sin(a);
-  has_spare_ = true;
-  return r * std::cos(a);
-}
 
 Pose DefaultHomePose() { return Pose::FromWxyz({0.40, 0.0, 0.40}, 0.0, 1.0, 0.0, 0.0); }
 
@@ -69,7 +55,7 @@ Trajectory GenerateDemo(const DemoTask& task, const DemoParams& prm, std::uint64
         fmt::format("demo task '{}': object '{}' or bin '{}' not in its scene", task.name,
                     task.object_id, task.bin_id));
   }
-  PortableRandom rng(seed);
+  Random rng(seed);
   auto vary = [&](double v) { return v * rng.Uniform(0.9, 1.1); };  // human variability
   const Pose home = task.scene.tcp_start;
   const Eigen::Quaterniond down = DefaultHomePose().orientation;
@@ -205,7 +191,7 @@ Trajectory GenerateDemo(const DemoTask& task, const DemoParams& prm, std::uint64
     out.samples.push_back(s);
     if (t >= total) break;
     double dt = prm.sample_period_s * (1.0 + prm.period_jitter * rng.Uniform(-1.0, 1.0));
-    if (rng.Uniform() < prm.dropout_probability) dt += prm.sample_period_s;
+    if (rng.Uniform01() < prm.dropout_probability) dt += prm.sample_period_s;
     t = std::min(total, t + dt);
   }
   return out;

@@ -11,29 +11,13 @@
 #include <sstream>
 
 #include "robosched/behaviors/yaml_fields.hpp"
+#include "robosched/common/random.hpp"
 
 namespace robosched::sweep {
 
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 std::uint64_t PointRngSeed(std::uint64_t base_seed, std::uint64_t seed) {
-  return SplitMix64(SplitMix64(base_seed) ^ seed);
+  return DeriveSeed(base_seed, seed);
 }
-
-std::uint64_t Rng::Next() {
-  const std::uint64_t out = SplitMix64(state_);
-  state_ += 0x9e3779b97f4a7c15ULL;
-  return out;
-}
-
-double Rng::Uniform01() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-
-double Rng::Exponential(double rate_per_s) { return -std::log1p(-Uniform01()) / rate_per_s; }
 
 std::string ArrivalPattern::Label() const {
   switch (kind) {
@@ -540,7 +524,7 @@ void Sweep::Build(const PointParams& p, Episode& out) const {
     }
   }
   // Arrival pattern and jitter, in arrival order (copy-major), drawing from the point's seed.
-  Rng rng(p.rng_seed);
+  SplitMixRandom rng(p.rng_seed);
   const std::size_t nt = task_objects_.size();
   double t = 0.0;
   for (std::size_t k = 0; k < nt * static_cast<std::size_t>(p.instances); ++k) {

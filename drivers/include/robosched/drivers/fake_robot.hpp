@@ -28,7 +28,8 @@ struct FaultSpec {
 /// estop). Throws std::invalid_argument with the accepted forms.
 FaultSpec ParseFault(const std::string& text);
 /// `count` faults of random kinds at random robot times in [0, horizon_ns), sorted by time;
-/// std::mt19937_64 seeded with `seed` and portable transforms, so every platform draws the same.
+/// robosched::Random (std::mt19937_64) seeded with `seed`: kind BelowByModulo(5), then time
+/// Uniform01() * horizon_ns, so every platform draws the same.
 std::vector<FaultSpec> RandomFaults(std::uint64_t seed, int count, std::int64_t horizon_ns);
 
 struct FakeRobotOptions {

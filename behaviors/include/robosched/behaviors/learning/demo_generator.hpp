@@ -6,31 +6,12 @@
 /// uneven sample times. All lengths in metres, times in seconds, angles in radians.
 
 #include <cstdint>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 
 namespace robosched::learning {
-
-/// Uniform and normal variates from std::mt19937_64 with our own transforms, so the same seed
-/// gives the same numbers with every standard library (std::*_distribution do not).
-class PortableRandom {
- public:
-  explicit PortableRandom(std::uint64_t seed) : engine_(seed) {}
-  /// Uniform in [0, 1) with 53 random bits.
-  double Uniform();
-  /// Uniform in [lo, hi).
-  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-  /// Standard normal (Box-Muller, both variates used).
-  double Normal();
-
- private:
-  std::mt19937_64 engine_;
-  bool has_spare_ = false;
-  double spare_ = 0.0;
-};
 
 enum class TransferShape { kStraight, kArched, kSpiral };
 

@@ -17,30 +17,11 @@
 
 namespace robosched::sweep {
 
-/// One step of splitmix64 (Steele, Lea & Flood 2014): the documented mixing function.
-std::uint64_t SplitMix64(std::uint64_t x);
-
-/// The random seed of a point: SplitMix64(SplitMix64(base_seed) ^ seed), where `seed` is the
-/// value on the point's seeds axis (points that share a seed share their randomization).
+/// The random seed of a point: DeriveSeed(base_seed, seed) (robosched/common/random.hpp), i.e.
+/// splitmix64(splitmix64(base_seed) ^ seed), where `seed` is the value on the point's seeds
+/// axis (points that share a seed share their randomization). A point draws its numbers from
+/// SplitMixRandom(PointRngSeed(...)).
 std::uint64_t PointRngSeed(std::uint64_t base_seed, std::uint64_t seed);
-
-/// A small portable generator: the splitmix64 sequence from a seed, with its own transforms
-/// (no std:: distributions, whose outputs differ between standard libraries). Copyable value.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  /// The next 64 random bits.
-  std::uint64_t Next();
-  /// Uniform in [0, 1): the top 53 bits times 2^-53.
-  double Uniform01();
-  /// Uniform in [a, b).
-  double Uniform(double a, double b) { return a + (b - a) * Uniform01(); }
-  /// Exponential with rate `rate_per_s` (mean 1 / rate): -log(1 - u) / rate.
-  double Exponential(double rate_per_s);
-
- private:
-  std::uint64_t state_;
-};
 
 /// How the task objects arrive.
 enum class ArrivalKind { kBase, kStart, kEvery, kPoisson };
