@@ -12,6 +12,8 @@ robosched_add_library(behaviors
   src/yaml_error.cpp
   src/yaml_fields.cpp
 )
+# All three PUBLIC: public headers include them (pose.hpp Eigen, yaml_fields.hpp yaml-cpp, whose
+# helpers take YAML::Node, json_text.hpp fmt).
 target_link_libraries(robosched_behaviors PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt)
 
 # Single-shot learning (segmentation, frames, generalization) lives in its own list.

@@ -9,7 +9,7 @@ endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/learning.cmake)
-# Each capability keeps its own list; a capability that is not built yet has no file.
-foreach(part robot collision physics sweep validate executor drivers)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+# Each capability keeps its own list.
+foreach(part robot collision physics sweep drivers)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
 endforeach()

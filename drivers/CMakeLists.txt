@@ -6,10 +6,11 @@ robosched_add_library(drivers
   src/fake_robot.cpp
   src/open_driver.cpp
 )
-# Above sim/: the drivers implement its event interface (robot_interface.hpp).
+# Above sim/: the drivers implement its event interface (robot_interface.hpp). JSON, threads and
+# dlopen stay inside the sources (no public header needs them).
 target_link_libraries(robosched_drivers
-  PUBLIC robosched::sim nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE ${CMAKE_DL_LIBS})
+  PUBLIC robosched::sim
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 # Standalone asio (Debian libasio-dev), used only inside the sources.
 target_compile_definitions(robosched_drivers PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)
 

@@ -18,7 +18,9 @@ robosched_add_library(sim
 )
 target_link_libraries(robosched_sim PUBLIC robosched::scheduler robosched::behaviors)
 
-# Physics (Bullet placement) and the real-time executor add their sources here.
-foreach(part physics validate executor)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
-endforeach()
+# The parts beside the event engine, each in its own list: physics (placement interface and
+# robosched::sim_physics), planner-aware validation (robosched::sim_validation) and the real-time
+# executor (robot interface and robosched::sim_executor).
+include(${CMAKE_CURRENT_SOURCE_DIR}/physics.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/validate.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/executor.cmake)

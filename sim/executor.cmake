@@ -3,11 +3,7 @@
 target_sources(robosched_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/robot_interface.cpp
 )
-add_library(robosched_sim_executor
-  ${CMAKE_CURRENT_LIST_DIR}/src/journal.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/realtime_robot.cpp
-)
-add_library(robosched::sim_executor ALIAS robosched_sim_executor)
+# nlohmann_json is PRIVATE: the journal's JSON stays inside journal.cpp.
+robosched_add_library(sim_executor src/journal.cpp src/realtime_robot.cpp)
 target_link_libraries(robosched_sim_executor
-  PUBLIC robosched::sim nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt $<BUILD_INTERFACE:robosched_options>)
+  PUBLIC robosched::sim PRIVATE nlohmann_json::nlohmann_json fmt::fmt)

@@ -14,10 +14,8 @@
 target_sources(robosched_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/placement.cpp
 )
-add_library(robosched_sim_physics ${CMAKE_CURRENT_LIST_DIR}/src/bullet_placement.cpp)
-add_library(robosched::sim_physics ALIAS robosched_sim_physics)
-target_link_libraries(robosched_sim_physics
-  PUBLIC robosched::sim PRIVATE fmt::fmt $<BUILD_INTERFACE:robosched_options>)
+robosched_add_library(sim_physics src/bullet_placement.cpp)
+target_link_libraries(robosched_sim_physics PUBLIC robosched::sim PRIVATE fmt::fmt)
 
 set(_robosched_bullet_libs)
 foreach(_lib LinearMath BulletCollision BulletDynamics)

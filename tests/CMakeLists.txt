@@ -27,9 +27,9 @@ endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/learning.cmake)
-# Each capability keeps its own list; a capability that is not built yet has no file.
+# Each capability keeps its own list.
 foreach(part robot collision physics sweep validate executor drivers)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
 endforeach()
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 # The installed package; the plot commands.

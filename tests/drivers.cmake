@@ -4,7 +4,7 @@ set(_drivers_tests ${CMAKE_CURRENT_LIST_DIR}/drivers)
 foreach(name protocol tcp_driver hostile_peer plugin fake_robot_cli)
   robosched_add_test(drivers_${name}_test
     SOURCES ${_drivers_tests}/${name}_test.cpp
-    LIBS robosched::drivers)
+    LIBS robosched::drivers nlohmann_json::nlohmann_json)
   target_compile_definitions(drivers_${name}_test PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)
 endforeach()
 

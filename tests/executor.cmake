@@ -5,7 +5,7 @@ robosched_add_test(robot_port_test
   LIBS robosched::sim_executor)
 robosched_add_test(fake_robot_run_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/fake_robot_run_test.cpp
-  LIBS robosched::sim_executor robosched::drivers)
+  LIBS robosched::sim_executor robosched::drivers nlohmann_json::nlohmann_json)
 robosched_add_test(execute_cli_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/execute_cli_test.cpp
   LIBS robosched::sim robosched::drivers nlohmann_json::nlohmann_json)
@@ -14,5 +14,5 @@ target_compile_definitions(execute_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE
 add_dependencies(execute_cli_test robosched)
 robosched_add_test(hostile_robot_run_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/hostile_robot_run_test.cpp
-  LIBS robosched::sim_executor robosched::drivers)
+  LIBS robosched::sim_executor robosched::drivers nlohmann_json::nlohmann_json)
 target_compile_definitions(hostile_robot_run_test PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)

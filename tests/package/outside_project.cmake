@@ -1,7 +1,8 @@
 # ctest -R package_outside_project: install the build tree into a fresh prefix, configure and
 # build experiments/examples/api against it as an outside project (find_package(robosched
 # COMPONENTS scheduler sim)), run it, and require the CLI's total_s and switch count. Also checks
-# that the README's C++ listing is that main.cpp and reads the installed pkg-config file.
+# that each component can be found and linked on its own, that the README's C++ listing is that
+# main.cpp, and reads the installed pkg-config file.
 # Arguments (-D): BUILD_DIR, SOURCE_DIR, WORK_DIR, CLI, EXPECTED_VERSION.
 foreach(v BUILD_DIR SOURCE_DIR WORK_DIR CLI EXPECTED_VERSION)
   if(NOT DEFINED ${v})
@@ -60,6 +61,25 @@ foreach(c behaviors scheduler sim)
     endif()
   endforeach()
 endforeach()
+
+# Every component on its own: find_package(robosched COMPONENTS <c>) finds what it links (its
+# dependencies' packages and the robosched components it pulls in), and a target using it
+# generates (a missing imported target is an error there).
+set(components_dir ${WORK_DIR}/components)
+set(components_list "")
+foreach(c behaviors scheduler sim planning sim_validation sim_physics sim_executor drivers)
+  file(WRITE ${components_dir}/${c}/CMakeLists.txt
+       "find_package(robosched REQUIRED COMPONENTS ${c})\n"
+       "add_library(uses_${c} STATIC ../use.cpp)\n"
+       "target_link_libraries(uses_${c} PRIVATE robosched::${c})\n")
+  string(APPEND components_list "add_subdirectory(${c})\n")
+endforeach()
+file(WRITE ${components_dir}/use.cpp "int robosched_component_use() { return 0; }\n")
+file(WRITE ${components_dir}/CMakeLists.txt
+     "cmake_minimum_required(VERSION 3.22)\nproject(robosched_components LANGUAGES CXX)\n"
+     "${components_list}")
+run_checked("configure a project per component" ${CMAKE_COMMAND} -S ${components_dir}
+            -B ${components_dir}/build -G Ninja -DCMAKE_PREFIX_PATH=${prefix})
 
 run_checked("configure the example" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/experiments/examples/api
             -B ${WORK_DIR}/build -G Ninja -DCMAKE_BUILD_TYPE=Release
