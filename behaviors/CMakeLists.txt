@@ -2,6 +2,8 @@
 robosched_add_library(behaviors
   src/behavior.cpp
   src/behavior_io.cpp
+  src/common/csv_writer.cpp
+  src/common/json_writer.cpp
   src/condition.cpp
   src/frame.cpp
   src/input_limits.cpp
@@ -12,7 +14,9 @@ robosched_add_library(behaviors
   src/yaml_error.cpp
   src/yaml_fields.cpp
 )
-target_link_libraries(robosched_behaviors PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt)
+# nlohmann_json is public: robosched/common/json_writer.hpp builds reports as nlohmann documents.
+target_link_libraries(robosched_behaviors PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt
+                                             nlohmann_json::nlohmann_json)
 
 # Single-shot learning (segmentation, frames, generalization) lives in its own list.
 include(${CMAKE_CURRENT_SOURCE_DIR}/learning.cmake)

@@ -4,6 +4,11 @@ robosched_add_test(behaviors_test
           ${CMAKE_CURRENT_LIST_DIR}/behaviors/behavior_io_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/behaviors/frame_test.cpp
   LIBS robosched::sim)
+# The one JSON and CSV writers (robosched/common/), lowest layer.
+robosched_add_test(writers_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/behaviors/json_writer_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/behaviors/csv_writer_test.cpp
+  LIBS robosched::behaviors)
 robosched_add_test(scheduler_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/scheduler/status_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/scheduler/policy_test.cpp
@@ -55,3 +60,10 @@ robosched_add_test(scenario_limits_test
   LIBS robosched::sweep)
 target_compile_definitions(scenario_limits_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
 add_dependencies(scenario_limits_test robosched)
+# Every report kind with names that need quoting: JSON parses back, CSV rows read back (also
+# sweep results through merge, read and summarize; `run` through the robosched executable).
+robosched_add_test(report_roundtrip_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/report_roundtrip_test.cpp
+  LIBS robosched::sweep robosched::sim_validation)
+target_compile_definitions(report_roundtrip_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
+add_dependencies(report_roundtrip_test robosched)

@@ -5,17 +5,17 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <locale>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "plot_script.hpp"
-#include "robosched/behaviors/json_text.hpp"
+#include "robosched/common/csv_writer.hpp"
+#include "robosched/common/json_writer.hpp"
 #include "robosched/sim/validation.hpp"
 
 namespace robosched::cli {
 namespace {
-
-std::string Json(const std::string& s) { return JsonString(s); }
 
 /// A value for an error message: at most 80 characters of it.
 std::string QuoteValue(const std::string& text) {
@@ -23,51 +23,80 @@ std::string QuoteValue(const std::string& text) {
 }
 const char* OutcomeName(RunOutcome o) { return ToString(o); }
 
+/// The number `text` spells, when all of it is one finite number.
+std::optional<double> FiniteValue(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
 }  // namespace
 
 std::string PrintRun(const RunResult& r, const std::string& format) {
   std::string out;
   if (format == "csv") {
-    out =
-        "process,behavior,ready_s,first_active_s,terminated_s,flow_s,wait_s,ready_total_s,active_s,"
-        "preemptions\n";
+    CsvWriter csv;
+    csv.Row({"process", "behavior", "ready_s", "first_active_s", "terminated_s", "flow_s", "wait_s",
+             "ready_total_s", "active_s", "preemptions"});
     for (const auto& p : r.processes) {
-      out += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{}\n", p.process, p.behavior, FormatSeconds(p.ready),
-          FormatSeconds(p.first_active), p.finished ? FormatSeconds(p.terminated) : "",
-          p.finished ? FormatSeconds(p.flow()) : "", FormatSeconds(p.wait()),
-          FormatSeconds(p.ready_total), FormatSeconds(p.active_total), p.preemptions);
+      csv.Field(p.process)
+          .Field(p.behavior)
+          .Field(FormatSeconds(p.ready))
+          .Field(FormatSeconds(p.first_active))
+          .Field(p.finished ? FormatSeconds(p.terminated) : "")
+          .Field(p.finished ? FormatSeconds(p.flow()) : "")
+          .Field(FormatSeconds(p.wait()))
+          .Field(FormatSeconds(p.ready_total))
+          .Field(FormatSeconds(p.active_total))
+          .Field(p.preemptions)
+          .EndRow();
     }
-    return out;
+    return csv.Take();
   }
   if (format == "json") {
-    out = fmt::format(
-        "{{\"scheduler\": {}, \"outcome\": \"{}\", \"total_s\": {}, \"context_switches\": {}, ",
-        Json(r.scheduler), OutcomeName(r.outcome), FormatSeconds(r.total), r.context_switches());
-    out += fmt::format(
-        "\"mean_flow_s\": {:.9f}, \"mean_wait_s\": {:.9f}, \"task_motion_s\": {}, "
-        "\"switch_motion_s\": {}, ",
-        r.mean_flow_s(), r.mean_wait_s(), FormatSeconds(r.task_motion),
-        FormatSeconds(r.switch_motion));
-    out += "\"processes\": [";
-    for (std::size_t i = 0; i < r.processes.size(); ++i) {
-      const auto& p = r.processes[i];
-      out += fmt::format(
-          "{}{{\"process\": {}, \"behavior\": {}, \"ready_s\": {}, \"first_active_s\": {}, "
-          "\"terminated_s\": {}, "
-          "\"flow_s\": {}, \"wait_s\": {}, \"ready_total_s\": {}, \"active_s\": {}, "
-          "\"preemptions\": {}, "
-          "\"finished\": {}, \"failed\": {}, \"retries\": {}, \"failure\": {}}}",
-          i ? ", " : "", Json(p.process), Json(p.behavior), FormatSeconds(p.ready),
-          FormatSeconds(p.first_active), FormatSeconds(p.terminated), FormatSeconds(p.flow()),
-          FormatSeconds(p.wait()), FormatSeconds(p.ready_total), FormatSeconds(p.active_total),
-          p.preemptions, p.finished ? "true" : "false", p.failed ? "true" : "false", p.retries,
-          Json(p.failure));
+    // Simulated times are integer nanoseconds, written exactly (kRunLayout); means are doubles.
+    Json processes = Json::array();
+    for (const auto& p : r.processes) {
+      processes.push_back({{"process", p.process},
+                           {"behavior", p.behavior},
+                           {"ready_s", p.ready.ns()},
+                           {"first_active_s", p.first_active.ns()},
+                           {"terminated_s", p.terminated.ns()},
+                           {"flow_s", p.flow().ns()},
+                           {"wait_s", p.wait().ns()},
+                           {"ready_total_s", p.ready_total.ns()},
+                           {"active_s", p.active_total.ns()},
+                           {"preemptions", p.preemptions},
+                           {"finished", p.finished},
+                           {"failed", p.failed},
+                           {"retries", p.retries},
+                           {"failure", p.failure}});
     }
-    out += "], \"report\": [";
-    for (std::size_t i = 0; i < r.report.size(); ++i) out += (i ? ", " : "") + Json(r.report[i]);
-    out += "]}\n";
-    return out;
+    const Json doc = {{"scheduler", r.scheduler},
+                      {"outcome", OutcomeName(r.outcome)},
+                      {"total_s", r.total.ns()},
+                      {"context_switches", r.context_switches()},
+                      {"mean_flow_s", r.mean_flow_s()},
+                      {"mean_wait_s", r.mean_wait_s()},
+                      {"task_motion_s", r.task_motion.ns()},
+                      {"switch_motion_s", r.switch_motion.ns()},
+                      {"processes", std::move(processes)},
+                      {"report", r.report}};
+    static const JsonLayout kRunLayout = [] {
+      JsonLayout l;
+      l.decimals = 9;
+      l.nanosecond_members = {"total_s",        "task_motion_s", "switch_motion_s", "ready_s",
+                              "first_active_s", "terminated_s",  "flow_s",          "wait_s",
+                              "ready_total_s",  "active_s"};
+      return l;
+    }();
+    return WriteJson(doc, kRunLayout);
   }
   out += fmt::format("scheduler {}  outcome {}\n", r.scheduler, OutcomeName(r.outcome));
   out += fmt::format("{:<16} {:<12} {:>10} {:>10} {:>11} {:>10} {:>10} {:>10} {:>10} {:>5}\n",
@@ -100,14 +129,7 @@ std::string PrintRun(const RunResult& r, const std::string& format) {
 CLI::Validator FiniteNumber(const std::string& what) {
   return CLI::Validator(
       [what](std::string& text) -> std::string {
-        std::size_t used = 0;
-        double v = 0.0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != text.size() || !std::isfinite(v))
+        if (!FiniteValue(text))
           return fmt::format("'{}' is not a finite number (expected {})", QuoteValue(text), what);
         return "";
       },
@@ -117,15 +139,8 @@ CLI::Validator FiniteNumber(const std::string& what) {
 CLI::Validator PositiveSeconds() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        std::size_t used = 0;
-        double v = 0.0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != text.size() || !std::isfinite(v) || v <= 0.0 ||
-            v > kMaxOptionSeconds) {
+        const std::optional<double> v = FiniteValue(text);
+        if (!v || *v <= 0.0 || *v > kMaxOptionSeconds) {
           return fmt::format("expected seconds > 0 (at most {:g}), got '{}'", kMaxOptionSeconds,
                              QuoteValue(text));
         }

@@ -21,6 +21,7 @@
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/behaviors/learning/generalization.hpp"
 #include "robosched/behaviors/learning/learner.hpp"
+#include "robosched/common/csv_writer.hpp"
 
 namespace robosched::cli {
 namespace {
@@ -37,16 +38,17 @@ void RunPlot(const std::vector<std::string>& args, const std::string& png) {
 }
 
 std::string ObjectsCsv(const Scene& scene) {
-  std::string out = "id,type,x,y,z,hull_radius_m\n";
-  out += fmt::format("arm,arm,{},{},{},{}\n", scene.tcp_start.position.x(),
-                     scene.tcp_start.position.y(), scene.tcp_start.position.z(),
-                     scene.tcp_hull_radius_m);
+  CsvWriter csv;
+  csv.Row({"id", "type", "x", "y", "z", "hull_radius_m"});
+  const auto& arm = scene.tcp_start.position;
+  csv.Field("arm").Field("arm").Field(arm.x()).Field(arm.y()).Field(arm.z());
+  csv.Field(scene.tcp_hull_radius_m).EndRow();
   for (const auto& o : scene.objects) {
     const auto& p = o.resource.pose.position;
-    out += fmt::format("{},{},{},{},{},{}\n", o.resource.id, o.resource.type, p.x(), p.y(), p.z(),
-                       o.hull_radius_m);
+    csv.Field(o.resource.id).Field(o.resource.type).Field(p.x()).Field(p.y()).Field(p.z());
+    csv.Field(o.hull_radius_m).EndRow();
   }
-  return out;
+  return csv.Take();
 }
 
 std::string Stem(const std::string& png) {
@@ -96,7 +98,8 @@ void RunLearn(const LearnArgs& a) {
   WriteTextFile(a.out, text);
   fmt::print("wrote behavior {}\n", a.out);
   if (!a.plot.empty()) {
-    std::string csv = "t,x,y,z,gripper,segment,kind,frame\n";
+    CsvWriter csv;
+    csv.Row({"t", "x", "y", "z", "gripper", "segment", "kind", "frame"});
     for (std::size_t k = 0; k < learned.segmentation.segments.size(); ++k) {
       const Segment& s = learned.segmentation.segments[k];
       const bool obj = s.kind == Segment::Kind::kObject;
@@ -106,13 +109,13 @@ void RunLearn(const LearnArgs& a) {
                             learned.frames[static_cast<std::size_t>(s.to_frame)].ref);
       for (std::size_t j = s.begin; j < s.end; ++j) {
         const auto& smp = demo.samples[j];
-        csv += fmt::format("{},{},{},{},{},{},{},{}\n", smp.t_s, smp.pose.position.x(),
-                           smp.pose.position.y(), smp.pose.position.z(), smp.gripper, k,
-                           obj ? "object" : "transfer", frame);
+        const auto& p = smp.pose.position;
+        csv.Field(smp.t_s).Field(p.x()).Field(p.y()).Field(p.z()).Field(smp.gripper).Field(k);
+        csv.Field(obj ? "object" : "transfer").Field(frame).EndRow();
       }
     }
     const std::string stem = Stem(a.plot);
-    WriteTextFile(stem + "_samples.csv", csv);
+    WriteTextFile(stem + "_samples.csv", csv.text());
     WriteTextFile(stem + "_objects.csv", ObjectsCsv(scene));
     RunPlot({"segments", stem + "_samples.csv", stem + "_objects.csv", a.plot}, a.plot);
   }

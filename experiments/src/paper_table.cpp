@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "robosched/common/csv_writer.hpp"
+
 namespace robosched::experiments {
 namespace {
 struct PaperCell {
@@ -65,16 +67,17 @@ std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& se
 }
 
 std::string TableCsv(const std::vector<TableRow>& rows) {
-  std::string out =
-      "setting,scheduler,flow_s,per_process_s,wait_s,total_s,switches,paper_flow_s,paper_wait_s,"
-      "paper_total_s,"
-      "paper_switches\n";
+  CsvWriter csv;
+  csv.Row({"setting", "scheduler", "flow_s", "per_process_s", "wait_s", "total_s", "switches",
+           "paper_flow_s", "paper_wait_s", "paper_total_s", "paper_switches"});
   for (const auto& r : rows) {
-    out += fmt::format("{},{},{:.1f},{:.1f},{:.1f},{:.1f},{},{:.1f},{:.1f},{:.1f},{}\n", r.setting,
-                       r.scheduler, r.flow_s, r.per_process_s, r.wait_s, r.total_s, r.switches,
-                       r.paper_flow_s, r.paper_wait_s, r.paper_total_s, r.paper_switches);
+    csv.Field(r.setting).Field(r.scheduler);
+    csv.Fixed(r.flow_s, 1).Fixed(r.per_process_s, 1).Fixed(r.wait_s, 1).Fixed(r.total_s, 1);
+    csv.Field(r.switches);
+    csv.Fixed(r.paper_flow_s, 1).Fixed(r.paper_wait_s, 1).Fixed(r.paper_total_s, 1);
+    csv.Field(r.paper_switches).EndRow();
   }
-  return out;
+  return csv.Take();
 }
 
 std::string TableText(const std::vector<TableRow>& rows) {

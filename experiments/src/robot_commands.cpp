@@ -11,7 +11,7 @@
 
 #include "cli_shared.hpp"
 #include "commands.hpp"
-#include "robosched/behaviors/json_text.hpp"
+#include "robosched/common/json_writer.hpp"
 #include "robosched/planning/robot_model.hpp"
 
 namespace robosched::cli {
@@ -106,28 +106,28 @@ void PrintText(const RobotModel& robot, const Eigen::VectorXd* q, int link) {
 }
 
 void PrintJson(const RobotModel& robot, const Eigen::VectorXd* q, int link) {
-  std::string out = "{\"joints\": [";
+  Json joints = Json::array();
   for (int k = 0; k < robot.dof(); ++k) {
     const Joint& j = robot.joints()[static_cast<std::size_t>(
         robot.movable_joints()[static_cast<std::size_t>(k)])];
-    out += fmt::format(
-        "{}{{\"name\": {}, \"type\": \"{}\", \"lower\": {}, \"upper\": {}, \"velocity\": {}}}",
-        k ? ", " : "", JsonString(j.name), TypeName(j.type), j.lower, j.upper, j.velocity);
+    joints.push_back({{"name", j.name},
+                      {"type", TypeName(j.type)},
+                      {"lower", j.lower},
+                      {"upper", j.upper},
+                      {"velocity", j.velocity}});
   }
-  out += "]";
+  Json doc = {{"joints", std::move(joints)}};
   if (q != nullptr) {
     const Eigen::Isometry3d pose =
         link == robot.tool_link() ? robot.TcpPose(*q) : robot.LinkPose(*q, link);
     Eigen::Quaterniond quat(pose.linear());
     if (quat.w() < 0.0) quat.coeffs() *= -1.0;  // One sign for the same rotation: w >= 0.
     const Eigen::Vector3d& p = pose.translation();
-    out +=
-        fmt::format(", \"link\": {}, \"position\": [{}, {}, {}], \"orientation\": [{}, {}, {}, {}]",
-                    JsonString(robot.links()[static_cast<std::size_t>(link)].name), p.x(), p.y(),
-                    p.z(), quat.w(), quat.x(), quat.y(), quat.z());
+    doc["link"] = robot.links()[static_cast<std::size_t>(link)].name;
+    doc["position"] = {p.x(), p.y(), p.z()};
+    doc["orientation"] = {quat.w(), quat.x(), quat.y(), quat.z()};
   }
-  out += "}\n";
-  fmt::print("{}", out);
+  fmt::print("{}", WriteJson(doc, JsonLayout{}));  // one line, shortest round-trip numbers
 }
 
 void RunRobot(const RobotArgs& a) {

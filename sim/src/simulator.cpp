@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "robosched/common/csv_writer.hpp"
 #include "robosched/scheduler/kernel.hpp"
 #include "robosched/sim/engine/coordinator.hpp"
 #include "robosched/sim/engine/event_loop.hpp"
@@ -111,18 +112,13 @@ const char* MotionKindName(MotionKind kind) {
 }
 
 std::string TraceToCsv(const std::vector<TraceEvent>& trace) {
-  std::string out = "time_s,process,behavior,event,detail\n";
+  CsvWriter csv;
+  csv.Row({"time_s", "process", "behavior", "event", "detail"});
   for (const auto& e : trace) {
-    std::string detail = e.detail;
-    if (detail.find_first_of(",\"") != std::string::npos) {
-      std::string q = "\"";
-      for (char c : detail) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-      detail = q + "\"";
-    }
-    out += fmt::format("{},{},{},{},{}\n", FormatSeconds(e.time), e.process, e.behavior, e.event,
-                       detail);
+    csv.Field(FormatSeconds(e.time)).Field(e.process).Field(e.behavior).Field(e.event);
+    csv.Field(e.detail).EndRow();
   }
-  return out;
+  return csv.Take();
 }
 
 RunResult Simulate(const Scenario& scenario, const SchedulingPolicy& policy,

@@ -5,7 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "robosched/behaviors/json_text.hpp"
+#include "robosched/common/csv_writer.hpp"
+#include "robosched/common/json_writer.hpp"
 #include "robosched/planning/collision_scene.hpp"
 #include "robosched/planning/joint_planner.hpp"
 
@@ -381,7 +382,12 @@ struct Validator {
   std::shared_ptr<planning::PlanCache> cache = std::make_shared<planning::PlanCache>();
 };
 
-std::string Num(double v) { return fmt::format("{:.6f}", v); }
+/// {"position": [x, y, z], "orientation": [w, x, y, z]}.
+Json PoseJson(const Pose& p) {
+  return {{"position", {p.position.x(), p.position.y(), p.position.z()}},
+          {"orientation",
+           {p.orientation.w(), p.orientation.x(), p.orientation.y(), p.orientation.z()}}};
+}
 
 }  // namespace
 
@@ -418,85 +424,72 @@ ValidationReport ValidateSchedule(const Scenario& scenario, const RunResult& run
 }
 
 std::string ValidationReportJson(const ValidationReport& r) {
-  std::string out = fmt::format(
-      "{{\n  \"passed\": {},\n  \"counts\": {{\"ok\": {}, \"replanned\": {}, \"failed\": {}}},\n"
-      "  \"joints\": [",
-      r.passed() ? "true" : "false", r.ok, r.replanned, r.failed);
-  for (std::size_t i = 0; i < r.joint_names.size(); ++i)
-    out += (i ? ", " : "") + JsonString(r.joint_names[i]);
-  out += "],\n  \"motions\": [";
-  for (std::size_t i = 0; i < r.motions.size(); ++i) {
-    const MotionCheck& m = r.motions[i];
-    out += i ? ",\n    " : "\n    ";
-    out += fmt::format(
-        "{{\"index\": {}, \"process\": {}, \"kind\": \"{}\", \"start_s\": {}, \"end_s\": {}, "
-        "\"status\": \"{}\"",
-        m.index, JsonString(m.process), MotionKindName(m.kind), Num(m.start_s), Num(m.end_s),
-        MotionStatusName(m.status));
+  Json motions = Json::array();
+  for (const MotionCheck& m : r.motions) {
+    Json j = {
+        {"index", m.index},     {"process", m.process}, {"kind", MotionKindName(m.kind)},
+        {"start_s", m.start_s}, {"end_s", m.end_s},     {"status", MotionStatusName(m.status)}};
     if (m.status != MotionStatus::kOk) {
       if (m.collision) {
-        out += fmt::format(
-            ", \"collision\": {{\"time_s\": {}, \"bodies\": [{}, {}], \"depth_m\": {}}}",
-            Num(m.collision->time_s), JsonString(m.collision->body_a),
-            JsonString(m.collision->body_b), Num(m.collision->depth_m));
+        j["collision"] = {{"time_s", m.collision->time_s},
+                          {"bodies", {m.collision->body_a, m.collision->body_b}},
+                          {"depth_m", m.collision->depth_m}};
       }
       if (m.unreachable) {
-        const Pose& p = m.unreachable->pose;
-        out += fmt::format(
-            ", \"unreachable\": {{\"time_s\": {}, \"position\": [{}, {}, {}], "
-            "\"orientation\": [{}, {}, {}, {}], \"message\": {}}}",
-            Num(m.unreachable->time_s), Num(p.position.x()), Num(p.position.y()),
-            Num(p.position.z()), Num(p.orientation.w()), Num(p.orientation.x()),
-            Num(p.orientation.y()), Num(p.orientation.z()), JsonString(m.unreachable->message));
+        Json u = {{"time_s", m.unreachable->time_s}};
+        u.update(PoseJson(m.unreachable->pose));
+        u["message"] = m.unreachable->message;
+        j["unreachable"] = std::move(u);
       }
-      if (m.status == MotionStatus::kReplanned)
-        out += fmt::format(", \"planned_duration_s\": {}", Num(m.planned_duration_s));
-      out += ", \"reason\": " + JsonString(m.reason);
+      if (m.status == MotionStatus::kReplanned) j["planned_duration_s"] = m.planned_duration_s;
+      j["reason"] = m.reason;
     }
-    out += "}";
+    motions.push_back(std::move(j));
   }
-  out += r.motions.empty() ? "],\n" : "\n  ],\n";
-  out += fmt::format("  \"unstable_placements\": {},\n  \"failed_processes\": [", r.unstable);
-  for (std::size_t i = 0; i < r.failed_processes.size(); ++i) {
-    out += fmt::format("{}{{\"process\": {}, \"failure\": {}}}", i ? ", " : "",
-                       JsonString(r.failed_processes[i].first),
-                       JsonString(r.failed_processes[i].second));
+  Json failed = Json::array();
+  for (const auto& [process, failure] : r.failed_processes)
+    failed.push_back({{"process", process}, {"failure", failure}});
+  Json placements = Json::array();
+  for (const PlacementRecord& p : r.placements) {
+    Json j = {{"process", p.process}, {"object", p.object},       {"time_s", p.time.seconds()},
+              {"deploy", p.deploy},   {"pose", PoseJson(p.pose)}, {"stable", p.stable}};
+    if (!p.stable) j["reason"] = p.reason;
+    placements.push_back(std::move(j));
   }
-  out += "],\n  \"placements\": [";
-  for (std::size_t i = 0; i < r.placements.size(); ++i) {
-    const PlacementRecord& p = r.placements[i];
-    out += i ? ",\n    " : "\n    ";
-    out += fmt::format(
-        "{{\"process\": {}, \"object\": {}, \"time_s\": {}, \"deploy\": {}, \"pose\": "
-        "{{\"position\": [{}, {}, {}], \"orientation\": [{}, {}, {}, {}]}}, \"stable\": {}",
-        JsonString(p.process), JsonString(p.object), Num(p.time.seconds()),
-        p.deploy ? "true" : "false", Num(p.pose.position.x()), Num(p.pose.position.y()),
-        Num(p.pose.position.z()), Num(p.pose.orientation.w()), Num(p.pose.orientation.x()),
-        Num(p.pose.orientation.y()), Num(p.pose.orientation.z()), p.stable ? "true" : "false");
-    if (!p.stable) out += ", \"reason\": " + JsonString(p.reason);
-    out += "}";
-  }
-  out += r.placements.empty() ? "]\n}\n" : "\n  ]\n}\n";
-  return out;
+  const Json doc = {{"passed", r.passed()},
+                    {"counts", {{"ok", r.ok}, {"replanned", r.replanned}, {"failed", r.failed}}},
+                    {"joints", r.joint_names},
+                    {"motions", std::move(motions)},
+                    {"unstable_placements", r.unstable},
+                    {"failed_processes", std::move(failed)},
+                    {"placements", std::move(placements)}};
+  static const JsonLayout kLayout = [] {
+    JsonLayout l;
+    l.decimals = 6;
+    l.break_top_level = true;
+    l.broken_arrays = {"motions", "placements"};
+    return l;
+  }();
+  return WriteJson(doc, kLayout);
 }
 
 std::string JointTrajectoryCsv(const ValidationReport& r) {
-  std::string out = "t";
-  for (const auto& n : r.joint_names) out += "," + n;
-  out += "\n";
+  CsvWriter csv;
+  csv.Field("t");
+  for (const auto& n : r.joint_names) csv.Field(n);
+  csv.EndRow();
   double last = -1.0;
   for (const auto& m : r.motions) {
     for (std::size_t k = 0; k < m.trajectory.t.size(); ++k) {
       const double t = m.trajectory.t[k];
       if (t <= last) continue;  // consecutive motions share their end/start sample
       last = t;
-      out += fmt::format("{:.6f}", t);
-      for (int j = 0; j < m.trajectory.q[k].size(); ++j)
-        out += fmt::format(",{:.9f}", m.trajectory.q[k][j]);
-      out += "\n";
+      csv.Fixed(t, 6);
+      for (int j = 0; j < m.trajectory.q[k].size(); ++j) csv.Fixed(m.trajectory.q[k][j], 9);
+      csv.EndRow();
     }
   }
-  return out;
+  return csv.Take();
 }
 
 }  // namespace robosched

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "robosched/common/csv_writer.hpp"
 #include "robosched/sweep/results.hpp"
 
 namespace robosched::sweep {
@@ -394,7 +395,7 @@ TEST_F(SweepCli, MergeAndSummarizeCheckEveryRow) {
   std::vector<std::string> rows;
   for (std::string l; std::getline(lines, l);) rows.push_back(l);
   ASSERT_GT(rows.size(), 3u);
-  const std::vector<std::string> f = SplitCsv(rows[2]);
+  const std::vector<std::string> f = SplitCsvRecord(rows[2]);
   const std::size_t total = 11;  // total_s
   ASSERT_EQ(f.size(), 22u);
   ASSERT_EQ(f[9], "completed");

@@ -16,6 +16,7 @@
 #include "robosched/behaviors/input_limits.hpp"
 #include "robosched/behaviors/object_io.hpp"
 #include "robosched/behaviors/yaml_fields.hpp"
+#include "robosched/common/csv_writer.hpp"
 
 namespace robosched::learning {
 namespace {
@@ -148,15 +149,15 @@ Trajectory LoadTrajectoryCsv(const std::string& path) {
 }
 
 std::string FormatTrajectoryCsv(const Trajectory& trajectory) {
-  std::string out(kHeader);
-  out += '\n';
+  CsvWriter csv;
+  csv.Row(SplitCsvRecord(kHeader));
   for (const auto& s : trajectory.samples) {
     const auto& p = s.pose.position;
     const auto& q = s.pose.orientation;
-    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},{}\n", s.t_s, p.x(), p.y(),
-                   p.z(), q.w(), q.x(), q.y(), q.z(), s.gripper);
+    csv.Field(s.t_s).Field(p.x()).Field(p.y()).Field(p.z());
+    csv.Field(q.w()).Field(q.x()).Field(q.y()).Field(q.z()).Field(s.gripper).EndRow();
   }
-  return out;
+  return csv.Take();
 }
 
 void WriteTextFile(const std::string& path, const std::string& text) {

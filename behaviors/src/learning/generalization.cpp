@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "robosched/behaviors/learning/learner.hpp"
+#include "robosched/common/json_writer.hpp"
 
 namespace robosched::learning {
 
@@ -438,37 +439,34 @@ QualityReport AssessReproduction(const Behavior& b, const FramePoses& poses,
 }
 
 std::string QualityReportJson(const QualityReport& r) {
-  auto num = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("null"); };
-  auto str = [](const std::string& v) {
-    std::string out = "\"";
-    for (char c : v) {
-      if (c == '"' || c == '\\') out += '\\';
-      out += c;
-    }
-    return out + "\"";
-  };
-  std::string out = "{\n  \"segments\": [";
-  for (std::size_t k = 0; k < r.segments.size(); ++k) {
-    const auto& q = r.segments[k];
-    out += fmt::format(
-        "{}\n    {{\"index\": {}, \"frame\": {}, \"samples\": {}, \"length_m\": {}, "
-        "\"duration_s\": {}, \"peak_speed_mps\": {}, \"peak_angular_speed_rps\": {}, "
-        "\"peak_acceleration_mps2\": {}, \"stretch\": {}, \"max_deviation_m\": {}, "
-        "\"demo_length_m\": {}, \"demo_duration_s\": {}, \"demo_peak_speed_mps\": {}, "
-        "\"demo_max_deviation_m\": {}}}",
-        k ? "," : "", q.index, str(q.frame), q.samples, num(q.length_m), num(q.duration_s),
-        num(q.peak_speed_mps), num(q.peak_angular_speed_rps), num(q.peak_acceleration_mps2),
-        num(q.stretch), num(q.max_deviation_m), num(q.demo_length_m), num(q.demo_duration_s),
-        num(q.demo_peak_speed_mps), num(q.demo_max_deviation_m));
+  Json segments = Json::array();
+  for (const auto& q : r.segments) {
+    segments.push_back({{"index", q.index},
+                        {"frame", q.frame},
+                        {"samples", q.samples},
+                        {"length_m", q.length_m},
+                        {"duration_s", q.duration_s},
+                        {"peak_speed_mps", q.peak_speed_mps},
+                        {"peak_angular_speed_rps", q.peak_angular_speed_rps},
+                        {"peak_acceleration_mps2", q.peak_acceleration_mps2},
+                        {"stretch", q.stretch},
+                        {"max_deviation_m", q.max_deviation_m},
+                        {"demo_length_m", q.demo_length_m},
+                        {"demo_duration_s", q.demo_duration_s},
+                        {"demo_peak_speed_mps", q.demo_peak_speed_mps},
+                        {"demo_max_deviation_m", q.demo_max_deviation_m}});
   }
-  out += "\n  ],\n  \"warnings\": [";
-  for (std::size_t k = 0; k < r.warnings.size(); ++k) {
-    out += fmt::format("{}\n    {}", k ? "," : "", str(r.warnings[k]));
-  }
-  out += "\n  ],\n  \"limits\": {";
-  out +=
-      fmt::format("\"max_stretch\": {}, \"hull_margin_m\": {}}}\n}}\n", kMaxStretch, kHullMarginM);
-  return out;
+  const Json doc = {{"segments", std::move(segments)},
+                    {"warnings", r.warnings},
+                    {"limits", {{"max_stretch", kMaxStretch}, {"hull_margin_m", kHullMarginM}}}};
+  static const JsonLayout kLayout = [] {
+    JsonLayout l;  // shortest round-trip numbers
+    l.break_top_level = true;
+    l.broken_arrays = {"segments", "warnings"};
+    l.open_empty_arrays = true;
+    return l;
+  }();
+  return WriteJson(doc, kLayout);
 }
 
 std::string DescribeQuality(const QualityReport& r) {

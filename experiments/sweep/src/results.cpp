@@ -14,6 +14,7 @@
 #include <queue>
 #include <stdexcept>
 
+#include "robosched/common/csv_writer.hpp"
 #include "robosched/sweep/sweep.hpp"
 
 namespace robosched::sweep {
@@ -38,6 +39,15 @@ std::uint64_t ParsePoint(const std::string& path, const std::string& line, std::
   }
   v = std::stoull(f);
   return v;
+}
+
+/// The fields of one CSV record; a malformed record is an error naming `where`.
+std::vector<std::string> Fields(const std::string& record, const std::string& where) {
+  try {
+    return SplitCsvRecord(record);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(fmt::format("{}: {}", where, e.what()));
+  }
 }
 
 // ---- CSV -------------------------------------------------------------------------------------
@@ -81,8 +91,9 @@ std::uint64_t ScanCsv(const std::string& path, std::vector<std::uint64_t>* done,
   std::string line;
   std::uint64_t good = 0, lineno = 0;
   *has_header = false;
-  while (std::getline(in, line)) {
-    if (in.eof()) break;  // no newline after it: a partial line, written when the run died
+  bool complete = true;
+  while (ReadCsvRecord(in, line, &complete)) {
+    if (!complete) break;  // no newline after it: a partial line, written when the run died
     ++lineno;
     if (lineno == 1) {
       if (line + "\n" != CsvHeader()) {
@@ -221,7 +232,7 @@ class SqliteSink final : public ResultSink {
     }
     std::string line = row;
     if (!line.empty() && line.back() == '\n') line.pop_back();
-    const std::vector<std::string> f = SplitCsv(line);
+    const std::vector<std::string> f = SplitCsvRecord(line);
     sqlite3_bind_text(insert_, 1, sweep_.c_str(), -1, SQLITE_TRANSIENT);
     for (std::size_t i = 0; i < f.size(); ++i) {
       const int k = static_cast<int>(i) + 2;
@@ -326,18 +337,6 @@ void ReadSqlite(
 
 }  // namespace
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t c = line.find(',', start);
-    out.push_back(line.substr(start, c == std::string::npos ? std::string::npos : c - start));
-    if (c == std::string::npos) break;
-    start = c + 1;
-  }
-  return out;
-}
-
 ResultFormat FormatOf(const std::string& path) {
   if (EndsWith(path, ".csv")) return ResultFormat::kCsv;
   if (EndsWith(path, ".sqlite")) return ResultFormat::kSqlite;
@@ -366,16 +365,17 @@ void ReadResults(
   std::string line;
   std::size_t columns = 0;
   std::uint64_t lineno = 0;
-  while (std::getline(in, line)) {
-    if (in.eof()) break;  // partial last line
+  bool complete = true;
+  while (ReadCsvRecord(in, line, &complete)) {
+    if (!complete) break;  // partial last line
     ++lineno;
-    const std::vector<std::string> f = SplitCsv(line);
+    const std::string where = fmt::format("{}:{}", path, lineno);
+    const std::vector<std::string> f = Fields(line, where);
     if (lineno == 1) {
       columns = f.size();
       on_header(f);
       continue;
     }
-    const std::string where = fmt::format("{}:{}", path, lineno);
     if (f.size() != columns) {
       throw std::runtime_error(
           fmt::format("{}: {} fields, the header has {} columns", where, f.size(), columns));
@@ -476,14 +476,16 @@ std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::st
     ins.push_back(std::move(in));
   }
   auto advance = [](Input& in) {
-    if (!std::getline(in.in, in.line)) return false;
+    bool complete = true;
+    if (!ReadCsvRecord(in.in, in.line, &complete)) return false;
     ++in.lineno;
-    if (in.in.eof()) {
+    if (!complete) {
       throw std::runtime_error(
           fmt::format("{}:{}: partial last line (the run was interrupted; resume it first)",
                       in.path, in.lineno));
     }
-    CheckRow(SplitCsv(in.line), fmt::format("{}:{}", in.path, in.lineno));
+    const std::string where = fmt::format("{}:{}", in.path, in.lineno);
+    CheckRow(Fields(in.line, where), where);
     const std::uint64_t p = ParsePoint(in.path, in.line, in.lineno);
     if (in.lineno > 2 && p <= in.point) {
       throw std::runtime_error(fmt::format("{}:{}: point {} out of order", in.path, in.lineno, p));

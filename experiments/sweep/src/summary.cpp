@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "robosched/common/csv_writer.hpp"
 #include "robosched/sweep/results.hpp"
 
 namespace robosched::sweep {
@@ -118,20 +119,23 @@ std::string Summarize(const std::string& path, const SummaryOptions& options) {
       });
   std::string out;
   if (options.format == "csv") {
-    for (const auto& b : by) out += b + ",";
-    out += "n,failed";
-    for (const auto& m : metrics) out += fmt::format(",{0}_mean,{0}_sd,{0}_ci95_lo,{0}_ci95_hi", m);
-    out += "\n";
+    CsvWriter csv;
+    for (const auto& b : by) csv.Field(b);
+    csv.Field("n").Field("failed");
+    for (const auto& m : metrics) {
+      for (const char* stat : {"_mean", "_sd", "_ci95_lo", "_ci95_hi"}) csv.Field(m + stat);
+    }
+    csv.EndRow();
     for (const auto& g : groups) {
-      for (const auto& k : g.key) out += k + ",";
-      out += fmt::format("{},{}", g.rows - g.failed, g.failed);
+      for (const auto& k : g.key) csv.Field(k);
+      csv.Field(g.rows - g.failed).Field(g.failed);
       for (const auto& m : g.m) {
         const double h = m.half_width();
-        out += fmt::format(",{:.6f},{:.6f},{:.6f},{:.6f}", m.mean, m.sd(), m.mean - h, m.mean + h);
+        csv.Fixed(m.mean, 6).Fixed(m.sd(), 6).Fixed(m.mean - h, 6).Fixed(m.mean + h, 6);
       }
-      out += "\n";
+      csv.EndRow();
     }
-    return out;
+    return csv.Take();
   }
   std::vector<std::size_t> width;
   for (std::size_t i = 0; i < by.size(); ++i) {

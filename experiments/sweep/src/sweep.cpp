@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "robosched/behaviors/yaml_fields.hpp"
+#include "robosched/common/csv_writer.hpp"
 
 namespace robosched::sweep {
 
@@ -78,12 +79,9 @@ const std::vector<Column>& Columns() {
 }
 
 std::string CsvHeader() {
-  std::string h;
-  for (const auto& c : Columns()) {
-    if (!h.empty()) h += ',';
-    h += c.name;
-  }
-  return h + "\n";
+  CsvWriter h;
+  for (const auto& c : Columns()) h.Field(c.name);
+  return h.EndRow().Take();
 }
 
 namespace {
@@ -601,16 +599,31 @@ std::string Sweep::Row(const PointParams& p, const RunResult& r) {
     max_flow = std::max(max_flow, m.flow());
   }
   const double n = r.processes.empty() ? 1.0 : static_cast<double>(r.processes.size());
-  std::string row = fmt::format("{},{},{},{},{},{},{},{},{},", p.index, p.scheduler,
-                                p.quantum_s > 0.0 ? fmt::format("{}", p.quantum_s) : "",
-                                fmt::join(p.priorities, " "), p.arrival.Label(), p.speed_factor,
-                                p.switch_cost_factor, p.instances, p.seed);
-  row += fmt::format("{},{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{}\n", outcome,
-                     r.processes.size(), FormatSeconds(r.total), r.context_switches(),
-                     FormatSeconds(r.task_motion), FormatSeconds(r.switch_motion), r.events,
-                     r.mean_flow_s(), r.mean_wait_s(), r.mean_ready_total_s(), active / n, pre / n,
-                     FormatSeconds(max_flow));
-  return row;
+  CsvWriter row;
+  row.Field(p.index)
+      .Field(p.scheduler)
+      .Field(p.quantum_s > 0.0 ? fmt::format("{}", p.quantum_s) : "")
+      .Field(fmt::format("{}", fmt::join(p.priorities, " ")))
+      .Field(p.arrival.Label())
+      .Field(p.speed_factor)
+      .Field(p.switch_cost_factor)
+      .Field(p.instances)
+      .Field(p.seed);
+  row.Field(outcome)
+      .Field(r.processes.size())
+      .Field(FormatSeconds(r.total))
+      .Field(r.context_switches())
+      .Field(FormatSeconds(r.task_motion))
+      .Field(FormatSeconds(r.switch_motion))
+      .Field(r.events)
+      .Fixed(r.mean_flow_s(), 6)
+      .Fixed(r.mean_wait_s(), 6)
+      .Fixed(r.mean_ready_total_s(), 6)
+      .Fixed(active / n, 6)
+      .Fixed(pre / n, 6)
+      .Field(FormatSeconds(max_flow))
+      .EndRow();
+  return row.Take();
 }
 
 std::string Sweep::RunRow(std::uint64_t index) const {

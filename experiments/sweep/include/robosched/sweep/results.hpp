@@ -87,7 +87,4 @@ void CheckRow(const std::vector<std::string>& fields, const std::string& where);
 std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::string& output,
                            bool overwrite = false);
 
-/// Splits a CSV line (without its newline) at commas; results never quote fields.
-std::vector<std::string> SplitCsv(const std::string& line);
-
 }  // namespace robosched::sweep
