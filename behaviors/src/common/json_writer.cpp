@@ -96,6 +96,16 @@ void AppendNanoseconds(std::string& out, Int ns) {
                  mag % 1000000000ULL);
 }
 
+/// An integer as written: a count of nanoseconds as seconds, otherwise as it is.
+template <typename Int>
+void AppendInteger(std::string& out, Int v, bool nanoseconds) {
+  if (nanoseconds) {
+    AppendNanoseconds(out, v);
+  } else {
+    fmt::format_to(std::back_inserter(out), "{}", v);
+  }
+}
+
 class Writer {
  public:
   Writer(const JsonLayout& layout, std::string& out) : layout_(layout), out_(out) {}
@@ -171,18 +181,10 @@ class Writer {
         out_ += v.get<bool>() ? "true" : "false";
         break;
       case Json::value_t::number_integer:
-        if (nanoseconds) {
-          AppendNanoseconds(out_, v.get<std::int64_t>());
-        } else {
-          fmt::format_to(std::back_inserter(out_), "{}", v.get<std::int64_t>());
-        }
+        AppendInteger(out_, v.get<std::int64_t>(), nanoseconds);
         break;
       case Json::value_t::number_unsigned:
-        if (nanoseconds) {
-          AppendNanoseconds(out_, v.get<std::uint64_t>());
-        } else {
-          fmt::format_to(std::back_inserter(out_), "{}", v.get<std::uint64_t>());
-        }
+        AppendInteger(out_, v.get<std::uint64_t>(), nanoseconds);
         break;
       case Json::value_t::number_float: {
         const double d = v.get<double>();
