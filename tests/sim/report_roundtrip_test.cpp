@@ -187,5 +187,35 @@ TEST(ReportRoundTrip, SweepResultsWithAQuotedSchedulerMergeReadAndSummarize) {
   EXPECT_EQ(summary[1][1], "2");  // points 0 and 2
 }
 
+TEST(ReportRoundTrip, SweepResumeKeepsRecordsWithLineBreaksAndDropsAPartialOne) {
+  TempDir dir;
+  RunResult run;
+  sweep::PointParams p;
+  p.scheduler = "two\nlines, \"quoted\"";  // a record over two lines
+  std::string text = sweep::CsvHeader();
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    p.index = i;
+    text += sweep::Sweep::Row(p, run);
+  }
+  const std::string complete = text;
+  p.index = 3;
+  const std::string cut = sweep::Sweep::Row(p, run);
+  text += cut.substr(0, 20);  // the run died inside the quoted field of point 3
+  const std::string path = dir.Write("r.csv", text);
+  std::vector<std::uint64_t> done;
+  {
+    const auto sink = sweep::OpenResults(path, {}, sweep::OpenMode::kResume, &done);
+    sink->Add(cut);
+    sink->Commit();
+  }
+  EXPECT_EQ(done, (std::vector<std::uint64_t>{0, 1, 2}));
+  EXPECT_EQ(ReadText(path), complete + cut);  // the partial record went, point 3 is whole
+  std::vector<std::string> schedulers;
+  sweep::ReadResults(
+      path, "", [](const std::vector<std::string>&) {},
+      [&](const std::vector<std::string>& f) { schedulers.push_back(f.at(1)); });
+  EXPECT_EQ(schedulers, std::vector<std::string>(4, p.scheduler));
+}
+
 }  // namespace
 }  // namespace robosched
