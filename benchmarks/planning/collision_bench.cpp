@@ -71,8 +71,8 @@ std::vector<Eigen::VectorXd> Configurations(int n) {
   return qs;
 }
 
-void BM_FullRobotCheck(benchmark::State& state) {
-  const CollisionScene scene = Workcell(10);
+/// InCollision over 1024 spread configurations, round and round.
+void RunChecks(benchmark::State& state, const CollisionScene& scene) {
   const std::vector<Eigen::VectorXd> qs = Configurations(1024);
   std::size_t i = 0, hits = 0;
   for (auto _ : state) {
@@ -82,27 +82,42 @@ void BM_FullRobotCheck(benchmark::State& state) {
   state.counters["colliding_fraction"] =
       static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
+
+void BM_FullRobotCheck(benchmark::State& state) {
+  const CollisionScene scene = Workcell(10);
+  RunChecks(state, scene);
+}
 BENCHMARK(BM_FullRobotCheck);
 
-/// The same check with FCL's broadphase managers (arguments: Broadphase of the obstacles, of
-/// the robot's own shapes), to choose the defaults. Results are identical; only time differs.
+/// The same check with FCL's broadphase managers or the pair list (arguments: Broadphase of
+/// the obstacles, of the robot's own shapes), to choose the defaults. Results are identical;
+/// only time differs.
 void BM_FullRobotCheckBroadphase(benchmark::State& state) {
   const auto kind = static_cast<Broadphase>(state.range(0));
   const auto self_kind = static_cast<Broadphase>(state.range(1));
   const CollisionScene scene = Workcell(10, kind, self_kind);
-  const std::vector<Eigen::VectorXd> qs = Configurations(1024);
-  std::size_t i = 0, hits = 0;
-  for (auto _ : state) {
-    hits += scene.InCollision(qs[i++ & 1023]);
-  }
+  RunChecks(state, scene);
   static const char* const kNames[] = {"dynamic_aabb_tree", "dynamic_aabb_tree_array",
-                                       "sweep_and_prune", "interval_tree", "brute_force"};
+                                       "sweep_and_prune",   "interval_tree",
+                                       "brute_force",       "pair_list"};
   state.SetLabel(std::string(kNames[state.range(0)]) + " / " + kNames[state.range(1)]);
-  state.SetItemsProcessed(state.iterations());
-  state.counters["colliding_fraction"] =
-      static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_FullRobotCheckBroadphase)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1, 4}});
+BENCHMARK(BM_FullRobotCheckBroadphase)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1, 4, 5}});
+
+/// The pair list against the dynamic AABB tree of the obstacles as the workcell fills
+/// (arguments: objects on the table, Broadphase of the obstacles; self pairs on the pair
+/// list): where they cross is kPairListMaxObstacles.
+void BM_FullRobotCheckObstacles(benchmark::State& state) {
+  const auto kind = static_cast<Broadphase>(state.range(1));
+  const CollisionScene scene =
+      Workcell(static_cast<int>(state.range(0)), kind, Broadphase::kPairList);
+  RunChecks(state, scene);
+  state.SetLabel(kind == Broadphase::kPairList ? "pair_list" : "dynamic_aabb_tree");
+}
+BENCHMARK(BM_FullRobotCheckObstacles)
+    ->ArgsProduct({{0, 2, 5, 10, 20, 40, 80},
+                   {static_cast<int>(Broadphase::kPairList),
+                    static_cast<int>(Broadphase::kDynamicAabbTree)}});
 
 void BM_CheckMotionTransfer(benchmark::State& state) {
   const CollisionScene scene = Workcell(6);

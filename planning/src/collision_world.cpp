@@ -15,6 +15,11 @@
 namespace robosched::planning::collision {
 namespace {
 
+/// A part pair whose distance lower bound exceeds this is not handed to FCL's boolean query:
+/// 10 um, four orders above the GJK's tolerance (1e-6 of the shapes' metre scale) and the
+/// bound's own slack, so the answer is the one FCL gives.
+constexpr double kSurelyApartM = 1e-5;
+
 /// The broadphase's handle of one body. Its box is the body's: the union of its shapes'
 /// world boxes, each the rotated local box (FCL's own box of an object would be the bounding
 /// sphere's, looser); the callback then tests shape boxes and runs the narrowphase.
@@ -41,8 +46,6 @@ class BodyObject : public fcl::CollisionObjectd {
 
 std::unique_ptr<fcl::BroadPhaseCollisionManagerd> MakeManager(Broadphase kind) {
   switch (kind) {
-    case Broadphase::kDynamicAabbTree:
-      return std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
     case Broadphase::kDynamicAabbTreeArray:
       return std::make_unique<fcl::DynamicAABBTreeCollisionManager_Arrayd>();
     case Broadphase::kSweepAndPrune:
@@ -51,24 +54,41 @@ std::unique_ptr<fcl::BroadPhaseCollisionManagerd> MakeManager(Broadphase kind) {
       return std::make_unique<fcl::IntervalTreeCollisionManagerd>();
     case Broadphase::kBruteForce:
       return std::make_unique<fcl::NaiveCollisionManagerd>();
+    case Broadphase::kDynamicAabbTree:
+    case Broadphase::kPairList:  // Not asked for: the pair list needs no manager.
+    case Broadphase::kAuto:      // Above kPairListMaxObstacles.
+      break;
   }
   return std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
 }
 
 }  // namespace
 
-/// One FCL manager for the obstacles' parts (static until the scene changes), queried with
-/// each robot part, and one for the robot's parts among themselves (refitted per query).
-struct CollisionWorld::Broadphase {
+/// The FCL managers in use: one for the obstacles' bodies (static until the scene changes),
+/// queried with each robot body, and one for the robot's bodies among themselves (refitted
+/// per query); null where the pair list serves instead.
+struct CollisionWorld::Managers {
   std::vector<std::unique_ptr<BodyObject>> robot_objects, obstacle_objects;
   std::unique_ptr<fcl::BroadPhaseCollisionManagerd> robot, obstacles;
 };
 
-/// What one broadphase pass collects.
+CollisionWorld::ManagerSlot::ManagerSlot() = default;
+CollisionWorld::ManagerSlot::~ManagerSlot() = default;
+CollisionWorld::ManagerSlot::ManagerSlot(const ManagerSlot&) {}
+CollisionWorld::ManagerSlot& CollisionWorld::ManagerSlot::operator=(const ManagerSlot& other) {
+  if (this != &other) {
+    built.reset();
+    stale = true;
+  }
+  return *this;
+}
+
+/// What one pass over the pairs collects.
 struct CollisionWorld::Query {
   const CollisionWorld* world = nullptr;
   bool stop_at_first = false;
-  std::vector<BodyPair> hits;
+  bool found = false;
+  std::vector<BodyPair> hits;  ///< Unless stop_at_first.
 };
 
 CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> robot_model,
@@ -76,43 +96,6 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> robot_model,
     : robot(std::move(robot_model)), base(base_pose), options(opts) {
   BuildRobot();
   Rebuild();
-}
-
-CollisionWorld::~CollisionWorld() = default;
-
-CollisionWorld::CollisionWorld(const CollisionWorld& other)
-    : robot(other.robot),
-      base(other.base),
-      options(other.options),
-      robot_bodies(other.robot_bodies),
-      obstacles(other.obstacles),
-      acm(other.acm),
-      tables(other.tables),
-      tool_group(other.tool_group),
-      obstacle_pairs(other.obstacle_pairs),
-      self_pairs(other.self_pairs),
-      self_reach(other.self_reach),
-      checked_obstacle_(other.checked_obstacle_),
-      checked_self_(other.checked_self_) {}
-
-CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
-  if (this == &other) return *this;
-  robot = other.robot;
-  base = other.base;
-  options = other.options;
-  robot_bodies = other.robot_bodies;
-  obstacles = other.obstacles;
-  acm = other.acm;
-  tables = other.tables;
-  tool_group = other.tool_group;
-  obstacle_pairs = other.obstacle_pairs;
-  self_pairs = other.self_pairs;
-  self_reach = other.self_reach;
-  checked_obstacle_ = other.checked_obstacle_;
-  checked_self_ = other.checked_self_;
-  broadphase_.reset();
-  broadphase_stale_ = true;
-  return *this;
 }
 
 Body CollisionWorld::MakeRobotBody(
@@ -251,7 +234,7 @@ void CollisionWorld::Rebuild() {
       }
     }
   }
-  broadphase_stale_ = true;
+  managers_.stale = true;
 }
 
 void CollisionWorld::CheckQ(const Eigen::VectorXd& q) const {
@@ -277,38 +260,59 @@ void CollisionWorld::Update(const Eigen::VectorXd& q) const {
   }
 }
 
-CollisionWorld::Broadphase& CollisionWorld::broadphase() const {
-  if (broadphase_stale_ || !broadphase_) {
-    auto bp = std::make_unique<Broadphase>();
-    bp->robot = MakeManager(options.self_broadphase);
-    bp->obstacles = MakeManager(options.broadphase);
+bool CollisionWorld::ObstacleManager() const {
+  switch (options.broadphase) {
+    case Broadphase::kPairList:
+      return false;
+    case Broadphase::kAuto:
+      return static_cast<int>(obstacles.size()) > kPairListMaxObstacles;
+    default:
+      return true;
+  }
+}
+
+bool CollisionWorld::SelfManager() const {
+  return options.self_broadphase != Broadphase::kPairList &&
+         options.self_broadphase != Broadphase::kAuto;
+}
+
+CollisionWorld::Managers& CollisionWorld::managers() const {
+  if (managers_.stale || !managers_.built) {
+    auto m = std::make_unique<Managers>();
     std::vector<fcl::CollisionObjectd*> robot_objects, obstacle_objects;
     std::vector<bool> in_self_pair(robot_bodies.size(), false);
     for (const auto& [a, b] : self_pairs) {
       in_self_pair[static_cast<std::size_t>(a)] = in_self_pair[static_cast<std::size_t>(b)] = true;
     }
     for (std::size_t b = 0; b < robot_bodies.size(); ++b) {
-      bp->robot_objects.push_back(
+      m->robot_objects.push_back(
           std::make_unique<BodyObject>(robot_bodies[b], static_cast<int>(b), true));
       // Only bodies of some checked self pair take part in the self check.
-      if (in_self_pair[b]) robot_objects.push_back(bp->robot_objects.back().get());
+      if (in_self_pair[b]) robot_objects.push_back(m->robot_objects.back().get());
     }
-    for (std::size_t o = 0; o < obstacles.size(); ++o) {
-      bp->obstacle_objects.push_back(
-          std::make_unique<BodyObject>(obstacles[o], static_cast<int>(o), false));
-      obstacle_objects.push_back(bp->obstacle_objects.back().get());
+    if (SelfManager()) {
+      m->robot = MakeManager(options.self_broadphase);
+      m->robot->registerObjects(robot_objects);
+      m->robot->setup();
     }
-    bp->robot->registerObjects(robot_objects);
-    bp->obstacles->registerObjects(obstacle_objects);
-    bp->robot->setup();
-    bp->obstacles->setup();
-    broadphase_ = std::move(bp);
-    broadphase_stale_ = false;
-    return *broadphase_;
+    if (ObstacleManager()) {
+      for (std::size_t o = 0; o < obstacles.size(); ++o) {
+        m->obstacle_objects.push_back(
+            std::make_unique<BodyObject>(obstacles[o], static_cast<int>(o), false));
+        obstacle_objects.push_back(m->obstacle_objects.back().get());
+      }
+      m->obstacles = MakeManager(options.broadphase);
+      m->obstacles->registerObjects(obstacle_objects);
+      m->obstacles->setup();
+    }
+    managers_.built = std::move(m);
+    managers_.stale = false;
+    return *managers_.built;
   }
-  for (const auto& object : broadphase_->robot_objects) object->UpdateBox();
-  if (!self_pairs.empty()) broadphase_->robot->update();
-  return *broadphase_;
+  Managers& m = *managers_.built;
+  for (const auto& object : m.robot_objects) object->UpdateBox();
+  if (m.robot && !self_pairs.empty()) m.robot->update();
+  return m;
 }
 
 bool CollisionWorld::Callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
@@ -333,15 +337,25 @@ bool CollisionWorld::Callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* 
       return false;
     }
   }
-  if (!w.CollideBodies(w.first(pair), w.second(pair))) return false;
+  return !w.Visit(pair, query);
+}
+
+bool CollisionWorld::Visit(const BodyPair& pair, Query* query) const {
+  const Body& a = first(pair);
+  const Body& b = second(pair);
+  if (!BoxesOverlap(a, b) || !CollideBodies(a, b)) return true;
+  query->found = true;
+  if (query->stop_at_first) return false;
   query->hits.push_back(pair);
-  return query->stop_at_first;
+  return true;
 }
 
 bool CollisionWorld::CollideBodies(const Body& a, const Body& b) const {
   for (const Part& pa : a.parts) {
     for (const Part& pb : b.parts) {
-      if (!BoxesOverlap(pa, pb)) continue;
+      // Boxes apart, or an analytic bound (a capsule or box test, cheaper than the GJK)
+      // proves a gap far above FCL's tolerances: no contact, as FCL would say.
+      if (!BoxesOverlap(pa, pb) || PartsApart(pa, pb, kSurelyApartM)) continue;
       bool_result_.clear();
       if (fcl::collide(pa.geometry.get(), pa.world, pb.geometry.get(), pb.world, bool_request_,
                        bool_result_) > 0) {
@@ -353,22 +367,44 @@ bool CollisionWorld::CollideBodies(const Body& a, const Body& b) const {
 }
 
 void CollisionWorld::Collide(Query* query) const {
-  Broadphase& bp = broadphase();
   query->world = this;
-  // Each robot body against the obstacles' manager (no refit of a robot tree needed), then
-  // the robot's bodies among themselves.
-  for (const auto& object : bp.robot_objects) {
-    bp.obstacles->collide(object.get(), query, &CollisionWorld::Callback);
-    if (query->stop_at_first && !query->hits.empty()) return;
+  const bool obstacle_manager = ObstacleManager(), self_manager = SelfManager();
+  Managers* m = obstacle_manager || self_manager ? &managers() : nullptr;
+  // Each robot body against the obstacles (a manager of the obstacles needs no refit of a
+  // robot tree), then the robot's bodies among themselves.
+  if (obstacle_manager) {
+    for (const auto& object : m->robot_objects) {
+      m->obstacles->collide(object.get(), query, &CollisionWorld::Callback);
+      if (query->stop_at_first && query->found) return;
+    }
+  } else {
+    for (const auto& [a, o] : obstacle_pairs) {
+      if (!BoxesOverlap(robot_bodies[static_cast<std::size_t>(a)],
+                        obstacles[static_cast<std::size_t>(o)])) {
+        continue;
+      }
+      if (!Visit({a, o, false}, query)) return;
+    }
   }
-  if (!self_pairs.empty()) bp.robot->collide(query, &CollisionWorld::Callback);
+  if (self_pairs.empty()) return;
+  if (self_manager) {
+    m->robot->collide(query, &CollisionWorld::Callback);
+    return;
+  }
+  for (const auto& [a, b] : self_pairs) {
+    if (!BoxesOverlap(robot_bodies[static_cast<std::size_t>(a)],
+                      robot_bodies[static_cast<std::size_t>(b)])) {
+      continue;
+    }
+    if (!Visit({a, b, true}, query)) return;
+  }
 }
 
 bool CollisionWorld::AnyCollision() const {
   Query query;
   query.stop_at_first = true;
   Collide(&query);
-  return !query.hits.empty();
+  return query.found;
 }
 
 std::vector<BodyPair> CollisionWorld::CollidingPairs() const {

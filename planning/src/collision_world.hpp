@@ -62,14 +62,11 @@ struct BodyPair {
 };
 
 /// The bodies of a scene and its discrete queries. Copyable (geometry shared; the broadphase
-/// is rebuilt on first use after a copy or a change).
+/// managers are rebuilt on first use after a copy or a change).
 class CollisionWorld {
  public:
   CollisionWorld(std::shared_ptr<const RobotModel> robot, const Eigen::Isometry3d& base,
                  CollisionSceneOptions options);
-  ~CollisionWorld();
-  CollisionWorld(const CollisionWorld& other);
-  CollisionWorld& operator=(const CollisionWorld& other);
 
   // --- Model (the scene edits these, then calls Rebuild) -------------------------------
   std::shared_ptr<const RobotModel> robot;
@@ -103,7 +100,7 @@ class CollisionWorld {
   /// Recomputes the check lists; call after any change of bodies or allowed pairs.
   void Rebuild();
   /// An obstacle changed in place (MoveObstacle): the broadphase must be rebuilt.
-  void GeometryChanged() { broadphase_stale_ = true; }
+  void GeometryChanged() { managers_.stale = true; }
   void CheckQ(const Eigen::VectorXd& q) const;  ///< Throws on a wrong size.
 
   // --- Queries (at the configuration of the last Update) -------------------------------
@@ -143,18 +140,33 @@ class CollisionWorld {
   }
 
  private:
-  struct Broadphase;
+  struct Managers;
+  /// Owns the FCL managers of the last build; a copy starts without them (they point into
+  /// the bodies of the world that built them).
+  struct ManagerSlot {
+    ManagerSlot();
+    ~ManagerSlot();
+    ManagerSlot(const ManagerSlot&);
+    ManagerSlot& operator=(const ManagerSlot&);
+    std::unique_ptr<Managers> built;
+    bool stale = true;
+  };
   struct Query;
   static bool Callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data);
   void BuildRobot();
-  Broadphase& broadphase() const;  ///< Built when stale; robot boxes from the last Update.
+  /// Whether the obstacle pairs, the self pairs go through an FCL manager (else the pair list).
+  bool ObstacleManager() const;
+  bool SelfManager() const;
+  Managers& managers() const;  ///< Built when stale; robot boxes from the last Update.
   void Collide(Query* query) const;
+  /// The pair (a robot body, `b` an obstacle or a robot body) when their bodies' boxes
+  /// overlap and the narrowphase finds contact; false when it stops the query.
+  bool Visit(const BodyPair& pair, Query* query) const;
   /// Narrowphase of two bodies: FCL on every shape pair whose boxes overlap.
   bool CollideBodies(const Body& a, const Body& b) const;
 
   mutable KinematicsWorkspace kinematics_;
-  mutable std::unique_ptr<Broadphase> broadphase_;
-  mutable bool broadphase_stale_ = true;
+  mutable ManagerSlot managers_;
   std::vector<std::uint8_t> checked_obstacle_;  ///< robot body x obstacle: pair is checked.
   std::vector<std::uint8_t> checked_self_;      ///< robot body x robot body.
   mutable fcl::CollisionRequestd bool_request_;

@@ -157,6 +157,35 @@ double PartLowerBound(const Part& a, const Part& b) {
   return best - kBoundSlackM;
 }
 
+bool PartsApart(const Part& a, const Part& b, double gap) {
+  const double need = gap + kBoundSlackM;
+  const Eigen::Matrix3d ra = a.world.linear(), rb = b.world.linear();
+  Eigen::Vector3d a0, a1, b0, b1;
+  if (a.capsule) {
+    a0 = a.world.translation() + a.cap_half * ra.col(2);
+    a1 = a.world.translation() - a.cap_half * ra.col(2);
+  }
+  if (b.capsule) {
+    b0 = b.world.translation() + b.cap_half * rb.col(2);
+    b1 = b.world.translation() - b.cap_half * rb.col(2);
+  }
+  if (a.capsule && b.capsule &&
+      SegmentSegmentDistance(a0, a1, b0, b1) - a.cap_radius - b.cap_radius > need) {
+    return true;
+  }
+  const Eigen::Vector3d ca = a.world * a.box_center, cb = b.world * b.box_center;
+  const bool sphere = (a.capsule && a.cap_half == 0.0) || (b.capsule && b.cap_half == 0.0);
+  if (!sphere && ObbGap(ca, ra, a.box_half, cb, rb, b.box_half, false) > need) return true;
+  if (a.capsule && SegmentBoxDistance(a0, a1, cb, rb, b.box_half) - a.cap_radius > need) {
+    return true;
+  }
+  if (b.capsule && SegmentBoxDistance(b0, b1, ca, ra, a.box_half) - b.cap_radius > need) {
+    return true;
+  }
+  return !sphere && !a.capsule && !b.capsule &&
+         ObbGap(ca, ra, a.box_half, cb, rb, b.box_half, true) > need;
+}
+
 /// Exact distance of two parts (<= 0 when touching).
 double ExactDistance(const Part& a, const Part& b) {
   fcl::DistanceRequestd request;

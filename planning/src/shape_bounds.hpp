@@ -74,6 +74,9 @@ Part MakePart(const Geometry& g, const Eigen::Isometry3d& origin, const std::str
 /// Lower bound of the distance of two placed parts: the largest of the oriented-box,
 /// capsule-box and capsule-capsule bounds, minus kBoundSlackM.
 double PartLowerBound(const Part& a, const Part& b);
+/// PartLowerBound(a, b) > gap, evaluating its bounds cheapest first and stopping at the first
+/// that proves it (the boolean pretest of the narrowphase).
+bool PartsApart(const Part& a, const Part& b, double gap);
 /// Exact distance of two placed parts (FCL; <= 0 when touching).
 double ExactDistance(const Part& a, const Part& b);
 /// Throws CollisionSceneError when `pose` has a non-finite entry.

@@ -188,9 +188,11 @@ TEST(CollisionWorldTest, ThirdPartyRobotsLoadWithMeshes) {
 }
 
 /// A cluttered cell: the table, a post, a ball, a crate and a plate near the arm's reach.
-CollisionScene Cluttered(Broadphase broadphase) {
+CollisionScene Cluttered(Broadphase broadphase,
+                         Broadphase self_broadphase = CollisionSceneOptions{}.self_broadphase) {
   CollisionSceneOptions options;
   options.broadphase = broadphase;
+  options.self_broadphase = self_broadphase;
   CollisionScene scene(DefaultRobot(), Eigen::Isometry3d::Identity(), options);
   scene.AddTable("table", 0.0, Eigen::Vector3d(1.6, 1.6, 0.05));
   scene.AddObstacle("post", CylinderShape(0.03, 0.5, At(0.45, 0.0, 0.25)));
@@ -208,11 +210,14 @@ std::string Describe(const CollisionReport& r) {
 
 TEST(CollisionWorldTest, EveryBroadphaseManagerReportsTheSameContacts) {
   // The broadphase only decides which shape pairs reach the narrowphase: every FCL manager
-  // must give the brute-force manager's answers, contacts in the same (check) order.
-  const std::vector<Broadphase> kinds = {Broadphase::kDynamicAabbTree,
-                                         Broadphase::kDynamicAabbTreeArray,
-                                         Broadphase::kSweepAndPrune, Broadphase::kIntervalTree};
-  const CollisionScene reference = Cluttered(Broadphase::kBruteForce);
+  // and the pair list must give the brute-force manager's answers, contacts in the same
+  // (check) order. The reference runs the self pairs through FCL's manager as well; the
+  // others through the pair list (the default).
+  const std::vector<Broadphase> kinds = {
+      Broadphase::kDynamicAabbTree, Broadphase::kDynamicAabbTreeArray,
+      Broadphase::kSweepAndPrune,   Broadphase::kIntervalTree,
+      Broadphase::kPairList,        Broadphase::kAuto};
+  const CollisionScene reference = Cluttered(Broadphase::kBruteForce, Broadphase::kBruteForce);
   robosched::testing::Rng rng(5);
   std::vector<Eigen::VectorXd> qs;
   for (int i = 0; i < 300; ++i) {

@@ -24,12 +24,13 @@
 /// within `motion_clearance_m` of something). The bound, the analytic shape-distance bound
 /// it steps with, and their proofs: docs/planning.md, "Continuous collision checking".
 ///
-/// Discrete checks go through FCL's broadphase managers (one for the robot's shapes, refitted
-/// per query, one for the obstacles); contacts are reported in the check order below, not in
-/// the order the broadphase finds them.
+/// Discrete checks walk the checked pairs directly (each culled by its bodies' boxes) in a
+/// small workcell and go through an FCL broadphase manager of the obstacles in a large one
+/// (CollisionSceneOptions); contacts are reported in the check order below, not in the order
+/// a manager finds them.
 ///
 /// Thread safety: queries are const but use scratch space inside the scene (the link poses
-/// of RobotModel::ForwardKinematics, the broadphase); use one scene per thread (copies are
+/// of RobotModel::ForwardKinematics, the broadphase managers); use one scene per thread (copies are
 /// cheap: geometry is shared, immutable).
 
 #include <Eigen/Geometry>
@@ -44,7 +45,8 @@
 
 namespace robosched::planning {
 
-/// An FCL broadphase manager of the discrete checks. Results do not depend on it, only speed
+/// How the discrete checks find the body pairs whose boxes overlap: an FCL broadphase
+/// manager, or none. Results do not depend on it, only speed
 /// (benchmarks/planning/collision_bench.cpp measures them; docs/planning.md).
 enum class Broadphase {
   kDynamicAabbTree,       ///< fcl::DynamicAABBTreeCollisionManager.
@@ -52,17 +54,27 @@ enum class Broadphase {
   kSweepAndPrune,         ///< fcl::SaPCollisionManager.
   kIntervalTree,          ///< fcl::IntervalTreeCollisionManager.
   kBruteForce,            ///< fcl::NaiveCollisionManager (every pair of shapes).
+  kPairList,              ///< No manager: every checked pair in check order, box test first.
+  /// kPairList up to kPairListMaxObstacles obstacles, kDynamicAabbTree above (obstacles);
+  /// kPairList for the self pairs (their number is the robot's).
+  kAuto,
 };
+
+/// Largest obstacle count for which Broadphase::kAuto walks the pair list: where it and the
+/// dynamic AABB tree cost the same for the LWR 4 over a table and small objects
+/// (BM_FullRobotCheckObstacles in benchmarks/planning/collision_bench.cpp; docs/planning.md).
+inline constexpr int kPairListMaxObstacles = 8;
 
 /// Options fixed at construction.
 struct CollisionSceneOptions {
   /// Resolution of the continuous check: a motion is reported colliding where the robot
   /// comes closer than this to anything it is checked against. > 0.
   double motion_clearance_m = 0.001;
-  /// Manager of the obstacles, queried with each robot shape.
-  Broadphase broadphase = Broadphase::kDynamicAabbTree;
-  /// Manager of the robot's own shapes (self-collision pairs), refitted per query.
-  Broadphase self_broadphase = Broadphase::kBruteForce;
+  /// Robot bodies against the obstacles: a manager of the obstacles (rebuilt when the scene
+  /// changes) queried with each robot body, or the pair list.
+  Broadphase broadphase = Broadphase::kAuto;
+  /// The robot's bodies among themselves: a manager refitted per query, or the pair list.
+  Broadphase self_broadphase = Broadphase::kAuto;
 };
 
 /// Result of a single-configuration check.
