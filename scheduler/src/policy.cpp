@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
 namespace robosched {
 namespace {
@@ -31,48 +32,35 @@ bool ActiveRunnable(const SchedulingInput& in) {
   return false;
 }
 
-class PriorityPolicy final : public SchedulingPolicy {
+// The runnable process of least key(c) (ties as in Best); a non-preemptive policy keeps the
+// active process while it is runnable. Key: a stateless callable, so Best inlines it.
+template <typename Key>
+class LeastKeyPolicy final : public SchedulingPolicy {
  public:
-  explicit PriorityPolicy(bool preemptive) : preemptive_(preemptive) {}
+  LeastKeyPolicy(std::string name, bool preemptive)
+      : name_(std::move(name)), preemptive_(preemptive) {}
   bool preemptive() const override { return preemptive_; }
-  std::string name() const override { return preemptive_ ? "PS" : "PS-NP"; }
+  std::string name() const override { return name_; }
 
  protected:
   ProcessId DoSelect(const SchedulingInput& in) const override {
     if (!preemptive_ && ActiveRunnable(in)) return in.active;
-    return Best(in, [](const Candidate& c) { return c.priority; });
+    return Best(in, Key{});
   }
 
  private:
+  std::string name_;
   bool preemptive_;
 };
 
-class ShortestJobPolicy final : public SchedulingPolicy {
- public:
-  explicit ShortestJobPolicy(bool preemptive) : preemptive_(preemptive) {}
-  bool preemptive() const override { return preemptive_; }
-  std::string name() const override { return preemptive_ ? "SRTF" : "SJF"; }
-
- protected:
-  ProcessId DoSelect(const SchedulingInput& in) const override {
-    if (!preemptive_ && ActiveRunnable(in)) return in.active;
-    return Best(in, [](const Candidate& c) { return c.remaining_ns; });
-  }
-
- private:
-  bool preemptive_;
+struct ByPriority {
+  auto operator()(const Candidate& c) const { return c.priority; }
 };
-
-class FcfsPolicy final : public SchedulingPolicy {
- public:
-  bool preemptive() const override { return false; }
-  std::string name() const override { return "FCFS"; }
-
- protected:
-  ProcessId DoSelect(const SchedulingInput& in) const override {
-    if (ActiveRunnable(in)) return in.active;
-    return Best(in, [](const Candidate&) { return 0; });
-  }
+struct ByRemaining {
+  auto operator()(const Candidate& c) const { return c.remaining_ns; }
+};
+struct ByArrival {  // Every key equal: the tie rule alone (queue order).
+  int operator()(const Candidate&) const { return 0; }
 };
 
 class RoundRobinPolicy final : public SchedulingPolicy {
@@ -115,11 +103,11 @@ ProcessId SchedulingPolicy::Select(const SchedulingInput& in) const {
 }
 
 std::unique_ptr<SchedulingPolicy> MakePolicy(const std::string& name, double quantum_s) {
-  if (name == "ps") return std::make_unique<PriorityPolicy>(true);
-  if (name == "ps-np") return std::make_unique<PriorityPolicy>(false);
-  if (name == "sjf") return std::make_unique<ShortestJobPolicy>(false);
-  if (name == "srtf") return std::make_unique<ShortestJobPolicy>(true);
-  if (name == "fcfs") return std::make_unique<FcfsPolicy>();
+  if (name == "ps") return std::make_unique<LeastKeyPolicy<ByPriority>>("PS", true);
+  if (name == "ps-np") return std::make_unique<LeastKeyPolicy<ByPriority>>("PS-NP", false);
+  if (name == "sjf") return std::make_unique<LeastKeyPolicy<ByRemaining>>("SJF", false);
+  if (name == "srtf") return std::make_unique<LeastKeyPolicy<ByRemaining>>("SRTF", true);
+  if (name == "fcfs") return std::make_unique<LeastKeyPolicy<ByArrival>>("FCFS", false);
   if (name == "rr") {
     if (!std::isfinite(quantum_s) || !(quantum_s > 0.0)) {
       throw std::invalid_argument(
