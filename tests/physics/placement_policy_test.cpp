@@ -8,11 +8,13 @@
 
 #include "robosched/scheduler/policy.hpp"
 #include "robosched/sim/placement.hpp"
+#include "support/behavior_fixtures.hpp"
 #include "support/test_support.hpp"
 
 namespace robosched {
 namespace {
 
+using testing::PickBehavior;
 using testing::ProcessNamed;
 using testing::TempDir;
 
@@ -37,85 +39,60 @@ RunResult RunWith(const Scenario& sc, const PlacementModel* placement) {
 // Grasps the 0.04 x 0.04 x 0.20 m box upright, carries it and opens with the gripper (and the
 // box) tilted 30 degrees about x, its lowest edge 28 mm above the table: it falls on its side.
 std::string PlaceTall(const std::string& policy_lines) {
-  return "behavior: place_tall\n" + policy_lines + R"(states: [start, held, placed]
-initial: start
-final: [placed]
-transitions:
-  - from: start
-    to: held
-    conditions:
-      - {ref: part, type: box, applied: {place_tall: {at_most: 0}}}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-        - [0, 0.3, 0.2, 0.15, 1, 0, 0, 0, 0]
+  return testing::BehaviorHead("place_tall", {"start", "held", "placed"}, policy_lines) +
+         testing::WorldTransition("start", "held", "type: box, applied: {place_tall: {at_most: 0}}",
+                                  R"(        - [0, 0.3, 0.2, 0.15, 1, 0, 0, 0, 0]
         - [1, 0.3, 0.2, 0.1, 1, 0, 0, 0, 1]
       tools:
         - {sample: 1, command: close, object: part}
-  - from: held
-    to: placed
-    conditions:
-      - {ref: part, type: box}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-        - [0, 0.3, 0.2, 0.1, 1, 0, 0, 0, 1]
+)") +
+         testing::WorldTransition("held", "placed", "type: box",
+                                  R"(        - [0, 0.3, 0.2, 0.1, 1, 0, 0, 0, 1]
         - [2, 0.3, 0.0, 0.15, 1, 0, 0, 0, 1]
         - [4, 0.3, 0.0, 0.125, 0.96592582628906831, 0.25881904510252074, 0, 0, 1]
       tools:
         - {sample: 2, command: open}
-)";
+)");
 }
 
 // Carries the blue cube across the table and sets it down 2 mm above the table: stable.
-const char* kMoveBlue = R"(behavior: move_blue
-states: [start, done]
-initial: start
-final: [done]
-transitions:
-  - from: start
-    to: done
-    conditions:
-      - {ref: part, type: cube, features: {color: blue}, applied: {move_blue: {at_most: 0}}}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-        - [0, 0.6, 0.3, 0.025, 1, 0, 0, 0, 1]
+const std::string kMoveBlue = PickBehavior("move_blue", "blue",
+                                           R"(        - [0, 0.6, 0.3, 0.025, 1, 0, 0, 0, 1]
         - [2, 0.6, 0.1, 0.045, 1, 0, 0, 0, 1]
         - [4, 0.6, -0.2, 0.027, 1, 0, 0, 0, 1]
-      tools:
-        - {sample: 0, command: close, object: part}
-        - {sample: 2, command: open}
-)";
+)" + testing::CloseThenOpen(2));
+
+// The cell of the tall box and the blue cube: place_tall.yaml (`tall_entry`: its entry after
+// the file name), move_blue.yaml (`blue_entry`), the blue cube (`blue_extra`: after its
+// features) and `scheduler`. The place_tall entry is on line 10.
+std::string ToppleCell(const std::string& tall_entry, const std::string& blue_entry,
+                       const std::string& blue_extra, const std::string& scheduler) {
+  std::string s = testing::RobotBlock("0.3, 0.2, 0.3");
+  s += R"(deploy_areas:
+  - {id: deploy, pose: {position: [0.2, -0.4, 0.025]}, slots: 1}
+behaviors:
+  - {file: place_tall.yaml, )";
+  s += tall_entry;
+  s += "}\n  - {file: move_blue.yaml, ";
+  s += blue_entry;
+  s += R"(}
+objects:
+  - {id: tall, type: box, size: [0.04, 0.04, 0.2], pose: {position: [0.3, 0.2, 0.1]}}
+  - {id: cube_blue, type: cube, size: [0.05, 0.05, 0.05], pose: {position: [0.6, 0.3, 0.025]},
+     features: {color: blue})";
+  s += blue_extra;
+  s += "}\nscheduler: ";
+  s += scheduler;
+  s += '\n';
+  return s;
+}
 
 Scenario ToppleScenario(const TempDir& dir, const std::string& policy_lines,
                         const std::string& entry = "") {
   dir.Write("place_tall.yaml", PlaceTall(policy_lines));
   dir.Write("move_blue.yaml", kMoveBlue);
-  return LoadScenario(dir.Write("topple.yaml", R"(robot:
-  home: {position: [0.3, 0.2, 0.3]}
-  linear_speed_m_per_s: 0.1
-  angular_speed_rad_per_s: 1.0
-  grasp_s: 0.5
-  release_s: 0.25
-deploy_areas:
-  - {id: deploy, pose: {position: [0.2, -0.4, 0.025]}, slots: 1}
-behaviors:
-  - {file: place_tall.yaml, priority: 1)" + entry +
-                                                   R"(}
-  - {file: move_blue.yaml, priority: 2}
-objects:
-  - {id: tall, type: box, size: [0.04, 0.04, 0.2], pose: {position: [0.3, 0.2, 0.1]}}
-  - {id: cube_blue, type: cube, size: [0.05, 0.05, 0.05], pose: {position: [0.6, 0.3, 0.025]},
-     features: {color: blue}}
-scheduler: fcfs
-)"));
+  return LoadScenario(
+      dir.Write("topple.yaml", ToppleCell("priority: 1" + entry, "priority: 2", "", "fcfs")));
 }
 
 /// The last placement of `object`.
@@ -311,23 +288,8 @@ Scenario ToppleThenPreempt(const TempDir& dir, const std::string& policy_lines) 
                    from);
   dir.Write("place_tall.yaml", tall);
   dir.Write("move_blue.yaml", kMoveBlue);
-  return LoadScenario(dir.Write("topple.yaml", R"(robot:
-  home: {position: [0.3, 0.2, 0.3]}
-  linear_speed_m_per_s: 0.1
-  angular_speed_rad_per_s: 1.0
-  grasp_s: 0.5
-  release_s: 0.25
-deploy_areas:
-  - {id: deploy, pose: {position: [0.2, -0.4, 0.025]}, slots: 1}
-behaviors:
-  - {file: place_tall.yaml, priority: 2}
-  - {file: move_blue.yaml, priority: 1}
-objects:
-  - {id: tall, type: box, size: [0.04, 0.04, 0.2], pose: {position: [0.3, 0.2, 0.1]}}
-  - {id: cube_blue, type: cube, size: [0.05, 0.05, 0.05], pose: {position: [0.6, 0.3, 0.025]},
-     features: {color: blue}, arrival_s: 9}
-scheduler: ps
-)"));
+  return LoadScenario(
+      dir.Write("topple.yaml", ToppleCell("priority: 2", "priority: 1", ", arrival_s: 9", "ps")));
 }
 
 TEST(UnstablePlacementPolicy, ActedOnWhenTheProcessIsSuspendedAfterTheRelease) {
@@ -370,49 +332,19 @@ TEST(UnstablePlacementPolicy, ActedOnWhenTheProcessIsSuspendedAfterTheRelease) {
 // Grasps a part at (0.5, y) and carries it 10 cm along +x in 10 s (1 cm per second), opening at
 // the end: the part is held for the whole action.
 std::string Long(const std::string& name, const std::string& color, double y, double z) {
-  std::string s = "behavior: " + name + R"(
-states: [start, done]
-initial: start
-final: [done]
-transitions:
-  - from: start
-    to: done
-    conditions:
-      - {ref: part, type: cube, features: {color: )" +
-                  color + "}, applied: {" + name + R"(: {at_most: 0}}}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-)";
+  std::string samples;
   for (int i = 0; i <= 10; ++i) {
-    s += fmt::format("        - [{}, {}, {}, {}, 1, 0, 0, 0, 1]\n", i, 0.5 + 0.01 * i, y, z);
+    samples += fmt::format("        - [{}, {}, {}, {}, 1, 0, 0, 0, 1]\n", i, 0.5 + 0.01 * i, y, z);
   }
-  return s +
-         "      tools:\n        - {sample: 0, command: close, object: part}\n        - {sample: "
-         "10, command: open}\n";
+  return PickBehavior(name, color, samples + testing::CloseThenOpen(10));
 }
 
 // A 4 s trajectory elsewhere, no tool commands.
-const char* kShort = R"(behavior: short
-states: [start, done]
-initial: start
-final: [done]
-transitions:
-  - from: start
-    to: done
-    conditions:
-      - {ref: part, type: cube, features: {color: blue}, applied: {short: {at_most: 0}}}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-        - [0, 0.30, 0.35, 0.1, 1, 0, 0, 0, 0]
+const std::string kShort =
+    PickBehavior("short", "blue", R"(        - [0, 0.30, 0.35, 0.1, 1, 0, 0, 0, 0]
         - [2, 0.32, 0.35, 0.1, 1, 0, 0, 0, 0]
         - [4, 0.34, 0.35, 0.1, 1, 0, 0, 0, 0]
-)";
+)");
 
 // Round robin (2 s slices) over a red cube (5 cm), a flat green box (3 cm high) and a
 // tool-free job, with one deploy slot of stack 2 on the table. The slot pose's z (4 cm) fits
@@ -422,13 +354,8 @@ Scenario StackScenario(const TempDir& dir, bool surface) {
   dir.Write("long_red.yaml", Long("long_red", "red", 0.0, 0.025));
   dir.Write("long_green.yaml", Long("long_green", "green", 0.2, 0.015));
   dir.Write("short.yaml", kShort);
-  std::string s = R"(robot:
-  home: {position: [0.5, 0, 0.1]}
-  linear_speed_m_per_s: 0.1
-  angular_speed_rad_per_s: 1.0
-  grasp_s: 0.5
-  release_s: 0.25
-deploy_areas:
+  std::string s = testing::RobotBlock("0.5, 0, 0.1");
+  s += R"(deploy_areas:
   - {id: deploy, pose: {position: [0.2, -0.4, 0.04]}, slots: 1, stack: 2)";
   s += surface ? ", surface_z_m: 0.0}\n" : "}\n";
   s += R"(behaviors:

@@ -8,11 +8,15 @@
 #include <cmath>
 #include <string>
 
+#include "../support/behavior_fixtures.hpp"
 #include "../support/test_support.hpp"
 
 namespace robosched {
 namespace {
 
+using testing::BehaviorHead;
+using testing::FreshCube;
+using testing::PickBehavior;
 using testing::ProcessNamed;
 using testing::RunScenario;
 using testing::S;
@@ -29,61 +33,23 @@ std::string StraightSamples(int open_at) {
     s += "        - [" + std::to_string(k) + ", " + std::to_string(0.5 + 0.01 * k) +
          ", 0, 0.025, 1, 0, 0, 0, " + (closed ? "1" : "0") + "]\n";
   }
-  return s +
-         "      tools:\n        - {sample: 0, command: close, object: part}\n        - {sample: " +
-         std::to_string(open_at) + ", command: open}\n";
+  return s + testing::CloseThenOpen(open_at);
 }
 
 // One long world-frame trajectory: 11 samples 1 s apart along +x, 1 cm per step (at 0.1 m/s
 // that takes 0.1 s, so the demonstration timing governs). Closes on the cube at sample 0 and
 // opens at sample 10: nominal duration 10 s + grasp 0.5 s + release 0.25 s = 10.75 s.
-std::string LongBehavior() {
-  std::string s = R"(behavior: long
-states: [start, done]
-initial: start
-final: [done]
-transitions:
-  - from: start
-    to: done
-    conditions:
-      - {ref: part, type: cube, features: {color: red}, applied: {long: {at_most: 0}}}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-)";
-  return s + StraightSamples(10);
-}
+std::string LongBehavior() { return PickBehavior("long", "red", StraightSamples(10)); }
 
 // A short trajectory elsewhere in the cell (2 s), no tool commands.
-const char* kUrgent = R"(behavior: urgent
-states: [start, done]
-initial: start
-final: [done]
-transitions:
-  - from: start
-    to: done
-    conditions:
-      - {ref: part, type: cube, features: {color: blue}, applied: {urgent: {at_most: 0}}}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-        - [0, 0.30, 0.3, 0.025, 1, 0, 0, 0, 0]
+const std::string kUrgent =
+    PickBehavior("urgent", "blue", R"(        - [0, 0.30, 0.3, 0.025, 1, 0, 0, 0, 0]
         - [1, 0.31, 0.3, 0.025, 1, 0, 0, 0, 0]
         - [2, 0.32, 0.3, 0.025, 1, 0, 0, 0, 0]
-)";
+)");
 
 std::string PreemptScenario(bool with_blue, bool with_deploy = true) {
-  std::string s = R"(robot:
-  home: {position: [0.5, 0, 0.025]}
-  linear_speed_m_per_s: 0.1
-  angular_speed_rad_per_s: 1.0
-  grasp_s: 0.5
-  release_s: 0.25
-)";
+  std::string s = testing::RobotBlock("0.5, 0, 0.025");
   if (with_deploy)
     s += "deploy_areas:\n  - {id: deploy, pose: {position: [0.2, -0.3, 0.025]}, slots: 2, pitch_m: "
          "0.1}\n";
@@ -277,59 +243,25 @@ std::string Report(const RunResult& r) {
 // hold_a keeps the bin for its whole (long) action but lets go of its cube early; hold_b
 // grasps a cube and then needs that bin. When hold_b preempts hold_a and then waits for the
 // bin with its cube in the gripper, only a deploy slot lets hold_a finish.
-std::string HoldA() {
-  std::string s = R"(behavior: hold_a
-states: [start, done]
-initial: start
-final: [done]
-transitions:
-  - from: start
-    to: done
-    conditions:
-      - {ref: part, type: cube, features: {color: red}, applied: {hold_a: {at_most: 0}}}
-      - {ref: bin, type: bin}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-)";
-  return s + StraightSamples(2);
-}
+const char* kBinCondition = "      - {ref: bin, type: bin}\n";
 
-const char* kHoldB = R"(behavior: hold_b
-states: [start, grasped, done]
-initial: start
-final: [done]
-transitions:
-  - from: start
-    to: grasped
-    conditions:
-      - {ref: part, type: cube, features: {color: blue}, applied: {hold_b: {at_most: 0}}}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-        - [0, 0.30, 0.3, 0.025, 1, 0, 0, 0, 0]
+std::string HoldA() { return PickBehavior("hold_a", "red", StraightSamples(2), kBinCondition); }
+
+const std::string kHoldB =
+    BehaviorHead("hold_b", {"start", "grasped", "done"}) +
+    testing::WorldTransition("start", "grasped", FreshCube("hold_b", "blue"),
+                             R"(        - [0, 0.30, 0.3, 0.025, 1, 0, 0, 0, 0]
         - [1, 0.31, 0.3, 0.025, 1, 0, 0, 0, 1]
       tools:
         - {sample: 0, command: close, object: part}
-  - from: grasped
-    to: done
-    conditions:
-      - {ref: part, type: cube}
-      - {ref: bin, type: bin}
-      - {ref: arm, type: arm}
-      - {ref: gripper, type: gripper}
-    action:
-      frame: {kind: world}
-      samples:
-        - [0, 0.31, 0.3, 0.025, 1, 0, 0, 0, 1]
+)") +
+    testing::WorldTransition("grasped", "done", "type: cube",
+                             R"(        - [0, 0.31, 0.3, 0.025, 1, 0, 0, 0, 1]
         - [1, 0.32, 0.3, 0.025, 1, 0, 0, 0, 0]
       tools:
         - {sample: 1, command: open}
-)";
+)",
+                             kBinCondition);
 
 Scenario LoadHold(const TempDir& dir, bool with_deploy) {
   dir.Write("hold_a.yaml", HoldA());

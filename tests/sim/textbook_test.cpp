@@ -23,17 +23,12 @@ struct Expect {
 };
 
 void CheckJobs(const RunResult& r, const std::vector<Expect>& expected) {
-  ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
-  ASSERT_EQ(r.processes.size(), expected.size());
-  for (const auto& e : expected) {
-    SCOPED_TRACE(e.job);
-    const ProcessMetrics& m = ProcessNamed(r, std::string(e.job) + "#1");
-    EXPECT_TRUE(m.finished);
+  testing::ForEachFinishedJob(r, expected, [](const ProcessMetrics& m, const Expect& e) {
     EXPECT_EQ(m.ready_total, S(e.waiting)) << FormatSeconds(m.ready_total);
     EXPECT_EQ(m.flow(), S(e.turnaround)) << FormatSeconds(m.flow());
     EXPECT_EQ(m.wait(), S(e.response)) << FormatSeconds(m.wait());
     EXPECT_EQ(m.blocked_total, SimTime::Zero());
-  }
+  });
   EXPECT_EQ(r.switch_motion, SimTime::Zero());  // zero switch cost
 }
 
@@ -81,13 +76,15 @@ TEST(Textbook, RoundRobinQuantum4Silberschatz) {
   EXPECT_EQ(ProcessNamed(r, "P1#1").preemptions, 1);
 }
 
+// P1 0/8, P2 1/4, P3 2/9, P4 3/5 (arrival/burst).
+const char* kArrivals =
+    "  - {id: P1, arrival_s: 0, burst_s: 8}\n  - {id: P2, arrival_s: 1, burst_s: 4}\n"
+    "  - {id: P3, arrival_s: 2, burst_s: 9}\n  - {id: P4, arrival_s: 3, burst_s: 5}\n";
+
 TEST(Textbook, SrtfWithArrivals) {
   // P1 0/8, P2 1/4, P3 2/9, P4 3/5:
   // | P1 0-1 | P2 1-5 | P4 5-10 | P1 10-17 | P3 17-26 |; waits 9, 0, 15, 2 -> mean 6.5.
-  const RunResult r = RunJobs(
-      "  - {id: P1, arrival_s: 0, burst_s: 8}\n  - {id: P2, arrival_s: 1, burst_s: 4}\n"
-      "  - {id: P3, arrival_s: 2, burst_s: 9}\n  - {id: P4, arrival_s: 3, burst_s: 5}\n",
-      "srtf");
+  const RunResult r = RunJobs(kArrivals, "srtf");
   CheckJobs(r, {{"P1", 9, 17, 0}, {"P2", 0, 4, 0}, {"P3", 15, 24, 15}, {"P4", 2, 7, 2}});
   EXPECT_DOUBLE_EQ(r.mean_ready_total_s(), 6.5);
   EXPECT_EQ(r.context_switches(), 4);
@@ -97,10 +94,7 @@ TEST(Textbook, SrtfWithArrivals) {
 
 TEST(Textbook, SjfWithArrivalsIsNotPreemptive) {
   // Same jobs under SJF: | P1 0-8 | P2 8-12 | P4 12-17 | P3 17-26 |.
-  const RunResult r = RunJobs(
-      "  - {id: P1, arrival_s: 0, burst_s: 8}\n  - {id: P2, arrival_s: 1, burst_s: 4}\n"
-      "  - {id: P3, arrival_s: 2, burst_s: 9}\n  - {id: P4, arrival_s: 3, burst_s: 5}\n",
-      "sjf");
+  const RunResult r = RunJobs(kArrivals, "sjf");
   CheckJobs(r, {{"P1", 0, 8, 0}, {"P2", 7, 11, 7}, {"P3", 15, 24, 15}, {"P4", 9, 14, 9}});
   EXPECT_DOUBLE_EQ(r.mean_ready_total_s(), 7.75);
 }

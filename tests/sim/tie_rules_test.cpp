@@ -39,16 +39,11 @@ struct Expect {
 };
 
 void CheckJobs(const RunResult& r, const std::vector<Expect>& expected) {
-  ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
-  ASSERT_EQ(r.processes.size(), expected.size());
-  for (const auto& e : expected) {
-    SCOPED_TRACE(e.job);
-    const ProcessMetrics& m = ProcessNamed(r, std::string(e.job) + "#1");
-    EXPECT_TRUE(m.finished);
+  testing::ForEachFinishedJob(r, expected, [](const ProcessMetrics& m, const Expect& e) {
     EXPECT_EQ(m.first_active, S(e.first_active)) << FormatSeconds(m.first_active);
     EXPECT_EQ(m.terminated, S(e.terminated)) << FormatSeconds(m.terminated);
     EXPECT_EQ(m.ready_total, S(e.ready_total)) << FormatSeconds(m.ready_total);
-  }
+  });
 }
 
 using Starts_t = std::vector<std::pair<std::string, double>>;

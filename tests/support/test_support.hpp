@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "robosched/behaviors/yaml_error.hpp"
 #include "robosched/sim/scenario.hpp"
@@ -90,6 +91,21 @@ inline const ProcessMetrics& ProcessNamed(const RunResult& r, const std::string&
   ADD_FAILURE() << "no process named " << name;
   static const ProcessMetrics kNone;
   return kNone;
+}
+
+/// Expects `r` completed with one finished process per entry of `jobs` (each with a member
+/// `job`, the job id: process "<job>#1") and calls check(metrics, entry) for each, under a
+/// trace naming the job.
+template <typename Job, typename Check>
+void ForEachFinishedJob(const RunResult& r, const std::vector<Job>& jobs, Check check) {
+  ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
+  ASSERT_EQ(r.processes.size(), jobs.size());
+  for (const Job& e : jobs) {
+    SCOPED_TRACE(e.job);
+    const ProcessMetrics& m = ProcessNamed(r, std::string(e.job) + "#1");
+    EXPECT_TRUE(m.finished);
+    check(m, e);
+  }
 }
 
 /// Seconds as a SimTime, for exact comparisons of integer-second textbook schedules.
