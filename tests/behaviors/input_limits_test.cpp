@@ -11,23 +11,14 @@
 #include "robosched/behaviors/learning/demonstration_io.hpp"
 #include "robosched/behaviors/object_io.hpp"
 #include "robosched/behaviors/yaml_fields.hpp"
+#include "support/input_error.hpp"
 #include "support/test_support.hpp"
 
 namespace robosched {
 namespace {
 
+using testing::ExpectInputError;
 using testing::TempDir;
-
-template <typename F>
-InputError ExpectInputError(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", 0, "", "");
-}
 
 bool Contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;

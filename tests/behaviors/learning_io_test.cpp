@@ -6,23 +6,14 @@
 
 #include "learning_test_util.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
+#include "support/input_error.hpp"
 
 namespace robosched::learning {
 namespace {
 
 constexpr const char* kHeader = "t,x,y,z,qw,qx,qy,qz,gripper\n";
 
-// Runs `f`, expects an InputError and returns it.
-template <typename F>
-InputError ExpectInputError(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", 0, "", "");
-}
+using robosched::testing::ExpectInputError;
 
 TEST(LearningCsv, RoundTripsExactly) {
   const Trajectory demo = testing::DemoTrajectory("pick_red");

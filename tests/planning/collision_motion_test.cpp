@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <functional>
 
 #include "planning_fixture.hpp"
 #include "robosched/planning/collision_scene.hpp"
@@ -53,15 +55,20 @@ TEST(ContinuousCheckTest, ThinPlateBetweenSamplesIsFoundByTheContinuousCheck) {
   EXPECT_TRUE(scene.InCollision(AboveTable(0.0)));
 }
 
-TEST(ContinuousCheckTest, FreeMotionIsFreeAtEveryDenseSample) {
-  // The continuous check says free => dense discrete samples are free too (random motions).
-  CollisionScene scene = TableScene();
-  scene.AddObstacle("box", BoxShape(Eigen::Vector3d(0.15, 0.15, 0.3), At(0.5, 0.0, 0.15)));
-  robosched::testing::Rng rng(7);
-  const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
+struct MotionCounts {
   int free_motions = 0, colliding = 0;
+};
+
+/// 60 random motions above the table (yaw in [-yaw, yaw], the other joints 0.4 rad about
+/// AboveTable) whose ends are free: a free answer of the continuous check must hold at 1001
+/// dense discrete samples; every colliding report goes to on_colliding.
+void CheckRandomMotions(const CollisionScene& scene, std::uint64_t seed, double yaw,
+                        const std::function<void(const MotionReport&)>& on_colliding,
+                        MotionCounts* counts) {
+  robosched::testing::Rng rng(seed);
+  const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
   for (int trial = 0; trial < 60; ++trial) {
-    Eigen::VectorXd a = AboveTable(uniform(-2.0, 2.0)), b = AboveTable(uniform(-2.0, 2.0));
+    Eigen::VectorXd a = AboveTable(uniform(-yaw, yaw)), b = AboveTable(uniform(-yaw, yaw));
     for (int j = 1; j < 7; ++j) {
       a[j] += uniform(-0.4, 0.4);
       b[j] += uniform(-0.4, 0.4);
@@ -69,16 +76,26 @@ TEST(ContinuousCheckTest, FreeMotionIsFreeAtEveryDenseSample) {
     if (scene.InCollision(a) || scene.InCollision(b)) continue;
     const MotionReport r = scene.CheckMotion(a, b);
     if (r.collision) {
-      ++colliding;
+      ++counts->colliding;
+      on_colliding(r);
       continue;
     }
-    ++free_motions;
+    ++counts->free_motions;
     for (int k = 0; k <= 1000; ++k) {
       ASSERT_FALSE(scene.InCollision(a + (k / 1000.0) * (b - a))) << "trial " << trial;
     }
   }
-  EXPECT_GT(free_motions, 5);
-  EXPECT_GT(colliding, 5);
+}
+
+TEST(ContinuousCheckTest, FreeMotionIsFreeAtEveryDenseSample) {
+  // The continuous check says free => dense discrete samples are free too (random motions).
+  CollisionScene scene = TableScene();
+  scene.AddObstacle("box", BoxShape(Eigen::Vector3d(0.15, 0.15, 0.3), At(0.5, 0.0, 0.15)));
+  MotionCounts counts;
+  CheckRandomMotions(
+      scene, 7, 2.0, [](const MotionReport&) {}, &counts);
+  EXPECT_GT(counts.free_motions, 5);
+  EXPECT_GT(counts.colliding, 5);
 }
 
 TEST(ContinuousCheckTest, ContinuousCheckNearCylindersIsExactOnDenseSamples) {
@@ -87,29 +104,13 @@ TEST(ContinuousCheckTest, ContinuousCheckNearCylindersIsExactOnDenseSamples) {
   scene.AddObstacle("post", CylinderShape(0.03, 0.5, At(0.45, 0.0, 0.25)));
   scene.AddObstacle("ball", SphereShape(0.06, At(0.3, 0.3, 0.35)));
   scene.AddObstacle("crate", BoxShape(Eigen::Vector3d(0.1, 0.1, 0.1), At(0.35, -0.35, 0.05)));
-  robosched::testing::Rng rng(3);
-  const auto uniform = [&rng](double lo, double hi) { return rng.Uniform(lo, hi); };
-  int free_motions = 0, colliding = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    Eigen::VectorXd a = AboveTable(uniform(-1.5, 1.5)), b = AboveTable(uniform(-1.5, 1.5));
-    for (int j = 1; j < 7; ++j) {
-      a[j] += uniform(-0.4, 0.4);
-      b[j] += uniform(-0.4, 0.4);
-    }
-    if (scene.InCollision(a) || scene.InCollision(b)) continue;
-    const MotionReport r = scene.CheckMotion(a, b);
-    if (r.collision) {
-      ++colliding;
-      EXPECT_LT(r.clearance_m, scene.options().motion_clearance_m);
-      continue;
-    }
-    ++free_motions;
-    for (int k = 0; k <= 1000; ++k) {
-      ASSERT_FALSE(scene.InCollision(a + (k / 1000.0) * (b - a))) << "trial " << trial;
-    }
-  }
-  EXPECT_GT(free_motions, 5);
-  EXPECT_GT(colliding, 5);
+  MotionCounts counts;
+  CheckRandomMotions(
+      scene, 3, 1.5,
+      [&](const MotionReport& r) { EXPECT_LT(r.clearance_m, scene.options().motion_clearance_m); },
+      &counts);
+  EXPECT_GT(counts.free_motions, 5);
+  EXPECT_GT(counts.colliding, 5);
 }
 
 TEST(ContinuousCheckTest, MotionBoundBoundsHowFarTheRobotMoves) {

@@ -4,6 +4,14 @@
 /// behavior and every resource is scanned, conditions are matched by string comparison.
 /// The differential tests run it beside the incremental robosched::Kernel and demand the
 /// same answers; it is kept here, in the tests, as the executable specification.
+///
+/// Parts of it read like scheduler/src/status.cpp and kernel.cpp, and stay so on purpose:
+/// the condition check (ReferenceCheckConditions: Eq. 1 and 2 per resource group, the matching
+/// otherwise) is the logic the differential test cross-checks, so it must not be the
+/// scheduler's own code; DescribeWait's text is compared line for line with the kernel's, so
+/// the reference derives it from its own Next() and bindings; and the class mirrors Kernel's
+/// interface, which the test drives on both. What it builds on is shared: the types, Match
+/// and Describe from the library's headers.
 
 #include <fmt/format.h>
 
@@ -66,6 +74,8 @@ inline std::size_t MaxMatching(std::size_t n, const ResourceView& v, ProcessId s
 
 using namespace detail;
 
+// Re-implements CheckConditions (scheduler/src/status.cpp) from the paper's equations: the
+// logic under test, deliberately not shared.
 inline ConditionCheck ReferenceCheckConditions(std::span<const Condition> conditions,
                                                const std::map<std::string, ResourceIndex>& bindings,
                                                ProcessId self, const ResourceView& view,
@@ -461,6 +471,8 @@ inline bool ReferenceKernel::AllTerminated() const {
   return true;
 }
 
+// The same wording as Kernel::DescribeWait, from this kernel's own state (compared line for
+// line by the differential test).
 inline std::vector<std::string> ReferenceKernel::DescribeWait(ProcessId id) const {
   std::vector<std::string> out;
   const Process& p = process(id);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "robosched/sweep/results.hpp"
+#include "support/test_support.hpp"
 
 namespace robosched::sweep {
 namespace {
@@ -60,15 +61,6 @@ const char* kMpirun =
 
 class SweepCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("robosched_sweep_cli_{}_{}",
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name(),
-                       static_cast<long>(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string P(const std::string& name) const { return (dir_ / name).string(); }
   std::string Write(const std::string& name, const std::string& text) {
     std::ofstream(P(name)) << text;
@@ -99,7 +91,8 @@ axes:
   seeds: {count: 5}
 )");
   }
-  fs::path dir_;
+  robosched::testing::TempDir tmp_;  // Removed with the fixture.
+  fs::path dir_ = tmp_.path();
 };
 
 TEST_F(SweepCli, ThreadsAndRanksGiveTheSameBytes) {

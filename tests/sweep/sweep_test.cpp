@@ -3,7 +3,6 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,6 +13,7 @@
 #include "robosched/sweep/results.hpp"
 #include "robosched/sweep/runner.hpp"
 #include "robosched/sweep/summary.hpp"
+#include "support/test_support.hpp"
 
 namespace robosched::sweep {
 namespace {
@@ -24,15 +24,6 @@ const std::string kSrc = ROBOSCHED_SOURCE_DIR;
 
 class SweepTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("robosched_sweep_{}_{}",
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name(),
-                       static_cast<long>(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
     const std::string p = (dir_ / name).string();
     std::ofstream(p) << text;
@@ -44,7 +35,8 @@ class SweepTest : public ::testing::Test {
     ss << in.rdbuf();
     return ss.str();
   }
-  fs::path dir_;
+  robosched::testing::TempDir tmp_;  // Removed with the fixture.
+  fs::path dir_ = tmp_.path();
 };
 
 const std::string kJobsBase = kSrc + "/experiments/sweeps/base/paper_jobs.yaml";
