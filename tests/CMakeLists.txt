@@ -13,10 +13,19 @@ if(NOT ROBOSCHED_SHARED_DIR)
   endforeach()
 endif()
 
-# robosched_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable registered with CTest.
+# robosched_add_test(NAME SOURCES ... LIBS ... [DEFINES ...] [CLI MACRO]): one GoogleTest
+# executable registered with CTest, compiled with DEFINES. CLI MACRO: the test drives the
+# robosched executable, built first, whose path it gets as the string MACRO.
 function(robosched_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "CLI" "SOURCES;LIBS;DEFINES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  if(ARG_DEFINES)
+    target_compile_definitions(${name} PRIVATE ${ARG_DEFINES})
+  endif()
+  if(ARG_CLI)
+    target_compile_definitions(${name} PRIVATE ${ARG_CLI}="$<TARGET_FILE:robosched>")
+    add_dependencies(${name} robosched)
+  endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main robosched_options)
   # Tests include their shared helpers as "support/..." (and neighbours by their folder).
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -7,6 +7,5 @@ robosched_add_test(cli_exit_codes_test
 robosched_add_test(cli_exit_codes_cli_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli/exit_codes_cli_test.cpp
   LIBS robosched::sim
+  CLI ROBOSCHED_CLI
 )
-target_compile_definitions(cli_exit_codes_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
-add_dependencies(cli_exit_codes_cli_test robosched)

@@ -42,9 +42,8 @@ robosched_add_test(golden_trace_test
 # command line for `run` and `validate`).
 robosched_add_test(reference_outputs_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/reference_outputs_test.cpp
-  LIBS robosched::experiments)
-target_compile_definitions(reference_outputs_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
-add_dependencies(reference_outputs_test robosched)
+  LIBS robosched::experiments
+  CLI ROBOSCHED_CLI)
 # Input limits: quoting, bounded files, duplicate YAML keys, times and lengths (lowest layer),
 # and scenario files against the clock and the model (also through the robosched executable).
 robosched_add_test(input_limits_test
@@ -52,6 +51,5 @@ robosched_add_test(input_limits_test
   LIBS robosched::sim)
 robosched_add_test(scenario_limits_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_limits_test.cpp
-  LIBS robosched::sweep)
-target_compile_definitions(scenario_limits_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
-add_dependencies(scenario_limits_test robosched)
+  LIBS robosched::sweep
+  CLI ROBOSCHED_CLI)

@@ -4,8 +4,8 @@ set(_drivers_tests ${CMAKE_CURRENT_LIST_DIR}/drivers)
 foreach(name protocol tcp_driver hostile_peer plugin fake_robot_cli)
   robosched_add_test(drivers_${name}_test
     SOURCES ${_drivers_tests}/${name}_test.cpp
-    LIBS robosched::drivers)
-  target_compile_definitions(drivers_${name}_test PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)
+    LIBS robosched::drivers
+    DEFINES ASIO_STANDALONE ASIO_NO_DEPRECATED)
 endforeach()
 
 # Plugins that must be refused: no symbols, a wrong ABI version, a null driver.

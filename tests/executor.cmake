@@ -8,11 +8,10 @@ robosched_add_test(fake_robot_run_test
   LIBS robosched::sim_executor robosched::drivers)
 robosched_add_test(execute_cli_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/execute_cli_test.cpp
-  LIBS robosched::sim robosched::drivers nlohmann_json::nlohmann_json)
-target_compile_definitions(execute_cli_test PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)
-target_compile_definitions(execute_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
-add_dependencies(execute_cli_test robosched)
+  LIBS robosched::sim robosched::drivers nlohmann_json::nlohmann_json
+  CLI ROBOSCHED_CLI
+  DEFINES ASIO_STANDALONE ASIO_NO_DEPRECATED)
 robosched_add_test(hostile_robot_run_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/executor/hostile_robot_run_test.cpp
-  LIBS robosched::sim_executor robosched::drivers)
-target_compile_definitions(hostile_robot_run_test PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)
+  LIBS robosched::sim_executor robosched::drivers
+  DEFINES ASIO_STANDALONE ASIO_NO_DEPRECATED)

@@ -14,7 +14,5 @@ robosched_add_test(learning_tests
 robosched_add_test(learning_cli_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/behaviors/learning_cli_test.cpp
   LIBS robosched::behaviors
+  CLI ROBOSCHED_LEARN_CLI
 )
-target_compile_definitions(learning_cli_tests PRIVATE
-  ROBOSCHED_LEARN_CLI="$<TARGET_FILE:robosched>")
-add_dependencies(learning_cli_tests robosched)

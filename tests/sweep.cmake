@@ -8,9 +8,8 @@ robosched_add_test(sweep_tests
 robosched_add_test(sweep_cli_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep/sweep_cli_test.cpp
   LIBS robosched::sweep
+  CLI ROBOSCHED_SWEEP_CLI
 )
-target_compile_definitions(sweep_cli_tests PRIVATE ROBOSCHED_SWEEP_CLI="$<TARGET_FILE:robosched>")
-add_dependencies(sweep_cli_tests robosched)
 # The library alone: only robosched::sweep and its public headers.
 robosched_add_test(sweep_library_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep/sweep_library_test.cpp

@@ -10,6 +10,5 @@ robosched_add_test(physics_integration_test
   LIBS robosched::sim_validation robosched::sim_physics)
 robosched_add_test(validate_cli_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/validate_cli_test.cpp
-  LIBS robosched::sim)
-target_compile_definitions(validate_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
-add_dependencies(validate_cli_test robosched)
+  LIBS robosched::sim
+  CLI ROBOSCHED_CLI)
