@@ -249,6 +249,29 @@ TEST(CollisionWorldTest, EveryBroadphaseManagerReportsTheSameContacts) {
   EXPECT_GT(several, 10);
 }
 
+TEST(CollisionWorldTest, TheNarrowphasePretestNeverHidesAContact) {
+  // The yes/no check skips FCL's query where analytic bounds prove a shape pair apart; the
+  // clearance takes FCL's exact distance of every checked pair. Penetrating: colliding; clear
+  // by more than the pretest's margin: free.
+  const CollisionScene scene = Cluttered(Broadphase::kAuto);
+  robosched::testing::Rng rng(11);
+  int penetrating = 0, clear = 0;
+  for (int i = 0; i < 400; ++i) {
+    Eigen::VectorXd q = AboveTable(rng.Uniform(-2.5, 2.5));
+    for (int j = 1; j < 7; ++j) q[j] += rng.Uniform(-1.2, 1.2);
+    const ClearanceReport c = scene.Clearance(q);
+    if (c.distance_m < -1e-6) {
+      ++penetrating;
+      EXPECT_TRUE(scene.InCollision(q)) << c.body_a << " / " << c.body_b << " " << c.distance_m;
+    } else if (c.distance_m > 1e-5) {
+      ++clear;
+      EXPECT_FALSE(scene.InCollision(q)) << c.body_a << " / " << c.body_b << " " << c.distance_m;
+    }
+  }
+  EXPECT_GT(penetrating, 30);
+  EXPECT_GT(clear, 30);
+}
+
 TEST(CollisionWorldTest, ContactsComeInCheckOrderWhateverTheBroadphaseFindsFirst) {
   // Robot bodies in link order against obstacles in insertion order, then self pairs.
   CollisionScene scene = TableScene();
