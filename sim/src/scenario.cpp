@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <set>
+#include <string_view>
+#include <unordered_set>
 
 #include "robosched/behaviors/behavior_io.hpp"
 #include "robosched/behaviors/input_limits.hpp"
@@ -31,51 +33,67 @@ constexpr int kMaxRetries = 1000;
 constexpr double kMaxMassKg = 1e5;
 constexpr double kMaxFriction = 100.0;
 
-void ReadJobs(const std::string& src, const YAML::Node& jobs, Scenario& s) {
+/// A job's behavior: one abstract action of `burst_s` that needs the job's token and the arm.
+std::shared_ptr<const Behavior> JobBehavior(const std::string& id, double burst_s) {
+  BehaviorBuilder b(id);
+  const std::size_t s0 = b.AddState("waiting");
+  const std::size_t s1 = b.AddState("done", true);
+  b.SetInitial(s0);
+  Transition t;
+  t.from = s0;
+  t.to = s1;
+  t.conditions.resize(2);
+  Condition& token = t.conditions[0];
+  token.ref = "job";
+  token.type = "job";
+  token.features.push_back({"id", FeatureRequirement::Op::kEquals, id, 0, 0, {}});
+  token.applied.push_back({id, 0, 0});
+  Condition& arm = t.conditions[1];
+  arm.ref = "arm";
+  arm.type = "arm";
+  t.action.fixed_duration_s = burst_s;
+  b.AddTransition(std::move(t));
+  return std::make_shared<const Behavior>(std::move(b).Build());
+}
+
+void ReadJobs(const std::string& src, const yaml::FlatList& jobs, Scenario& s) {
   yaml::ExpectSequence(src, jobs, "jobs");
-  std::set<std::string> ids;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    const std::string f = fmt::format("jobs[{}]", i);
-    const YAML::Node j = jobs[i];
-    yaml::ExpectMap(src, j, f, {"id", "arrival_s", "burst_s", "priority"});
-    const std::string id = yaml::String(src, yaml::Required(src, j, "id", f + ".id"), f + ".id");
-    if (!ids.insert(id).second)
-      yaml::Fail(src, j["id"], f + ".id", fmt::format("job id {} used twice", input::Quote(id)));
+  std::unordered_set<std::string_view> ids;
+  ids.reserve(jobs.items.size());
+  s.behaviors.reserve(s.behaviors.size() + jobs.items.size());
+  s.objects.reserve(s.objects.size() + jobs.items.size());
+  for (std::size_t i = 0; i < jobs.items.size(); ++i) {
+    const yaml::FlatList::Item& j = jobs.items[i];
+    yaml::ExpectMap(src, jobs, j, yaml::Field("jobs", i),
+                    {"id", "arrival_s", "burst_s", "priority"});
+    const yaml::Field id_field("jobs", i, "id");
+    const yaml::FlatList::Entry& id_entry = yaml::Required(src, jobs, j, "id", id_field);
+    const std::string_view id_text = yaml::String(src, id_entry, id_field);
+    if (!ids.insert(id_text).second) {
+      throw InputError(src, id_entry.value.line, id_field.str(),
+                       fmt::format("job id {} used twice", input::Quote(id_text)));
+    }
+    const std::string id(id_text);
+    const yaml::FlatList::Entry* arrival_entry = jobs.Find(j, "arrival_s");
     const double arrival =
-        j["arrival_s"] ? yaml::Seconds(src, j["arrival_s"], f + ".arrival_s") : 0.0;
+        arrival_entry ? yaml::Seconds(src, *arrival_entry, yaml::Field("jobs", i, "arrival_s"))
+                      : 0.0;
+    const yaml::Field burst_field("jobs", i, "burst_s");
     const double burst =
-        yaml::Seconds(src, yaml::Required(src, j, "burst_s", f + ".burst_s"), f + ".burst_s");
-    const int priority = j["priority"] ? yaml::Integer(src, j["priority"], f + ".priority") : 0;
-    // A job is a behavior with one abstract action that needs its job token and the arm.
-    BehaviorBuilder b(id);
-    const std::size_t s0 = b.AddState("waiting");
-    const std::size_t s1 = b.AddState("done", true);
-    b.SetInitial(s0);
-    Transition t;
-    t.from = s0;
-    t.to = s1;
-    Condition token;
-    token.ref = "job";
-    token.type = "job";
-    token.features.push_back({"id", FeatureRequirement::Op::kEquals, id, 0, 0, {}});
-    token.applied.push_back({id, 0, 0});
-    Condition arm;
-    arm.ref = "arm";
-    arm.type = "arm";
-    t.conditions = {token, arm};
-    t.action.fixed_duration_s = burst;
-    b.AddTransition(t);
-    ScenarioBehavior sb;
-    sb.behavior = std::make_shared<const Behavior>(std::move(b).Build());
+        yaml::Seconds(src, yaml::Required(src, jobs, j, "burst_s", burst_field), burst_field);
+    const yaml::FlatList::Entry* priority_entry = jobs.Find(j, "priority");
+    const int priority =
+        priority_entry ? yaml::Integer(src, *priority_entry, yaml::Field("jobs", i, "priority"))
+                       : 0;
+    ScenarioBehavior& sb = s.behaviors.emplace_back();
+    sb.behavior = JobBehavior(id, burst);
     sb.priority = priority;
     sb.source = src;
-    s.behaviors.push_back(sb);
-    ScenarioObject obj;
+    ScenarioObject& obj = s.objects.emplace_back();
     obj.resource.id = id;
     obj.resource.type = "job";
-    obj.resource.features["id"] = id;
+    obj.resource.features.emplace("id", id);
     obj.arrival_s = arrival;
-    s.objects.push_back(obj);
   }
 }
 
@@ -142,7 +160,9 @@ Behavior WithPlacementPolicy(const Behavior& b, PlacementPolicy policy) {
 
 Scenario ParseScenario(const std::string& text, const std::string& src,
                        const std::string& base_dir) {
-  const YAML::Node root = yaml::LoadText(text, src);
+  // The jobs list is read without a node per value (100,000 jobs in a fraction of a second).
+  const yaml::ListDocument doc = yaml::LoadTextWithList(text, src, "jobs");
+  const YAML::Node& root = doc.root;
   yaml::ExpectMap(src, root, "",
                   {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors",
                    "jobs", "scheduler", "quantum_s", "rr_arrival_order", "max_time_s"});
@@ -150,7 +170,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
   s.source = src;
   s.name = root["name"] ? yaml::String(src, root["name"], "name")
                         : std::filesystem::path(src).stem().string();
-  const bool has_jobs = static_cast<bool>(root["jobs"]);
+  const bool has_jobs = doc.list.has_value();
   // Abstract jobs default to zero switch cost: a classic CPU-scheduling simulator.
   s.limits = RobotLimits{0.0, 0.0, 0.0, 0.0};
   if (!has_jobs) s.limits = RobotLimits{};
@@ -345,8 +365,8 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
   }
   if (has_jobs) {
     if (root["behaviors"])
-      yaml::Fail(src, root["jobs"], "jobs", "use either jobs or behaviors, not both");
-    ReadJobs(src, root["jobs"], s);
+      throw InputError(src, doc.list->line, "jobs", "use either jobs or behaviors, not both");
+    ReadJobs(src, *doc.list, s);
   }
   if (s.behaviors.empty()) yaml::Fail(src, root, "behaviors", "a scenario needs behaviors or jobs");
   if (root["scheduler"]) {
