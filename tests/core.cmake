@@ -3,6 +3,7 @@ robosched_add_test(behaviors_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/behaviors/condition_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/behaviors/behavior_io_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/behaviors/frame_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/behaviors/flat_list_test.cpp
   LIBS robosched::sim)
 robosched_add_test(scheduler_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/scheduler/status_test.cpp

@@ -505,8 +505,9 @@ FlatList::Kind KindOf(const YAML::Node& n) {
   return n.IsNull() ? FlatList::Kind::kNull : FlatList::Kind::kOther;
 }
 
-/// The FlatList of a node (any YAML: non-map items and non-scalar values are kept as such).
-FlatList FromNodes(const YAML::Node& n) {
+}  // namespace
+
+FlatList ReadFlatList(const YAML::Node& n) {
   FlatList list;
   list.line = Line(n);
   list.is_sequence = n.IsSequence();
@@ -525,8 +526,6 @@ FlatList FromNodes(const YAML::Node& n) {
   }
   return list;
 }
-
-}  // namespace
 
 ListDocument LoadTextWithList(const std::string& text, const std::string& source,
                               std::string_view key) {
@@ -547,7 +546,7 @@ ListDocument LoadTextWithList(const std::string& text, const std::string& source
   doc.root = LoadChecked(text, source);
   if (doc.root.IsMap()) {
     const YAML::Node& root = doc.root;
-    if (const YAML::Node v = root[std::string(key)]) doc.list = FromNodes(v);
+    if (const YAML::Node v = root[std::string(key)]) doc.list = ReadFlatList(v);
   }
   return doc;
 }

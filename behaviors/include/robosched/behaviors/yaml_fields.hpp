@@ -134,6 +134,10 @@ struct ListDocument {
   std::optional<FlatList> list;
 };
 
+/// The FlatList of a node (what LoadTextWithList gives when the list goes through yaml-cpp):
+/// items that are not maps and values that are maps or sequences are kept as such.
+FlatList ReadFlatList(const YAML::Node& node);
+
 /// Parses YAML text like LoadText (same limits, errors and messages), reading the top-level
 /// `key` as a FlatList. A list written one flow map of plain scalars per line (`  - {id: a,
 /// burst_s: 1}`) is scanned directly; any other form goes through yaml-cpp's nodes. The list's
