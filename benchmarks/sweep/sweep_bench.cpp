@@ -1,5 +1,6 @@
 // Sweep throughput: one point (Params + Build + Simulate + Row) in the abstract jobs model
-// and in the geometric model, and whole runs of the ordered worker pool on 1 and 2 threads.
+// and in the geometric model, the parts of a jobs-model point, and whole runs of the ordered
+// worker pool on 1 and 2 threads.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -42,6 +43,43 @@ BENCHMARK(BM_SweepPointJobs)->Unit(benchmark::kMicrosecond);
 
 void BM_SweepPointGeometric(benchmark::State& state) { PointLoop(state, Geometric()); }
 BENCHMARK(BM_SweepPointGeometric)->Unit(benchmark::kMicrosecond);
+
+/// The parts of a jobs-model point as the sweep's workers run them (one Episode reused per
+/// worker): Params + Build, Simulate, Row. Their points_per_s show where a point's time goes.
+void BM_SweepPartsJobs(benchmark::State& state) {
+  const Sweep& s = Jobs();
+  const auto part = state.range(0);
+  Episode ep;
+  std::vector<PointParams> params;
+  std::vector<RunResult> results;
+  for (std::uint64_t i = 0, k = 0; k < 64; ++k, i += 7919) {
+    params.push_back(s.Params(i % s.size()));
+    s.Build(params.back(), ep);
+    SimOptions opt;
+    opt.motion = ep.motion.get();
+    results.push_back(Simulate(ep.scenario, *ep.policy, opt));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const PointParams& p = params[k % params.size()];
+    if (part == 0) {
+      s.Build(s.Params(p.index), ep);
+      benchmark::DoNotOptimize(ep.policy);
+    } else if (part == 1) {
+      s.Build(p, ep);  // outside the timing would need PauseTiming (costlier than a Build)
+      SimOptions opt;
+      opt.motion = ep.motion.get();
+      benchmark::DoNotOptimize(Simulate(ep.scenario, *ep.policy, opt));
+    } else {
+      benchmark::DoNotOptimize(Sweep::Row(p, results[k % results.size()]));
+    }
+    ++k;
+  }
+  state.SetLabel(part == 0 ? "params+build" : part == 1 ? "build+simulate" : "row");
+  state.counters["points_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SweepPartsJobs)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 /// The paper episode alone in the jobs model: SJF, six jobs, no jitter.
 void BM_PaperEpisodeJobs(benchmark::State& state) {
