@@ -3,7 +3,6 @@ robosched_add_test(behaviors_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/behaviors/condition_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/behaviors/behavior_io_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/behaviors/frame_test.cpp
-          ${CMAKE_CURRENT_LIST_DIR}/behaviors/flat_list_test.cpp
   LIBS robosched::sim)
 robosched_add_test(scheduler_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/scheduler/status_test.cpp
@@ -15,6 +14,7 @@ robosched_add_test(sim_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/event_queue_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/simulator_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/behaviors/flat_list_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/textbook_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/tie_rules_test.cpp
   LIBS robosched::sim)
