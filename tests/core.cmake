@@ -20,6 +20,7 @@ robosched_add_test(sim_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/event_queue_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/simulator_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/behaviors/flat_list_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/textbook_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/tie_rules_test.cpp
   LIBS robosched::sim)
