@@ -23,7 +23,151 @@ std::string QuoteValue(const std::string& text) {
 }
 const char* OutcomeName(RunOutcome o) { return ToString(o); }
 
+/// The whole of `text` as a finite number (std::stod), or nothing.
+std::optional<double> FiniteValue(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+/// The level -q/-v chose, and whether each was given (anywhere on the command line).
+Verbosity g_verbosity = Verbosity::kNormal;
+bool g_quiet_given = false, g_verbose_given = false;
+
+void SetVerbosity(bool quiet) {
+  (quiet ? g_quiet_given : g_verbose_given) = true;
+  if (g_quiet_given && g_verbose_given) {
+    throw CLI::ValidationError("-q,--quiet", "-q and -v exclude each other");
+  }
+  g_verbosity = quiet ? Verbosity::kQuiet : Verbosity::kVerbose;
+}
+
 }  // namespace
+
+void AddVerbosityFlags(CLI::App& app) {
+  app.add_flag_callback(
+      "-q,--quiet", [] { SetVerbosity(true); },
+      "Only errors and the requested output: no progress, notes or warnings on stderr");
+  app.add_flag_callback(
+      "-v,--verbose", [] { SetVerbosity(false); },
+      "More detail on stderr: per-item lines (e.g. every validated motion), timings, the files "
+      "written");
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) AddVerbosityFlags(*sub);
+}
+
+Verbosity OutputVerbosity() { return g_verbosity; }
+
+void Note(const std::string& line) {
+  if (!Quiet()) fmt::print(stderr, "robosched: {}\n", line);
+}
+
+void Warn(const std::string& line) {
+  if (!Quiet()) fmt::print(stderr, "robosched: warning: {}\n", line);
+}
+
+void Detail(const std::string& line) {
+  if (Verbose()) fmt::print(stderr, "robosched: {}\n", line);
+}
+
+sweep::Progress StartProgress(std::string label, std::string unit, std::uint64_t total) {
+  sweep::ProgressSettings s = sweep::StderrProgress(std::move(label), std::move(unit));
+  s.enabled = !Quiet();
+  s.summary = Verbose();
+  return sweep::Progress(std::move(s), total);
+}
+
+RunResult SimulateWithProgress(const std::string& label, const Scenario& scenario,
+                               const SchedulingPolicy& policy, SimOptions options) {
+  sweep::Progress progress = StartProgress(label, "processes", 0);
+  std::size_t ended = 0;
+  options.progress = [&](std::size_t done, std::size_t total) {
+    ended = done;
+    progress.SetTotal(total);
+    progress.Update(done);
+  };
+  RunResult r = Simulate(scenario, policy, options);
+  progress.Finish(ended);
+  return r;
+}
+
+ValidationReport ValidateWithProgress(const std::string& label, const Scenario& scenario,
+                                      const RunResult& run,
+                                      std::shared_ptr<const planning::RobotModel> robot,
+                                      ValidationOptions options) {
+  sweep::Progress progress = StartProgress(label, "motions", run.motions.size());
+  options.progress = [&](std::size_t done, std::size_t) { progress.Update(done); };
+  if (Verbose()) {
+    double last = progress.Elapsed();
+    options.on_motion = [&](const MotionCheck& m) {
+      const double now = progress.Elapsed();
+      progress.Note(fmt::format(
+          "robosched: motion {}/{} ({} of {}, {:.3f}-{:.3f} s): {} in {:.3f} "
+          "s{}",
+          m.index + 1, run.motions.size(), MotionKindName(m.kind),
+          m.process.empty() ? "-" : m.process, m.start_s, m.end_s, MotionStatusName(m.status),
+          now - last, m.reason.empty() ? "" : ": " + m.reason));
+      last = now;
+    };
+  }
+  ValidationReport report = ValidateSchedule(scenario, run, std::move(robot), options);
+  progress.Finish(report.motions.size());
+  return report;
+}
+
+void ReportRobotWarnings(const planning::RobotModel& robot) {
+  std::size_t meshes = 0;
+  for (const auto& w : robot.warnings()) {
+    if (w.find("visual mesh") != std::string::npos) {
+      ++meshes;
+      Detail(std::string("warning: ").append(w));
+    } else {
+      Warn(w);
+    }
+  }
+  if (meshes > 0) {
+    std::string line =
+        fmt::format("{}: {} visual mesh{} not found, ignored (visual geometry is not used",
+                    robot.source(), meshes, meshes == 1 ? "" : "es");
+    line += Verbose() ? ")" : "; -v lists them)";
+    Warn(line);
+  }
+}
+
+CLI::Option* AddInputFile(CLI::App& cmd, const std::string& name, std::string& path,
+                          const std::string& help, bool required) {
+  CLI::Option* o = cmd.add_option(name, path, help)->check(CLI::ExistingFile);
+  if (required) o->required();
+  return o;
+}
+
+CLI::Option* AddChoice(CLI::App& cmd, const std::string& name, std::string& value,
+                       const std::string& help, const std::vector<std::string>& choices) {
+  return cmd.add_option(name, value, help)->capture_default_str()->check(CLI::IsMember(choices));
+}
+
+CLI::Option* AddPositive(CLI::App& cmd, const std::string& name, double& value,
+                         const std::string& help) {
+  return cmd.add_option(name, value, help)->capture_default_str()->check(CLI::PositiveNumber);
+}
+
+CLI::Option* AddTimeScale(CLI::App& cmd, double& scale, const std::string& meaning) {
+  std::string help = meaning;
+  help.append(
+      " (at 50 a 10 s trajectory plays in 0.2 s); execute and fake-robot must use the same");
+  return AddPositive(cmd, "--time-scale", scale, help);
+}
+
+CLI::Option* AddPhysicsFlag(CLI::App& cmd, bool& physics, const std::string& effect) {
+  std::string help = "Settle every released object with Bullet (docs/physics.md)";
+  if (!effect.empty()) help += effect;
+  return cmd.add_flag("--physics", physics, help);
+}
 
 std::string PrintRun(const RunResult& r, const std::string& format) {
   std::string out;
@@ -100,14 +244,7 @@ std::string PrintRun(const RunResult& r, const std::string& format) {
 CLI::Validator FiniteNumber(const std::string& what) {
   return CLI::Validator(
       [what](std::string& text) -> std::string {
-        std::size_t used = 0;
-        double v = 0.0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != text.size() || !std::isfinite(v))
+        if (!FiniteValue(text))
           return fmt::format("'{}' is not a finite number (expected {})", QuoteValue(text), what);
         return "";
       },
@@ -117,21 +254,19 @@ CLI::Validator FiniteNumber(const std::string& what) {
 CLI::Validator PositiveSeconds() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        std::size_t used = 0;
-        double v = 0.0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != text.size() || !std::isfinite(v) || v <= 0.0 ||
-            v > kMaxOptionSeconds) {
+        const std::optional<double> v = FiniteValue(text);
+        if (!v || *v <= 0.0 || *v > kMaxOptionSeconds) {
           return fmt::format("expected seconds > 0 (at most {:g}), got '{}'", kMaxOptionSeconds,
                              QuoteValue(text));
         }
         return "";
       },
       "SECONDS>0");
+}
+
+CLI::Option* AddSeconds(CLI::App& cmd, const std::string& name, double& seconds,
+                        const std::string& help) {
+  return cmd.add_option(name, seconds, help)->capture_default_str()->check(PositiveSeconds());
 }
 
 void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
@@ -198,7 +333,7 @@ Schedule LoadSchedule(const ScheduleArgs& args) {
                ? sc.workcell.robot_urdf
                : ExperimentsDir() + "/robots/kuka_lwr4/kuka_lwr4.urdf";
   s.robot = std::make_shared<const planning::RobotModel>(planning::RobotModel::LoadUrdf(s.urdf));
-  for (const auto& w : s.robot->warnings()) fmt::print(stderr, "robosched: warning: {}\n", w);
+  ReportRobotWarnings(*s.robot);
   if (args.motion == "robot") {
     s.timed = std::make_unique<RobotMotionModel>(sc.limits, s.robot, sc.workcell.robot_base,
                                                  HomeJoints(sc, *s.robot));

@@ -38,14 +38,13 @@ void RegisterCoreCommands(CLI::App& app) {
                   "Write the event trace as CSV (time_s,process,behavior,event,detail)");
   run->add_option("--gantt", ra->gantt,
                   "Draw a Gantt chart PNG of the schedule (needs python3-matplotlib)");
-  run->add_flag("--physics", ra->physics,
-                "Settle every released object with Bullet (docs/physics.md): the world takes the "
-                "settled pose, deploy slots are chosen where objects rest stably, unstable "
-                "placements are reported");
-  run->add_option("--format", ra->format,
-                  "Output: text, csv (one row per process), json, or row (with --from-sweep: the "
-                  "point's sweep results row)")
-      ->check(CLI::IsMember({"text", "csv", "json", "row"}));
+  AddPhysicsFlag(*run, ra->physics,
+                 ": the world takes the settled pose, deploy slots are chosen where objects rest "
+                 "stably, unstable placements are reported");
+  AddChoice(*run, "--format", ra->format,
+            "Output: text, csv (one row per process), json, or row (with --from-sweep: the "
+            "point's sweep results row)",
+            {"text", "csv", "json", "row"});
   run->callback([ra] {
     std::optional<sweep::LoadedPoint> point;
     if (ra->from_sweep.empty() == ra->scenario.empty())
@@ -65,24 +64,26 @@ void RegisterCoreCommands(CLI::App& app) {
     if (point) opt.motion = point->episode.motion.get();
     const BulletPlacementModel bullet;
     if (ra->physics) opt.placement = &bullet;
-    const RunResult r = Simulate(sc, *policy, opt);
+    const RunResult r = SimulateWithProgress(fmt::format("run {}", sc.name), sc, *policy, opt);
     if (point && ra->format == "row") {
       fmt::print("{}{}", sweep::CsvHeader(), sweep::Sweep::Row(point->params, r));
     } else {
       fmt::print("{}", PrintRun(r, ra->format));
     }
     if (ra->physics) {
-      fmt::print(stderr, "robosched: {} placements, {} unstable\n", r.placements.size(),
-                 r.unstable_placements());
+      Note(fmt::format("{} placements, {} unstable", r.placements.size(), r.unstable_placements()));
       for (const auto& p : r.placements) {
         if (!p.stable) {
-          fmt::print(stderr, "robosched: unstable placement of {} by {} at {:.3f} s: {}\n",
-                     p.object, p.process, p.time.seconds(), p.reason);
+          Note(fmt::format("unstable placement of {} by {} at {:.3f} s: {}", p.object, p.process,
+                           p.time.seconds(), p.reason));
         }
       }
     }
     std::string trace_path = ra->trace;
-    if (!ra->trace.empty()) learning::WriteTextFile(ra->trace, TraceToCsv(r.trace));
+    if (!ra->trace.empty()) {
+      learning::WriteTextFile(ra->trace, TraceToCsv(r.trace));
+      Detail(fmt::format("wrote trace {}", ra->trace));
+    }
     if (!ra->gantt.empty()) {
       if (trace_path.empty()) {
         trace_path = ra->gantt + ".trace.csv";
@@ -92,8 +93,9 @@ void RegisterCoreCommands(CLI::App& app) {
         RunPlotScript("gantt.py",
                       {trace_path, ra->gantt, fmt::format("{} on {}", r.scheduler, sc.name)},
                       ra->gantt);
+        Detail(fmt::format("wrote Gantt chart {}", ra->gantt));
       } catch (const std::runtime_error& e) {
-        fmt::print(stderr, "robosched: warning: {}\n", e.what());
+        Warn(e.what());
       }
       if (ra->trace.empty()) std::filesystem::remove(trace_path);
     }
@@ -112,10 +114,8 @@ void RegisterCoreCommands(CLI::App& app) {
     bool physics = false;
   };
   auto ta = std::make_shared<TableArgs>();
-  table->add_flag("--physics", ta->physics,
-                  "Settle every released object with Bullet (docs/physics.md)");
-  table->add_option("--format", ta->format, "Output: text or csv")
-      ->check(CLI::IsMember({"text", "csv"}));
+  AddPhysicsFlag(*table, ta->physics, "");
+  AddChoice(*table, "--format", ta->format, "Output: text or csv", {"text", "csv"});
   table
       ->add_option("--scenarios", ta->dir,
                    "Folder with paper_setting1.yaml and paper_setting2.yaml")
@@ -127,7 +127,13 @@ void RegisterCoreCommands(CLI::App& app) {
     const BulletPlacementModel bullet;
     SimOptions opt;
     if (ta->physics) opt.placement = &bullet;
-    const auto rows = experiments::RunPaperTable(s1, s2, opt);
+    sweep::Progress progress = StartProgress("table", "runs", 0);
+    const auto rows =
+        experiments::RunPaperTable(s1, s2, opt, [&progress](std::size_t done, std::size_t total) {
+          progress.SetTotal(total);
+          progress.Update(done);
+        });
+    progress.Finish(rows.size());
     fmt::print("{}",
                ta->format == "csv" ? experiments::TableCsv(rows) : experiments::TableText(rows));
   });

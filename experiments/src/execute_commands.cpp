@@ -94,34 +94,159 @@ class LiveTrace {
   int fd_ = -1;
 };
 
+struct ExecuteArgs {
+  static constexpr const char* kHelp =
+      "Execute a scenario on a robot through a driver: validate the schedule first (as "
+      "`validate`), then run the same coordinator on the wall clock, printing the same trace as "
+      "simulation (not with -q). Exit code 0 completed, 1 validation failed (nothing moved), 2 "
+      "bad input, 3 stuck, 4 a robot fault stopped the run (run the same command with the same "
+      "--journal to continue).";
+  ScheduleArgs schedule;
+  std::string driver, journal, trace;
+  double time_scale = 1.0;
+  double connect_timeout_s = 3.0, answer_timeout_s = 3.0, reconnect_delay_s = 0.2;
+  int reconnect_attempts = 5;
+  bool force = false;
+};
+
+/// Step 1: the schedule as simulation sees it, checked on the robot model. Throws the exit
+/// code when it does not complete or fails validation (without --force).
+void CheckSchedule(const ExecuteArgs& a, const Schedule& schedule) {
+  const Scenario& sc = schedule.scenario;
+  SimOptions dry;
+  dry.record_motions = true;
+  dry.motion = schedule.timed.get();
+  const std::string label = fmt::format("execute {}: validation", sc.name);
+  const RunResult plan = SimulateWithProgress(label, sc, *schedule.policy, dry);
+  if (plan.outcome != RunOutcome::kCompleted) {
+    for (const auto& line : plan.report) fmt::print(stderr, "robosched: {}\n", line);
+    fmt::print(stderr,
+               "robosched: refusing to execute: the schedule does not complete in simulation\n");
+    throw CLI::RuntimeError(kExitStuck);
+  }
+  ValidationOptions vo;
+  vo.extra_obstacles = schedule.obstacles;
+  const ValidationReport report = ValidateWithProgress(label, sc, plan, schedule.robot, vo);
+  const std::string summary = fmt::format(
+      "validation: {} motions, {} ok, {} replanned, {} failed: {}", report.motions.size(),
+      report.ok, report.replanned, report.failed, report.passed() ? "PASSED" : "FAILED");
+  if (report.passed()) {
+    Note(summary);
+    return;
+  }
+  fmt::print(stderr, "robosched: {}\n", summary);
+  for (const auto& m : report.motions) {
+    if (m.status == MotionStatus::kFailed) {
+      fmt::print(stderr, "robosched:   motion {} ({} of {}) at {:.3f} s: {}\n", m.index,
+                 MotionKindName(m.kind), m.process, m.start_s, m.reason);
+    }
+  }
+  if (!a.force) {
+    fmt::print(stderr,
+               "robosched: refusing to execute a schedule that failed validation (--force "
+               "executes it anyway)\n");
+    throw CLI::RuntimeError(kExitValidationFailed);
+  }
+  Warn("executing despite failed validation (--force)");
+}
+
+/// Step 2: the journal, a new one or the one of this very run to continue from (its entries
+/// go to `replay`); nullptr without --journal.
+std::unique_ptr<JournalWriter> OpenJournal(const ExecuteArgs& a, const Schedule& schedule,
+                                           std::vector<JournalEntry>* replay) {
+  if (a.journal.empty()) return nullptr;
+  const Scenario& sc = schedule.scenario;
+  const std::string& scenario = a.schedule.scenario;
+  const std::string& motion = a.schedule.motion;
+  JournalHeader header;
+  header.run =
+      Fingerprint(fmt::format("{}\nscheduler={} quantum={} motion={} robot={}", ReadBytes(scenario),
+                              sc.scheduler, sc.quantum_s, motion, ReadBytes(schedule.urdf)));
+  header.description = fmt::format("{} scheduler={} quantum={} s motion={} driver={}", scenario,
+                                   sc.scheduler, sc.quantum_s, motion, a.driver);
+  const bool resume = std::filesystem::exists(a.journal);
+  if (resume) {
+    JournalContents old = ReadJournal(a.journal);
+    if (old.header.run != header.run) {
+      throw std::runtime_error(
+          fmt::format("--journal {} belongs to another run ({}); this run is {} (use a new "
+                      "journal file)",
+                      a.journal, old.header.description, header.description));
+    }
+    if (old.truncated_tail)
+      Warn(fmt::format("{}: its last line was cut short and is ignored", a.journal));
+    *replay = std::move(old.entries);
+    Note(fmt::format("continuing from {} ({} entries)", a.journal, replay->size()));
+  }
+  return std::make_unique<JournalWriter>(a.journal, header, resume);
+}
+
+void RunExecute(const ExecuteArgs& a) {
+  const Schedule schedule = LoadSchedule(a.schedule);
+  const Scenario& sc = schedule.scenario;
+  CheckSchedule(a, schedule);
+  std::vector<JournalEntry> replay;
+  const std::unique_ptr<JournalWriter> journal = OpenJournal(a, schedule, &replay);
+
+  // 3. The robot, and the same coordinator as in simulation.
+  std::unique_ptr<RobotDriver> driver = drivers::OpenDriver(a.driver);
+  RealTimeOptions ro;
+  ro.time_scale = a.time_scale;
+  ro.connect_timeout = Millis(a.connect_timeout_s);
+  ro.answer_timeout = Millis(a.answer_timeout_s);
+  ro.reconnect_attempts = a.reconnect_attempts;
+  ro.reconnect_delay = Millis(a.reconnect_delay_s);
+  ro.note = [](const std::string& line) { fmt::print(stderr, "robosched: {}\n", line); };
+  RealTimeRobot port(*driver, ro, journal.get(), std::move(replay));
+  std::unique_ptr<LiveTrace> trace;
+  if (!a.trace.empty()) trace = std::make_unique<LiveTrace>(a.trace);
+  SimOptions so;
+  so.record_trace = true;
+  so.check_invariants = true;
+  so.motion = schedule.timed.get();
+  const bool print = !Quiet();
+  so.on_trace = [print, &trace](const TraceEvent& e) {
+    if (trace) trace->Add(e);
+    if (print) {
+      fmt::print(stderr, "{:>12.3f} {:<16} {:<16} {}\n", e.time.seconds(),
+                 e.process.empty() ? "-" : e.process, e.event, e.detail);
+    }
+  };
+  const RunResult r = RunEpisode(sc, *schedule.policy, port, so);
+  fmt::print("{}", PrintRun(r, "text"));
+  if (trace) {
+    trace->Finish(r.trace);
+    Detail(fmt::format("wrote trace {}", a.trace));
+  }
+  if (port.replay_left() > 0) {
+    Warn(fmt::format("{} journal entries were not replayed", port.replay_left()));
+  }
+  if (r.outcome == RunOutcome::kFault) {
+    for (const auto& line : r.report) fmt::print(stderr, "robosched: {}\n", line);
+    fmt::print(stderr, "robosched: the run stopped on a robot fault; {}\n",
+               a.journal.empty()
+                   ? "without --journal it cannot be continued"
+                   : fmt::format("fix the cause, then run the same command again to continue "
+                                 "from {}",
+                                 a.journal));
+    throw CLI::RuntimeError(kExitRobotFault);
+  }
+  if (r.outcome != RunOutcome::kCompleted) {
+    for (const auto& line : r.report) fmt::print(stderr, "robosched: {}\n", line);
+    throw CLI::RuntimeError(kExitStuck);
+  }
+}
+
 }  // namespace
 
 void RegisterExecuteCommands(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "execute",
-      "Execute a scenario on a robot through a driver: validate the schedule first (as "
-      "`validate`), then run the same coordinator on the wall clock, printing the same trace as "
-      "simulation. Exit code 0 completed, 1 validation failed (nothing moved), 2 bad input, 3 "
-      "stuck, 4 a robot fault stopped the run (run the same command with the same --journal to "
-      "continue).");
-  struct Args {
-    ScheduleArgs schedule;
-    std::string driver, journal, trace;
-    double time_scale = 1.0;
-    double connect_timeout_s = 3.0, answer_timeout_s = 3.0, reconnect_delay_s = 0.2;
-    int reconnect_attempts = 5;
-    bool force = false, quiet = false;
-  };
-  auto a = std::make_shared<Args>();
+  auto [cmd, a] = AddCommand<ExecuteArgs>(app, "execute", RunExecute);
   AddScheduleOptions(*cmd, a->schedule);
   cmd->add_option("--driver", a->driver,
                   "The robot: tcp://HOST:PORT (the line protocol of docs/protocol.md; connects "
                   "only there) or plugin:PATH.so[?CONFIG] (docs/drivers.md)")
       ->required();
-  cmd->add_option("--time-scale", a->time_scale,
-                  "Coordinator seconds per wall-clock second; must match the robot's (a fake "
-                  "robot at --time-scale 50 plays 50x faster). Default 1")
-      ->check(CLI::PositiveNumber);
+  AddTimeScale(*cmd, a->time_scale, "Coordinator seconds per wall-clock second");
   cmd->add_option("--journal", a->journal,
                   "Append-only journal (JSON lines, flushed per event). If it exists, the run "
                   "continues from it without repeating completed actions");
@@ -130,12 +255,10 @@ void RegisterExecuteCommands(CLI::App& app) {
                   "line per event as it happens (a killed run leaves what happened so far); at "
                   "the end the whole trace in time order. A continued run writes it anew");
   cmd->add_flag("--force", a->force, "Execute even when validation fails");
-  cmd->add_option("--connect-timeout", a->connect_timeout_s,
-                  "Per connection attempt, wall seconds (default 3)")
-      ->check(PositiveSeconds());
-  cmd->add_option("--answer-timeout", a->answer_timeout_s,
-                  "Longest wait for an answer the robot owes, wall seconds (default 3)")
-      ->check(PositiveSeconds());
+  AddSeconds(*cmd, "--connect-timeout", a->connect_timeout_s,
+             "Per connection attempt, wall seconds");
+  AddSeconds(*cmd, "--answer-timeout", a->answer_timeout_s,
+             "Longest wait for an answer the robot owes, wall seconds");
   cmd->add_option("--reconnect", a->reconnect_attempts,
                   "Reconnection attempts after a lost connection, and losses of one command "
                   "without progress before the run stops (default 5); a protocol violation is "
@@ -144,125 +267,6 @@ void RegisterExecuteCommands(CLI::App& app) {
   cmd->add_option("--reconnect-delay", a->reconnect_delay_s,
                   "Between reconnection attempts, wall seconds (default 0.2)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--quiet", a->quiet, "Do not print trace events as they happen");
-  cmd->callback([a] {
-    const Schedule schedule = LoadSchedule(a->schedule);
-    const Scenario& sc = schedule.scenario;
-    const SchedulingPolicy& policy = *schedule.policy;
-    const std::string& urdf = schedule.urdf;
-    const std::string& scenario = a->schedule.scenario;
-    const std::string& motion = a->schedule.motion;
-
-    // 1. Dry run: the schedule as simulation sees it, checked on the robot model.
-    SimOptions dry;
-    dry.record_motions = true;
-    dry.motion = schedule.timed.get();
-    const RunResult plan = Simulate(sc, policy, dry);
-    if (plan.outcome != RunOutcome::kCompleted) {
-      for (const auto& line : plan.report) fmt::print(stderr, "robosched: {}\n", line);
-      fmt::print(stderr,
-                 "robosched: refusing to execute: the schedule does not complete in "
-                 "simulation\n");
-      throw CLI::RuntimeError(kExitStuck);
-    }
-    ValidationOptions vo;
-    vo.extra_obstacles = schedule.obstacles;
-    const ValidationReport report = ValidateSchedule(sc, plan, schedule.robot, vo);
-    fmt::print(stderr, "robosched: validation: {} motions, {} ok, {} replanned, {} failed: {}\n",
-               report.motions.size(), report.ok, report.replanned, report.failed,
-               report.passed() ? "PASSED" : "FAILED");
-    if (!report.passed()) {
-      for (const auto& m : report.motions) {
-        if (m.status == MotionStatus::kFailed) {
-          fmt::print(stderr, "robosched:   motion {} ({} of {}) at {:.3f} s: {}\n", m.index,
-                     MotionKindName(m.kind), m.process, m.start_s, m.reason);
-        }
-      }
-      if (!a->force) {
-        fmt::print(stderr,
-                   "robosched: refusing to execute a schedule that failed validation "
-                   "(--force executes it anyway)\n");
-        throw CLI::RuntimeError(kExitValidationFailed);
-      }
-      fmt::print(stderr, "robosched: warning: executing despite failed validation (--force)\n");
-    }
-
-    // 2. The journal: a new one, or the one of this very run to continue from.
-    JournalHeader header;
-    header.run = Fingerprint(fmt::format("{}\nscheduler={} quantum={} motion={} robot={}",
-                                         ReadBytes(scenario), sc.scheduler, sc.quantum_s, motion,
-                                         ReadBytes(urdf)));
-    header.description = fmt::format("{} scheduler={} quantum={} s motion={} driver={}", scenario,
-                                     sc.scheduler, sc.quantum_s, motion, a->driver);
-    std::vector<JournalEntry> replay;
-    std::unique_ptr<JournalWriter> journal;
-    if (!a->journal.empty()) {
-      const bool resume = std::filesystem::exists(a->journal);
-      if (resume) {
-        JournalContents old = ReadJournal(a->journal);
-        if (old.header.run != header.run) {
-          throw std::runtime_error(
-              fmt::format("--journal {} belongs to another run ({}); this run is {} (use a new "
-                          "journal file)",
-                          a->journal, old.header.description, header.description));
-        }
-        if (old.truncated_tail) {
-          fmt::print(stderr, "robosched: {}: its last line was cut short and is ignored\n",
-                     a->journal);
-        }
-        replay = std::move(old.entries);
-        fmt::print(stderr, "robosched: continuing from {} ({} entries)\n", a->journal,
-                   replay.size());
-      }
-      journal = std::make_unique<JournalWriter>(a->journal, header, resume);
-    }
-
-    // 3. The robot, and the same coordinator as in simulation.
-    std::unique_ptr<RobotDriver> driver = drivers::OpenDriver(a->driver);
-    RealTimeOptions ro;
-    ro.time_scale = a->time_scale;
-    ro.connect_timeout = Millis(a->connect_timeout_s);
-    ro.answer_timeout = Millis(a->answer_timeout_s);
-    ro.reconnect_attempts = a->reconnect_attempts;
-    ro.reconnect_delay = Millis(a->reconnect_delay_s);
-    ro.note = [](const std::string& line) { fmt::print(stderr, "robosched: {}\n", line); };
-    RealTimeRobot port(*driver, ro, journal.get(), std::move(replay));
-    std::unique_ptr<LiveTrace> trace;
-    if (!a->trace.empty()) trace = std::make_unique<LiveTrace>(a->trace);
-    SimOptions so;
-    so.record_trace = true;
-    so.check_invariants = true;
-    so.motion = schedule.timed.get();
-    const bool print = !a->quiet;
-    so.on_trace = [print, &trace](const TraceEvent& e) {
-      if (trace) trace->Add(e);
-      if (print) {
-        fmt::print(stderr, "{:>12.3f} {:<16} {:<16} {}\n", e.time.seconds(),
-                   e.process.empty() ? "-" : e.process, e.event, e.detail);
-      }
-    };
-    const RunResult r = RunEpisode(sc, policy, port, so);
-    fmt::print("{}", PrintRun(r, "text"));
-    if (trace) trace->Finish(r.trace);
-    if (port.replay_left() > 0) {
-      fmt::print(stderr, "robosched: warning: {} journal entries were not replayed\n",
-                 port.replay_left());
-    }
-    if (r.outcome == RunOutcome::kFault) {
-      for (const auto& line : r.report) fmt::print(stderr, "robosched: {}\n", line);
-      fmt::print(stderr, "robosched: the run stopped on a robot fault; {}\n",
-                 a->journal.empty()
-                     ? "without --journal it cannot be continued"
-                     : fmt::format("fix the cause, then run the same command again to continue "
-                                   "from {}",
-                                   a->journal));
-      throw CLI::RuntimeError(kExitRobotFault);
-    }
-    if (r.outcome != RunOutcome::kCompleted) {
-      for (const auto& line : r.report) fmt::print(stderr, "robosched: {}\n", line);
-      throw CLI::RuntimeError(kExitStuck);
-    }
-  });
 }
 
 }  // namespace robosched::cli

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_shared.hpp"
 #include "commands.hpp"
 #include "robosched/drivers/fake_robot.hpp"
 #include "robosched/drivers/protocol.hpp"
@@ -20,6 +21,13 @@ namespace robosched::cli {
 namespace {
 
 struct FakeRobotArgs {
+  static constexpr const char* kHelp =
+      "A fake robot on a TCP port speaking the robosched line protocol (docs/protocol.md): it "
+      "plays `follow` trajectories in real time divided by --time-scale, honours `stop`, keeps "
+      "its state across connections (a restarted coordinator sees the last completed and the "
+      "active command in the hello; completed command ids are never executed again) and injects "
+      "faults. One client at a time: a new connection replaces the old one. Prints "
+      "'listening on HOST:PORT' first; stops on SIGINT/SIGTERM or after --max-connections.";
   std::string listen = "127.0.0.1:5050";
   double time_scale = 1.0;
   std::vector<std::string> faults;
@@ -101,24 +109,13 @@ void RunFakeRobot(const FakeRobotArgs& args) {
 }  // namespace
 
 void RegisterFakeRobotCommand(CLI::App& app) {
-  auto args = std::make_shared<FakeRobotArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "fake-robot",
-      "A fake robot on a TCP port speaking the robosched line protocol (docs/protocol.md): it "
-      "plays `follow` trajectories in real time divided by --time-scale, honours `stop`, keeps "
-      "its state across connections (a restarted coordinator sees the last completed and the "
-      "active command in the hello; completed command ids are never executed again) and injects "
-      "faults. One client at a time: a new connection replaces the old one. Prints "
-      "'listening on HOST:PORT' first; stops on SIGINT/SIGTERM or after --max-connections.");
+  auto [cmd, args] = AddCommand<FakeRobotArgs>(app, "fake-robot", RunFakeRobot);
   cmd->add_option("--listen", args->listen,
                   "HOST:PORT to listen on (numeric address); port 0 picks a free port, printed "
                   "on the first line of stdout")
       ->capture_default_str();
-  cmd->add_option("--time-scale", args->time_scale,
-                  "Playback speed-up: robot time runs X times faster than the wall clock (50: a "
-                  "10 s trajectory takes 0.2 s)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  AddTimeScale(*cmd, args->time_scale,
+               "Playback speed-up: robot time runs X times faster than the wall clock");
   cmd->add_option("--fault", args->faults,
                   "KIND@SECONDS (repeatable): inject a fault once when the robot time (seconds "
                   "of trajectory time played, summed over all commands, i.e. scaled time) "
@@ -129,10 +126,8 @@ void RegisterFakeRobotCommand(CLI::App& app) {
                   "faults from --seed over --random-horizon");
   cmd->add_option("--seed", args->seed, "Seed of --fault random:N (std::mt19937_64)")
       ->capture_default_str();
-  cmd->add_option("--random-horizon", args->random_horizon_s,
-                  "Robot-time horizon of random faults, seconds")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  AddPositive(*cmd, "--random-horizon", args->random_horizon_s,
+              "Robot-time horizon of random faults, seconds");
   cmd->add_option("--log", args->log,
                   "Append one JSON line per executed motion piece (command, from_ns, to_ns), "
                   "gripper step, completed command and fault to FILE");
@@ -141,7 +136,6 @@ void RegisterFakeRobotCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--name", args->name, "Robot name reported in hello")->capture_default_str();
-  cmd->callback([args] { RunFakeRobot(*args); });
 }
 
 }  // namespace robosched::cli

@@ -61,11 +61,37 @@ TransferRepresentation ParseTransfer(const std::string& v) {
   throw std::invalid_argument(fmt::format("--transfer: expected paper or progress, got '{}'", v));
 }
 
+/// --plot of learn and generalize: "Also plot WHAT" as a PNG.
+void AddPlotOption(CLI::App& cmd, std::string& png, const std::string& what) {
+  std::string help = "Also plot ";
+  help.append(what).append(
+      " (PNG; needs /usr/bin/python3 with matplotlib; the CSVs it is drawn from are written "
+      "next to it)");
+  cmd.add_option("--plot", png, help);
+}
+
+/// --transfer of learn (the representation to learn; `convert` false) and generalize (the one
+/// to convert the behavior's transfers to first).
+void AddTransferOption(CLI::App& cmd, std::string& transfer, bool convert) {
+  AddChoice(cmd, "--transfer", transfer,
+            convert ? "Re-express the behavior's transfer segments first: paper or progress "
+                      "(converted in the demonstration scene: --demo-scene, else --scene before "
+                      "shifts); default: as the behavior file says"
+                    : "Transfer representation: progress (arc-length progress between the "
+                      "demonstrated exit and entry points, offsets in m) or paper (the paper's "
+                      "stretched transfer frame)",
+            {"paper", "progress"});
+}
+
 void PrintWarnings(const std::vector<std::string>& warnings) {
-  for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+  for (const auto& w : warnings) Warn(w);
 }
 
 struct LearnArgs {
+  static constexpr const char* kHelp =
+      "Learn a behavior from one demonstration (paper Sec. 3): segment the trajectory into "
+      "object-frame and transfer segments, express each in its frame and write a behavior YAML. "
+      "Prints the segments (sample ranges, frames, objects).";
   std::string demo, scene, out, name, plot, transfer = "progress", report;
 };
 
@@ -119,6 +145,10 @@ void RunLearn(const LearnArgs& a) {
 }
 
 struct GeneralizeArgs {
+  static constexpr const char* kHelp =
+      "Reproduce a learned behavior in a scene (paper Sec. 3.2): match its objects by type and "
+      "features, rebuild object and transfer frames, map the segments to world and blend them. "
+      "Writes the trajectory CSV (t,x,y,z,qw,qx,qy,qz,gripper; s, m).";
   std::string behavior, scene, out, demo_scene, plot, transfer, report;
   std::vector<std::string> shifts;
   std::string transform;
@@ -200,6 +230,13 @@ void RunGeneralize(const GeneralizeArgs& a) {
 }
 
 struct ImportArgs {
+  static constexpr const char* kHelp =
+      "Convert a recorded demonstration to the demonstration CSV that `learn` reads "
+      "(t,x,y,z,qw,qx,qy,qz,gripper). FORMAT ros-csv: a pose CSV with a header, a time column, "
+      "x,y,z (m) and the four quaternion columns right after z, optional gripper column (0..1). "
+      "FORMAT keyframes: header t,x,y,z,q1,q2,q3,q4,gripper, one keyframe per row, sampled at "
+      "--rate with linear or minimum-jerk interpolation. The quaternion order is never "
+      "guessed: --quaternion-order is required.";
   std::string format, file, out, order, interpolation = "minimum-jerk", time_column = "time";
   double rate_hz = 100.0;
   double time_scale_s = 1.0;
@@ -237,90 +274,50 @@ void RunImport(const ImportArgs& a) {
 
 void RegisterLearningCommands(CLI::App& app) {
   {
-    auto args = std::make_shared<ImportArgs>();
-    CLI::App* cmd = app.add_subcommand(
-        "import-demo",
-        "Convert a recorded demonstration to the demonstration CSV that `learn` reads "
-        "(t,x,y,z,qw,qx,qy,qz,gripper). FORMAT ros-csv: a pose CSV with a header, a time column, "
-        "x,y,z (m) and the four quaternion columns right after z, optional gripper column (0..1). "
-        "FORMAT keyframes: header t,x,y,z,q1,q2,q3,q4,gripper, one keyframe per row, sampled at "
-        "--rate with linear or minimum-jerk interpolation. The quaternion order is never "
-        "guessed: --quaternion-order is required.");
-    cmd->add_option("FORMAT", args->format, "ros-csv or keyframes")
-        ->required()
-        ->check(CLI::IsMember({"ros-csv", "keyframes"}));
-    cmd->add_option("FILE", args->file, "The recorded file")->required()->check(CLI::ExistingFile);
+    auto [cmd, args] = AddCommand<ImportArgs>(app, "import-demo", RunImport);
+    AddChoice(*cmd, "FORMAT", args->format, "ros-csv or keyframes", {"ros-csv", "keyframes"})
+        ->required();
+    AddInputFile(*cmd, "FILE", args->file, "The recorded file");
     cmd->add_option("-o,--output", args->out, "Demonstration CSV to write")->required();
-    cmd->add_option("--quaternion-order", args->order,
-                    "Order of the four quaternion columns in FILE: xyzw (ROS) or wxyz")
-        ->required()
-        ->check(CLI::IsMember({"xyzw", "wxyz"}));
+    AddChoice(*cmd, "--quaternion-order", args->order,
+              "Order of the four quaternion columns in FILE: xyzw (ROS) or wxyz", {"xyzw", "wxyz"})
+        ->required();
     cmd->add_option("--time-column", args->time_column, "ros-csv: name of the time column")
         ->capture_default_str();
-    cmd->add_option("--time-scale", args->time_scale_s,
-                    "ros-csv: seconds per unit of the time column (1e-9 for nanosecond stamps)")
-        ->capture_default_str()
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--interpolation", args->interpolation,
-                    "keyframes: linear or minimum-jerk (rest to rest at every keyframe)")
-        ->capture_default_str()
-        ->check(CLI::IsMember({"linear", "minimum-jerk"}));
-    cmd->add_option("--rate", args->rate_hz, "keyframes: sample rate, Hz")
-        ->capture_default_str()
-        ->check(CLI::PositiveNumber);
-    cmd->callback([args] { RunImport(*args); });
+    AddPositive(*cmd, "--time-scale", args->time_scale_s,
+                "ros-csv: seconds per unit of the time column (1e-9 for nanosecond stamps)");
+    AddChoice(*cmd, "--interpolation", args->interpolation,
+              "keyframes: linear or minimum-jerk (rest to rest at every keyframe)",
+              {"linear", "minimum-jerk"});
+    AddPositive(*cmd, "--rate", args->rate_hz, "keyframes: sample rate, Hz");
   }
   {
-    auto args = std::make_shared<LearnArgs>();
-    CLI::App* cmd = app.add_subcommand(
-        "learn",
-        "Learn a behavior from one demonstration (paper Sec. 3): segment the trajectory into "
-        "object-frame and transfer segments, express each in its frame and write a behavior YAML. "
-        "Prints the segments (sample ranges, frames, objects).");
-    cmd->add_option("DEMO", args->demo,
-                    "Demonstration CSV, header t,x,y,z,qw,qx,qy,qz,gripper: time in s (strictly "
-                    "increasing), TCP position in m (world), unit quaternion (w,x,y,z), gripper 0 "
-                    "open / 1 closed")
-        ->required()
-        ->check(CLI::ExistingFile);
-    cmd->add_option("--scene", args->scene,
-                    "Scene YAML of the demonstration: tcp_start pose and objects (poses in m, "
-                    "quaternions w,x,y,z; optional hull_radius_m per object, m)")
-        ->required()
-        ->check(CLI::ExistingFile);
+    auto [cmd, args] = AddCommand<LearnArgs>(app, "learn", RunLearn);
+    AddInputFile(*cmd, "DEMO", args->demo,
+                 "Demonstration CSV, header t,x,y,z,qw,qx,qy,qz,gripper: time in s (strictly "
+                 "increasing), TCP position in m (world), unit quaternion (w,x,y,z), gripper 0 "
+                 "open / 1 closed");
+    AddInputFile(*cmd, "--scene", args->scene,
+                 "Scene YAML of the demonstration: tcp_start pose and objects (poses in m, "
+                 "quaternions w,x,y,z; optional hull_radius_m per object, m)");
     cmd->add_option("-o,--output", args->out, "Behavior YAML to write")->required();
     cmd->add_option(
         "--name", args->name,
         "Behavior name (also the key of its applied counts); default: the output file's "
         "stem");
-    cmd->add_option("--plot", args->plot,
-                    "Also plot the samples coloured by frame (PNG; needs /usr/bin/python3 with "
-                    "matplotlib; the fed CSVs are written next to it)");
-    cmd->add_option("--transfer", args->transfer,
-                    "Transfer representation: progress (arc-length progress between the "
-                    "demonstrated exit and entry points, offsets in m) or paper (the paper's "
-                    "stretched transfer frame)")
-        ->capture_default_str()
-        ->check(CLI::IsMember({"paper", "progress"}));
+    AddPlotOption(*cmd, args->plot, "the samples coloured by frame");
+    AddTransferOption(*cmd, args->transfer, false);
     cmd->add_option("--report", args->report,
                     "Also write the per-segment quality numbers of the demonstration (JSON: "
                     "length m, duration s, peak speed m/s, rad/s, acceleration m/s^2, ...)");
-    cmd->callback([args] { RunLearn(*args); });
   }
   {
-    auto args = std::make_shared<GeneralizeArgs>();
-    CLI::App* cmd = app.add_subcommand(
-        "generalize",
-        "Reproduce a learned behavior in a scene (paper Sec. 3.2): match its objects by type and "
-        "features, rebuild object and transfer frames, map the segments to world and blend them. "
-        "Writes the trajectory CSV (t,x,y,z,qw,qx,qy,qz,gripper; s, m).");
-    cmd->add_option("BEHAVIOR", args->behavior, "Behavior YAML (from `robosched learn`)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    cmd->add_option("--scene", args->scene, "Scene YAML to reproduce in (same schema as learn's)")
-        ->required()
-        ->check(CLI::ExistingFile);
+    auto [cmd, args] = AddCommand<GeneralizeArgs>(app, "generalize", RunGeneralize);
+    AddInputFile(*cmd, "BEHAVIOR", args->behavior, "Behavior YAML (from `robosched learn`)");
+    AddInputFile(*cmd, "--scene", args->scene,
+                 "Scene YAML to reproduce in (same schema as learn's)");
     cmd->add_option("-o,--output", args->out, "Trajectory CSV to write")->required();
+    AddTransferOption(*cmd, args->transfer, true);
     cmd->add_option("--shift", args->shifts,
                     "Move one object before reproducing: ID=dx,dy,dz,dyaw_deg (m, m, m, degrees); "
                     "p -> p + d, q -> Rz(dyaw) q. Repeatable; applied before --transform-scene")
@@ -329,30 +326,22 @@ void RegisterLearningCommands(CLI::App& app) {
         "--transform-scene", args->transform,
         "Rigid motion of the whole scene incl. tcp_start: dx,dy,dz,yaw_deg (m, degrees); "
         "p -> Rz(yaw) p + d, q -> Rz(yaw) q");
-    cmd->add_option(
-           "--demo-scene", args->demo_scene,
-           "Scene of the demonstration, for the tie-break between equally matching objects "
-           "(nearest to the demo pose); default: --scene before shifts")
-        ->check(CLI::ExistingFile);
+    AddInputFile(*cmd, "--demo-scene", args->demo_scene,
+                 "Scene of the demonstration, for the tie-break between equally matching "
+                 "objects (nearest to the demo pose); default: --scene before shifts",
+                 false);
     cmd->add_option("--blend-window", args->blend_window_s,
                     "Sigmoid blend window between segments, s (0 = no blending)")
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--plot", args->plot,
-                    "Also plot the reproduction against the original scene's and against the "
-                    "other transfer representation's, with the objects and the speeds (PNG; needs "
-                    "/usr/bin/python3 with matplotlib)");
-    cmd->add_option("--transfer", args->transfer,
-                    "Re-express the behavior's transfer segments first: paper or progress "
-                    "(converted in the demonstration scene: --demo-scene, else --scene before "
-                    "shifts); default: as the behavior file says")
-        ->check(CLI::IsMember({"paper", "progress"}));
+    AddPlotOption(*cmd, args->plot,
+                  "the reproduction against the original scene's and against the other transfer "
+                  "representation's, with the objects and the speeds");
     cmd->add_option("--report", args->report,
                     "Write the quality report (JSON): per segment its frame, length m, duration s, "
                     "peak speed m/s and rad/s, peak acceleration m/s^2, stretch factor, worst "
                     "deviation from the straight line between its end points m, and the "
                     "demonstration's; warnings");
-    cmd->callback([args] { RunGeneralize(*args); });
   }
   {
     auto out = std::make_shared<std::string>();

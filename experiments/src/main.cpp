@@ -1,5 +1,6 @@
-// robosched: the command line. Each command group registers itself (commands.hpp); every exit
-// code comes from exit_codes.hpp.
+// robosched: the command line. Each command group registers itself (commands.hpp), every
+// command then gets -q/-v (cli_shared.hpp); every exit code comes from exit_codes.hpp.
+#include "cli_shared.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "robosched/version.hpp"
@@ -21,5 +22,6 @@ int main(int argc, char** argv) {
   RegisterFakeRobotCommand(app);
   RegisterExecuteCommands(app);
   RegisterPlotCommands(app);
+  AddVerbosityFlags(app);  // last: every command registered above gets -q and -v
   return RunCommandLine(app, argc, argv);
 }

@@ -34,8 +34,9 @@ const std::vector<TableScheduler>& TableSchedulers() {
   return kRows;
 }
 
-std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& setting2,
-                                    const SimOptions& options) {
+std::vector<TableRow> RunPaperTable(
+    const Scenario& setting1, const Scenario& setting2, const SimOptions& options,
+    const std::function<void(std::size_t done, std::size_t total)>& on_run) {
   std::vector<TableRow> rows;
   const Scenario* settings[2] = {&setting1, &setting2};
   for (int s = 0; s < 2; ++s) {
@@ -59,6 +60,7 @@ std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& se
       row.paper_total_s = p.total;
       row.paper_switches = p.switches;
       rows.push_back(row);
+      if (on_run) on_run(rows.size(), 2 * TableSchedulers().size());
     }
   }
   return rows;

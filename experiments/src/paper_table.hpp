@@ -2,6 +2,7 @@
 /// @file paper_table.hpp
 /// The paper's Section 4 experiment: both settings under PS, SJF and RR(20..160).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,9 +31,11 @@ struct TableScheduler {
 };
 const std::vector<TableScheduler>& TableSchedulers();
 
-/// Runs the experiment with the two scenarios (Setting 1, Setting 2).
-std::vector<TableRow> RunPaperTable(const Scenario& setting1, const Scenario& setting2,
-                                    const SimOptions& options = {});
+/// Runs the experiment with the two scenarios (Setting 1, Setting 2). `on_run`, when given, is
+/// called after each run with the runs done and the runs of the table (progress).
+std::vector<TableRow> RunPaperTable(
+    const Scenario& setting1, const Scenario& setting2, const SimOptions& options = {},
+    const std::function<void(std::size_t done, std::size_t total)>& on_run = {});
 
 /// CSV with the documented header.
 std::string TableCsv(const std::vector<TableRow>& rows);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_shared.hpp"
 #include "commands.hpp"
 #include "plot_script.hpp"
 
@@ -24,9 +25,7 @@ void RegisterPlotCommands(CLI::App& app) {
       "Gantt chart of a `run --trace` CSV: one row per process, task motion in its behavior's "
       "colour, ready time light, deploy/regrasp/restore/connect work on the row of the process "
       "whose object moves, creation, failure and unstable-placement marks.");
-  gantt->add_option("trace", ga->trace, "Trace CSV (robosched run --trace)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  AddInputFile(*gantt, "trace", ga->trace, "Trace CSV (robosched run --trace)");
   gantt->add_option("-o,--output", ga->out, "PNG to write")->required();
   gantt->add_option("--title", ga->title, "Title")->capture_default_str();
   gantt->add_option("--data", ga->data,
@@ -48,9 +47,7 @@ void RegisterPlotCommands(CLI::App& app) {
       "sweep",
       "Mean of --y against --x, one line per value of --by, with 95 % interval bands, over the "
       "completed rows of sweep results (CSV or SQLite).");
-  sweep->add_option("results", sa->results, "Sweep results (RESULTS.csv or RESULTS.sqlite)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  AddInputFile(*sweep, "results", sa->results, "Sweep results (RESULTS.csv or RESULTS.sqlite)");
   sweep->add_option("-o,--output", sa->out, "PNG to write")->required();
   sweep->add_option("--x", sa->x, "Column on the x axis")->capture_default_str();
   sweep->add_option("--y", sa->y, "Metric column on the y axis")->capture_default_str();

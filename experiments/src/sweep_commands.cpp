@@ -7,6 +7,7 @@
 #include <thread>
 #include <tuple>
 
+#include "cli_shared.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "robosched/sweep/results.hpp"
@@ -89,7 +90,7 @@ void RegisterSweepCommands(CLI::App& app) {
   struct SweepArgs {
     std::string file, output, shard, points;
     int jobs = 0;
-    bool resume = false, force = false, yes = false, quiet = false;
+    bool resume = false, force = false, yes = false;
     std::uint64_t max_points = 100000;
     std::size_t commit_every = 8192;
   };
@@ -118,7 +119,6 @@ void RegisterSweepCommands(CLI::App& app) {
   sw->add_option("--max-points", sa->max_points,
                  "Refuse sweeps with more selected points than this without --yes (default "
                  "100000)");
-  sw->add_flag("--quiet,-q", sa->quiet, "No progress on stderr");
   sw->add_option("--commit-every", sa->commit_every,
                  "Commit a batch after this many rows (default 8192), and at least every 0.5 s")
       ->check(CLI::Range(static_cast<std::size_t>(1), static_cast<std::size_t>(1) << 30));
@@ -180,17 +180,16 @@ void RegisterSweepCommands(CLI::App& app) {
       throw CLI::RuntimeError(kExitBadInput);
     }
     opt.jobs = sa->jobs > 0 ? sa->jobs : DefaultJobs();
-    opt.progress = !sa->quiet;
+    opt.progress = !Quiet();
     opt.commit_rows = sa->commit_every;
     opt.label = "sweep " + s->name();
     const std::uint64_t already =
         opt.selection.Count() - sweep::RemainingPoints(opt.selection, opt.done);
-    if (root && !sa->quiet) {
-      fmt::print(stderr,
-                 "robosched: sweep {}: {} points in the sweep, {} selected, {} already in {}; {} "
-                 "process(es) x {} thread(s)\n",
-                 s->id(), s->size(), opt.selection.Count(), already, sa->output, mpi.size(),
-                 opt.jobs);
+    if (root) {
+      Note(fmt::format(
+          "sweep {}: {} points in the sweep, {} selected, {} already in {}; {} process(es) x {} "
+          "thread(s)",
+          s->id(), s->size(), opt.selection.Count(), already, sa->output, mpi.size(), opt.jobs));
     }
     try {
       sweep::RunSweep(*s, opt, sink.get(), mpi);
@@ -220,8 +219,7 @@ void RegisterSweepCommands(CLI::App& app) {
   mg->add_flag("--force", ma->force, "Overwrite the output if it exists (refused without)");
   mg->callback([ma] {
     const std::uint64_t rows = sweep::MergeResults(ma->inputs, ma->output, ma->force);
-    fmt::print(stderr, "robosched: merged {} rows from {} files into {}\n", rows, ma->inputs.size(),
-               ma->output);
+    Note(fmt::format("merged {} rows from {} files into {}", rows, ma->inputs.size(), ma->output));
   });
 
   // ---- summarize ----------------------------------------------------------------------------

@@ -27,7 +27,7 @@ void RegisterValidateCommands(CLI::App& app) {
     std::string report, export_dir, planner = "RRTConnect";
     std::uint64_t seed = 1;
     int iterations = 20000;
-    bool quiet = false;
+    bool brief = false;
     bool physics = false;
   };
   auto a = std::make_shared<Args>();
@@ -45,7 +45,7 @@ void RegisterValidateCommands(CLI::App& app) {
   cmd->add_flag("--physics", a->physics,
                 "Settle every released object with Bullet; an unstable placement fails validation "
                 "(docs/physics.md)");
-  cmd->add_flag("--quiet", a->quiet, "Print only the summary and the motions that are not ok");
+  cmd->add_flag("--brief", a->brief, "Print only the summary and the motions that are not ok");
   cmd->callback([a] {
     Schedule schedule = LoadSchedule(a->schedule);
     const Scenario& sc = schedule.scenario;
@@ -62,18 +62,20 @@ void RegisterValidateCommands(CLI::App& app) {
     so.motion = schedule.timed.get();
     const BulletPlacementModel bullet;
     if (a->physics) so.placement = &bullet;
-    const RunResult run = Simulate(sc, *policy, so);
+    const RunResult run =
+        SimulateWithProgress(fmt::format("validate {}: simulation", sc.name), sc, *policy, so);
     if (run.outcome != RunOutcome::kCompleted) {
       for (const auto& line : run.report) fmt::print(stderr, "robosched: {}\n", line);
       throw CLI::RuntimeError(kExitStuck);
     }
-    const ValidationReport report = ValidateSchedule(sc, run, robot, vo);
+    const ValidationReport report =
+        ValidateWithProgress(fmt::format("validate {}", sc.name), sc, run, robot, vo);
     fmt::print("validate {} with {} on {} ({} motions)\n", sc.name, run.scheduler, urdf,
                report.motions.size());
     fmt::print("{:>5} {:<9} {:<16} {:>10} {:>10}  {}\n", "#", "kind", "process", "start_s", "end_s",
                "status");
     for (const auto& m : report.motions) {
-      if (a->quiet && m.status == MotionStatus::kOk) continue;
+      if (a->brief && m.status == MotionStatus::kOk) continue;
       fmt::print("{:>5} {:<9} {:<16} {:>10.3f} {:>10.3f}  {}{}\n", m.index, MotionKindName(m.kind),
                  m.process.empty() ? "-" : m.process, m.start_s, m.end_s,
                  MotionStatusName(m.status), m.reason.empty() ? "" : ": " + m.reason);
@@ -89,10 +91,14 @@ void RegisterValidateCommands(CLI::App& app) {
     fmt::print("{} ok, {} replanned, {} failed; {} placements, {} unstable: {}\n", report.ok,
                report.replanned, report.failed, report.placements.size(), report.unstable,
                report.passed() ? "PASSED" : "FAILED");
-    if (!a->report.empty()) learning::WriteTextFile(a->report, ValidationReportJson(report));
+    if (!a->report.empty()) {
+      learning::WriteTextFile(a->report, ValidationReportJson(report));
+      Detail(fmt::format("wrote report {}", a->report));
+    }
     if (!a->export_dir.empty()) {
       std::filesystem::create_directories(a->export_dir);
       learning::WriteTextFile(a->export_dir + "/trajectory.csv", JointTrajectoryCsv(report));
+      Detail(fmt::format("wrote {}/trajectory.csv", a->export_dir));
     }
     if (!report.passed()) throw CLI::RuntimeError(kExitValidationFailed);
   });

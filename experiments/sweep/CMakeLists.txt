@@ -5,6 +5,7 @@
 robosched_add_library(sweep
   src/results.cpp
   src/runner.cpp
+  src/progress.cpp
   src/summary.cpp
   src/sweep.cpp
 )

@@ -43,6 +43,23 @@ std::vector<Resource> RobotResources(const Scenario& sc) {
   return {arm, gripper};
 }
 
+/// SimOptions::progress: processes ended of processes created.
+class ProgressObserver final : public engine::EngineObserver {
+ public:
+  explicit ProgressObserver(const std::function<void(std::size_t, std::size_t)>& report)
+      : report_(report) {}
+  void OnCreated(ProcessId, const std::string&, const std::string&, SimTime) override {
+    ++created_;
+  }
+  void OnTerminated(ProcessId, SimTime) override { Ended(); }
+  void OnFailed(ProcessId, SimTime, const std::string&) override { Ended(); }
+
+ private:
+  void Ended() { report_(++ended_, created_); }
+  const std::function<void(std::size_t, std::size_t)>& report_;
+  std::size_t created_ = 0, ended_ = 0;
+};
+
 }  // namespace
 
 double RunResult::mean_flow_s() const {
@@ -150,6 +167,8 @@ RunResult RunEpisode(const Scenario& scenario, const SchedulingPolicy& policy, R
   if (options.record_trace) observers.Add(trace.emplace(options.on_trace));
   std::optional<MotionRecorder> motions;
   if (options.record_motions) observers.Add(motions.emplace(kernel, world));
+  std::optional<ProgressObserver> progress;
+  if (options.progress) observers.Add(progress.emplace(options.progress));
 
   Coordinator coordinator(
       {scenario, policy, motion, kernel, world, physics, planner, loop, robot, observers});

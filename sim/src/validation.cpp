@@ -214,7 +214,9 @@ struct Validator {
           ++report.failed;
           break;
       }
+      if (opt.on_motion) opt.on_motion(c);
       report.motions.push_back(std::move(c));
+      if (opt.progress) opt.progress(i + 1, run.motions.size());
     }
     return report;
   }

@@ -12,6 +12,8 @@
 #include <mutex>
 #include <thread>
 
+#include "robosched/sweep/progress.hpp"
+
 namespace robosched::sweep {
 
 std::uint64_t Selection::Count() const {
@@ -200,58 +202,6 @@ class OrderedPool {
   int waiting_ = 0;
   bool exhausted_ = false, stop_ = false;
   std::exception_ptr error_;
-};
-
-/// Progress on stderr: a bar with rate and ETA on a terminal, plain lines every 10 s otherwise.
-class Progress {
- public:
-  Progress(bool enabled, std::uint64_t total, std::string label)
-      : enabled_(enabled), tty_(::isatty(2) == 1), total_(total), label_(std::move(label)) {}
-  void Update(std::uint64_t done, bool force = false) {
-    if (!enabled_) return;
-    const double t = Elapsed();
-    if (!force && t - last_ < (tty_ ? 0.2 : 10.0)) return;
-    last_ = t;
-    const double rate = t > 0 ? static_cast<double>(done) / t : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
-    const double frac = total_ ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
-    if (tty_) {
-      constexpr int kWidth = 30;
-      const int fill = static_cast<int>(frac * kWidth);
-      fmt::print(stderr, "\r{:5.1f}% [{}{}] {}/{} points  {:.0f} pt/s  ETA {}   ", frac * 100,
-                 std::string(static_cast<std::size_t>(fill), '#'),
-                 std::string(static_cast<std::size_t>(kWidth - fill), ' '), done, total_, rate,
-                 Clock(eta));
-    } else {
-      fmt::print(stderr, "robosched: {}: {}/{} points ({:.1f}%), {:.0f} points/s, ETA {}\n", label_,
-                 done, total_, frac * 100, rate, Clock(eta));
-    }
-  }
-  void Finish(std::uint64_t done) {
-    if (!enabled_) return;
-    if (tty_) {
-      Update(done, true);
-      fmt::print(stderr, "\n");
-    }
-    const double t = Elapsed();
-    fmt::print(stderr, "robosched: {}: {} points in {:.2f} s ({:.0f} points/s)\n", label_, done, t,
-               t > 0 ? static_cast<double>(done) / t : 0.0);
-  }
-  double Elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  static std::string Clock(double s) {
-    const auto t = static_cast<long long>(s + 0.5);
-    return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
-                     : fmt::format("{}:{:02}", t / 60, t % 60);
-  }
-  bool enabled_, tty_;
-  std::uint64_t total_;
-  std::string label_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  double last_ = 0.0;
 };
 
 /// Waits for an MPI request, sleeping between polls instead of spinning.

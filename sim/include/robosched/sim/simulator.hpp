@@ -171,6 +171,11 @@ struct SimOptions {
   /// executed run). Grasp and release events may come after later events; the final trace is
   /// in time order.
   std::function<void(const TraceEvent&)> on_trace;
+  /// Progress of a long run (physics makes every placement slow): called after each process
+  /// ends (terminated or failed) with the processes ended so far and the processes created so
+  /// far; the total grows as processes are created. Called on the simulating thread; printing
+  /// is the caller's business.
+  std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
 /// Runs one episode of `scenario` under `policy`. Deterministic: the same inputs give the

@@ -7,6 +7,7 @@
 /// segments are never replanned: they stay exact or fail. See docs/validation.md.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,6 +19,8 @@
 #include "robosched/sim/simulator.hpp"
 
 namespace robosched {
+
+struct MotionCheck;
 
 /// Settings of one validation.
 struct ValidationOptions {
@@ -31,6 +34,11 @@ struct ValidationOptions {
   double line_step_m = 0.01;
   double line_step_rad = 0.05;
   std::vector<WorkcellBox> extra_obstacles;  ///< --add-obstacle boxes.
+  /// Progress (a long schedule takes a while): called after each motion is checked, with the
+  /// motions checked so far and the schedule's motions. On the validating thread.
+  std::function<void(std::size_t done, std::size_t total)> progress;
+  /// Called with each motion's verdict as soon as it is known (before `progress`).
+  std::function<void(const MotionCheck&)> on_motion;
 };
 
 /// A motion's first collision.
