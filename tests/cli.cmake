@@ -10,3 +10,14 @@ robosched_add_test(cli_exit_codes_cli_test
 )
 target_compile_definitions(cli_exit_codes_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
 add_dependencies(cli_exit_codes_cli_test robosched)
+# The progress reporter of every command (library), and -q/-v and progress of the executable.
+robosched_add_test(cli_progress_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli/progress_test.cpp
+  LIBS robosched::sweep
+)
+robosched_add_test(cli_verbosity_cli_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli/verbosity_cli_test.cpp
+  LIBS robosched::sim
+)
+target_compile_definitions(cli_verbosity_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
+add_dependencies(cli_verbosity_cli_test robosched)

@@ -132,7 +132,7 @@ void PrintJson(const RobotModel& robot, const Eigen::VectorXd* q, int link) {
 
 void RunRobot(const RobotArgs& a) {
   const RobotModel robot = RobotModel::LoadUrdf(a.urdf);
-  for (const auto& w : robot.warnings()) fmt::print(stderr, "robosched: warning: {}\n", w);
+  ReportRobotWarnings(robot);
   const int link = ResolveLink(robot, a.link);
   Eigen::VectorXd q;
   if (a.fk_given) q = JointValues(a.fk, robot);

@@ -175,8 +175,7 @@ TEST(ExecuteCli, KilledMidRunContinuesFromTheJournalExactlyOnce) {
   const std::string journal = (dir.path() / "run.jsonl").string();
   const std::string trace = (dir.path() / "trace.csv").string();
   const std::string args = fmt::format(
-      "execute {} --driver {} --time-scale 400 --motion line --quiet --journal {} "
-      "--trace {}",
+      "execute {} --driver {} --time-scale 400 --motion line --journal {} --trace {}",
       Paper(), robot.spec(), journal, trace);
   const pid_t first =
       Spawn(args, (dir.path() / "first.out").string(), (dir.path() / "first.err").string());
