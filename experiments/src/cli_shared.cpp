@@ -23,6 +23,82 @@ std::string QuoteValue(const std::string& text) {
 }
 const char* OutcomeName(RunOutcome o) { return ToString(o); }
 
+}  // namespace
+
+std::string PrintRun(const RunResult& r, const std::string& format) {
+  std::string out;
+  if (format == "csv") {
+    out =
+        "process,behavior,ready_s,first_active_s,terminated_s,flow_s,wait_s,ready_total_s,active_s,"
+        "preemptions\n";
+    for (const auto& p : r.processes) {
+      out += fmt::format(
+          "{},{},{},{},{},{},{},{},{},{}\n", p.process, p.behavior, FormatSeconds(p.ready),
+          FormatSeconds(p.first_active), p.finished ? FormatSeconds(p.terminated) : "",
+          p.finished ? FormatSeconds(p.flow()) : "", FormatSeconds(p.wait()),
+          FormatSeconds(p.ready_total), FormatSeconds(p.active_total), p.preemptions);
+    }
+    return out;
+  }
+  if (format == "json") {
+    out = fmt::format(
+        "{{\"scheduler\": {}, \"outcome\": \"{}\", \"total_s\": {}, \"context_switches\": {}, ",
+        Json(r.scheduler), OutcomeName(r.outcome), FormatSeconds(r.total), r.context_switches());
+    out += fmt::format(
+        "\"mean_flow_s\": {:.9f}, \"mean_wait_s\": {:.9f}, \"task_motion_s\": {}, "
+        "\"switch_motion_s\": {}, ",
+        r.mean_flow_s(), r.mean_wait_s(), FormatSeconds(r.task_motion),
+        FormatSeconds(r.switch_motion));
+    out += "\"processes\": [";
+    for (std::size_t i = 0; i < r.processes.size(); ++i) {
+      const auto& p = r.processes[i];
+      out += fmt::format(
+          "{}{{\"process\": {}, \"behavior\": {}, \"ready_s\": {}, \"first_active_s\": {}, "
+          "\"terminated_s\": {}, "
+          "\"flow_s\": {}, \"wait_s\": {}, \"ready_total_s\": {}, \"active_s\": {}, "
+          "\"preemptions\": {}, "
+          "\"finished\": {}, \"failed\": {}, \"retries\": {}, \"failure\": {}}}",
+          i ? ", " : "", Json(p.process), Json(p.behavior), FormatSeconds(p.ready),
+          FormatSeconds(p.first_active), FormatSeconds(p.terminated), FormatSeconds(p.flow()),
+          FormatSeconds(p.wait()), FormatSeconds(p.ready_total), FormatSeconds(p.active_total),
+          p.preemptions, p.finished ? "true" : "false", p.failed ? "true" : "false", p.retries,
+          Json(p.failure));
+    }
+    out += "], \"report\": [";
+    for (std::size_t i = 0; i < r.report.size(); ++i) out += (i ? ", " : "") + Json(r.report[i]);
+    out += "]}\n";
+    return out;
+  }
+  out += fmt::format("scheduler {}  outcome {}\n", r.scheduler, OutcomeName(r.outcome));
+  out += fmt::format("{:<16} {:<12} {:>10} {:>10} {:>11} {:>10} {:>10} {:>10} {:>10} {:>5}\n",
+                     "process", "behavior", "ready_s", "active1_s", "terminated", "flow_s",
+                     "wait_s", "ready_tot", "active_s", "pre");
+  for (const auto& p : r.processes) {
+    out += fmt::format(
+        "{:<16} {:<12} {:>10.3f} {:>10.3f} {:>11} {:>10} {:>10.3f} {:>10.3f} {:>10.3f} {:>5}\n",
+        p.process, p.behavior, p.ready.seconds(), p.first_active.seconds(),
+        p.finished ? fmt::format("{:.3f}", p.terminated.seconds())
+        : p.failed ? "failed"
+                   : "-",
+        p.finished ? fmt::format("{:.3f}", p.flow().seconds()) : "-", p.wait().seconds(),
+        p.ready_total.seconds(), p.active_total.seconds(), p.preemptions);
+  }
+  for (const auto& p : r.processes) {
+    if (p.failed)
+      out +=
+          fmt::format("failed {} at {:.3f} s: {}\n", p.process, p.terminated.seconds(), p.failure);
+  }
+  out += fmt::format(
+      "total {:.3f} s, {} context switches, mean flow {:.3f} s, mean wait {:.3f} s, mean ready "
+      "{:.3f} s\n"
+      "robot time: task motion {:.3f} s, context-switch motion {:.3f} s\n",
+      r.total.seconds(), r.context_switches(), r.mean_flow_s(), r.mean_wait_s(),
+      r.mean_ready_total_s(), r.task_motion.seconds(), r.switch_motion.seconds());
+  return out;
+}
+
+namespace {
+
 /// The whole of `text` as a finite number (std::stod), or nothing.
 std::optional<double> FiniteValue(const std::string& text) {
   std::size_t used = 0;
@@ -35,6 +111,134 @@ std::optional<double> FiniteValue(const std::string& text) {
   if (used == 0 || used != text.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
+
+}  // namespace
+
+CLI::Validator FiniteNumber(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string {
+        if (!FiniteValue(text))
+          return fmt::format("'{}' is not a finite number (expected {})", QuoteValue(text), what);
+        return "";
+      },
+      "NUMBER");
+}
+
+CLI::Validator PositiveSeconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::optional<double> v = FiniteValue(text);
+        if (!v || *v <= 0.0 || *v > kMaxOptionSeconds) {
+          return fmt::format("expected seconds > 0 (at most {:g}), got '{}'", kMaxOptionSeconds,
+                             QuoteValue(text));
+        }
+        return "";
+      },
+      "SECONDS>0");
+}
+
+CLI::Option* AddSeconds(CLI::App& cmd, const std::string& name, double& seconds,
+                        const std::string& help) {
+  return cmd.add_option(name, seconds, help)->capture_default_str()->check(PositiveSeconds());
+}
+
+void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
+  cmd.add_option("--scheduler", args.scheduler,
+                 "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
+      ->check(CLI::IsMember(
+          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
+  cmd.add_option("--quantum", args.quantum, "Round-robin time slice, seconds (> 0)")
+      ->check(PositiveSeconds());
+}
+
+void ApplyPolicyOptions(const PolicyArgs& args, Scenario& scenario) {
+  if (args.scheduler) scenario.scheduler = *args.scheduler;
+  if (args.quantum) scenario.quantum_s = *args.quantum;
+}
+
+WorkcellBox MakeObstacle(const std::vector<double>& v, std::size_t index) {
+  const std::string text = fmt::format("{}", fmt::join(v, ","));
+  if (v.size() != 6) {
+    throw CLI::ValidationError(
+        "--add-obstacle",
+        fmt::format("'{}': expected x,y,z,sx,sy,sz (6 numbers, metres), got {}", text, v.size()));
+  }
+  if (!(v[3] > 0 && v[4] > 0 && v[5] > 0)) {
+    throw CLI::ValidationError("--add-obstacle",
+                               fmt::format("'{}': sizes sx,sy,sz must be > 0 metres", text));
+  }
+  WorkcellBox b;
+  b.id = fmt::format("obstacle_{}", index + 1);
+  b.pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
+  b.size_m = Eigen::Vector3d(v[3], v[4], v[5]);
+  return b;
+}
+
+void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args) {
+  cmd.add_option("scenario", args.scenario, "Scenario file (YAML; see docs/scenario-format.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  AddPolicyOptions(cmd, args.policy);
+  cmd.add_option("--add-obstacle", args.obstacles,
+                 "Extra obstacle box x,y,z,sx,sy,sz for validation: centre and full extents in "
+                 "metres, world frame, axis-aligned (repeatable)")
+      ->delimiter(',')
+      ->check(FiniteNumber("metres"));
+  cmd.add_option("--robot", args.robot,
+                 "Robot URDF (default: the scenario's robot.urdf, else the project's KUKA LWR 4)")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--motion", args.motion,
+                 "Timing of the schedule: robot (TCP limits and the joints' velocity limits, "
+                 "default) or line (TCP limits only, as `run`)")
+      ->check(CLI::IsMember({"robot", "line"}));
+}
+
+Schedule LoadSchedule(const ScheduleArgs& args) {
+  Schedule s;
+  s.scenario = LoadScenario(args.scenario);
+  Scenario& sc = s.scenario;
+  ApplyPolicyOptions(args.policy, sc);
+  for (std::size_t i = 0; i < args.obstacles.size(); ++i)
+    s.obstacles.push_back(MakeObstacle(args.obstacles[i], i));
+  s.policy = MakePolicy(sc.scheduler, sc.quantum_s);
+  s.urdf = !args.robot.empty() ? args.robot
+           : !sc.workcell.robot_urdf.empty()
+               ? sc.workcell.robot_urdf
+               : ExperimentsDir() + "/robots/kuka_lwr4/kuka_lwr4.urdf";
+  s.robot = std::make_shared<const planning::RobotModel>(planning::RobotModel::LoadUrdf(s.urdf));
+  ReportRobotWarnings(*s.robot);
+  if (args.motion == "robot") {
+    s.timed = std::make_unique<RobotMotionModel>(sc.limits, s.robot, sc.workcell.robot_base,
+                                                 HomeJoints(sc, *s.robot));
+  }
+  return s;
+}
+
+std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  ss.imbue(std::locale::classic());
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::istringstream in(item);
+    in.imbue(std::locale::classic());
+    double d = 0.0;
+    in >> d;
+    if (in.fail() || !(in >> std::ws).eof() || !std::isfinite(d)) {
+      throw std::invalid_argument(fmt::format("{}: '{}' is not a finite number", what, item));
+    }
+    v.push_back(d);
+  }
+  if (v.size() != n) {
+    throw std::invalid_argument(
+        fmt::format("{}: expected {} comma-separated numbers, got '{}'", what, n, text));
+  }
+  return v;
+}
+
+// ---- output level ------------------------------------------------------------------------
+
+namespace {
 
 /// The level -q/-v chose, and whether each was given (anywhere on the command line).
 Verbosity g_verbosity = Verbosity::kNormal;
@@ -167,200 +371,6 @@ CLI::Option* AddPhysicsFlag(CLI::App& cmd, bool& physics, const std::string& eff
   std::string help = "Settle every released object with Bullet (docs/physics.md)";
   if (!effect.empty()) help += effect;
   return cmd.add_flag("--physics", physics, help);
-}
-
-std::string PrintRun(const RunResult& r, const std::string& format) {
-  std::string out;
-  if (format == "csv") {
-    out =
-        "process,behavior,ready_s,first_active_s,terminated_s,flow_s,wait_s,ready_total_s,active_s,"
-        "preemptions\n";
-    for (const auto& p : r.processes) {
-      out += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{}\n", p.process, p.behavior, FormatSeconds(p.ready),
-          FormatSeconds(p.first_active), p.finished ? FormatSeconds(p.terminated) : "",
-          p.finished ? FormatSeconds(p.flow()) : "", FormatSeconds(p.wait()),
-          FormatSeconds(p.ready_total), FormatSeconds(p.active_total), p.preemptions);
-    }
-    return out;
-  }
-  if (format == "json") {
-    out = fmt::format(
-        "{{\"scheduler\": {}, \"outcome\": \"{}\", \"total_s\": {}, \"context_switches\": {}, ",
-        Json(r.scheduler), OutcomeName(r.outcome), FormatSeconds(r.total), r.context_switches());
-    out += fmt::format(
-        "\"mean_flow_s\": {:.9f}, \"mean_wait_s\": {:.9f}, \"task_motion_s\": {}, "
-        "\"switch_motion_s\": {}, ",
-        r.mean_flow_s(), r.mean_wait_s(), FormatSeconds(r.task_motion),
-        FormatSeconds(r.switch_motion));
-    out += "\"processes\": [";
-    for (std::size_t i = 0; i < r.processes.size(); ++i) {
-      const auto& p = r.processes[i];
-      out += fmt::format(
-          "{}{{\"process\": {}, \"behavior\": {}, \"ready_s\": {}, \"first_active_s\": {}, "
-          "\"terminated_s\": {}, "
-          "\"flow_s\": {}, \"wait_s\": {}, \"ready_total_s\": {}, \"active_s\": {}, "
-          "\"preemptions\": {}, "
-          "\"finished\": {}, \"failed\": {}, \"retries\": {}, \"failure\": {}}}",
-          i ? ", " : "", Json(p.process), Json(p.behavior), FormatSeconds(p.ready),
-          FormatSeconds(p.first_active), FormatSeconds(p.terminated), FormatSeconds(p.flow()),
-          FormatSeconds(p.wait()), FormatSeconds(p.ready_total), FormatSeconds(p.active_total),
-          p.preemptions, p.finished ? "true" : "false", p.failed ? "true" : "false", p.retries,
-          Json(p.failure));
-    }
-    out += "], \"report\": [";
-    for (std::size_t i = 0; i < r.report.size(); ++i) out += (i ? ", " : "") + Json(r.report[i]);
-    out += "]}\n";
-    return out;
-  }
-  out += fmt::format("scheduler {}  outcome {}\n", r.scheduler, OutcomeName(r.outcome));
-  out += fmt::format("{:<16} {:<12} {:>10} {:>10} {:>11} {:>10} {:>10} {:>10} {:>10} {:>5}\n",
-                     "process", "behavior", "ready_s", "active1_s", "terminated", "flow_s",
-                     "wait_s", "ready_tot", "active_s", "pre");
-  for (const auto& p : r.processes) {
-    out += fmt::format(
-        "{:<16} {:<12} {:>10.3f} {:>10.3f} {:>11} {:>10} {:>10.3f} {:>10.3f} {:>10.3f} {:>5}\n",
-        p.process, p.behavior, p.ready.seconds(), p.first_active.seconds(),
-        p.finished ? fmt::format("{:.3f}", p.terminated.seconds())
-        : p.failed ? "failed"
-                   : "-",
-        p.finished ? fmt::format("{:.3f}", p.flow().seconds()) : "-", p.wait().seconds(),
-        p.ready_total.seconds(), p.active_total.seconds(), p.preemptions);
-  }
-  for (const auto& p : r.processes) {
-    if (p.failed)
-      out +=
-          fmt::format("failed {} at {:.3f} s: {}\n", p.process, p.terminated.seconds(), p.failure);
-  }
-  out += fmt::format(
-      "total {:.3f} s, {} context switches, mean flow {:.3f} s, mean wait {:.3f} s, mean ready "
-      "{:.3f} s\n"
-      "robot time: task motion {:.3f} s, context-switch motion {:.3f} s\n",
-      r.total.seconds(), r.context_switches(), r.mean_flow_s(), r.mean_wait_s(),
-      r.mean_ready_total_s(), r.task_motion.seconds(), r.switch_motion.seconds());
-  return out;
-}
-
-CLI::Validator FiniteNumber(const std::string& what) {
-  return CLI::Validator(
-      [what](std::string& text) -> std::string {
-        if (!FiniteValue(text))
-          return fmt::format("'{}' is not a finite number (expected {})", QuoteValue(text), what);
-        return "";
-      },
-      "NUMBER");
-}
-
-CLI::Validator PositiveSeconds() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const std::optional<double> v = FiniteValue(text);
-        if (!v || *v <= 0.0 || *v > kMaxOptionSeconds) {
-          return fmt::format("expected seconds > 0 (at most {:g}), got '{}'", kMaxOptionSeconds,
-                             QuoteValue(text));
-        }
-        return "";
-      },
-      "SECONDS>0");
-}
-
-CLI::Option* AddSeconds(CLI::App& cmd, const std::string& name, double& seconds,
-                        const std::string& help) {
-  return cmd.add_option(name, seconds, help)->capture_default_str()->check(PositiveSeconds());
-}
-
-void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
-  cmd.add_option("--scheduler", args.scheduler,
-                 "Policy: ps, ps-np, sjf, srtf, rr, fcfs (default: the scenario's)")
-      ->check(CLI::IsMember(
-          std::vector<std::string>(std::begin(kPolicyNames), std::end(kPolicyNames))));
-  cmd.add_option("--quantum", args.quantum, "Round-robin time slice, seconds (> 0)")
-      ->check(PositiveSeconds());
-}
-
-void ApplyPolicyOptions(const PolicyArgs& args, Scenario& scenario) {
-  if (args.scheduler) scenario.scheduler = *args.scheduler;
-  if (args.quantum) scenario.quantum_s = *args.quantum;
-}
-
-WorkcellBox MakeObstacle(const std::vector<double>& v, std::size_t index) {
-  const std::string text = fmt::format("{}", fmt::join(v, ","));
-  if (v.size() != 6) {
-    throw CLI::ValidationError(
-        "--add-obstacle",
-        fmt::format("'{}': expected x,y,z,sx,sy,sz (6 numbers, metres), got {}", text, v.size()));
-  }
-  if (!(v[3] > 0 && v[4] > 0 && v[5] > 0)) {
-    throw CLI::ValidationError("--add-obstacle",
-                               fmt::format("'{}': sizes sx,sy,sz must be > 0 metres", text));
-  }
-  WorkcellBox b;
-  b.id = fmt::format("obstacle_{}", index + 1);
-  b.pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
-  b.size_m = Eigen::Vector3d(v[3], v[4], v[5]);
-  return b;
-}
-
-void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args) {
-  cmd.add_option("scenario", args.scenario, "Scenario file (YAML; see docs/scenario-format.md)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  AddPolicyOptions(cmd, args.policy);
-  cmd.add_option("--add-obstacle", args.obstacles,
-                 "Extra obstacle box x,y,z,sx,sy,sz for validation: centre and full extents in "
-                 "metres, world frame, axis-aligned (repeatable)")
-      ->delimiter(',')
-      ->check(FiniteNumber("metres"));
-  cmd.add_option("--robot", args.robot,
-                 "Robot URDF (default: the scenario's robot.urdf, else the project's KUKA LWR 4)")
-      ->check(CLI::ExistingFile);
-  cmd.add_option("--motion", args.motion,
-                 "Timing of the schedule: robot (TCP limits and the joints' velocity limits, "
-                 "default) or line (TCP limits only, as `run`)")
-      ->check(CLI::IsMember({"robot", "line"}));
-}
-
-Schedule LoadSchedule(const ScheduleArgs& args) {
-  Schedule s;
-  s.scenario = LoadScenario(args.scenario);
-  Scenario& sc = s.scenario;
-  ApplyPolicyOptions(args.policy, sc);
-  for (std::size_t i = 0; i < args.obstacles.size(); ++i)
-    s.obstacles.push_back(MakeObstacle(args.obstacles[i], i));
-  s.policy = MakePolicy(sc.scheduler, sc.quantum_s);
-  s.urdf = !args.robot.empty() ? args.robot
-           : !sc.workcell.robot_urdf.empty()
-               ? sc.workcell.robot_urdf
-               : ExperimentsDir() + "/robots/kuka_lwr4/kuka_lwr4.urdf";
-  s.robot = std::make_shared<const planning::RobotModel>(planning::RobotModel::LoadUrdf(s.urdf));
-  ReportRobotWarnings(*s.robot);
-  if (args.motion == "robot") {
-    s.timed = std::make_unique<RobotMotionModel>(sc.limits, s.robot, sc.workcell.robot_base,
-                                                 HomeJoints(sc, *s.robot));
-  }
-  return s;
-}
-
-std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  ss.imbue(std::locale::classic());
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::istringstream in(item);
-    in.imbue(std::locale::classic());
-    double d = 0.0;
-    in >> d;
-    if (in.fail() || !(in >> std::ws).eof() || !std::isfinite(d)) {
-      throw std::invalid_argument(fmt::format("{}: '{}' is not a finite number", what, item));
-    }
-    v.push_back(d);
-  }
-  if (v.size() != n) {
-    throw std::invalid_argument(
-        fmt::format("{}: expected {} comma-separated numbers, got '{}'", what, n, text));
-  }
-  return v;
 }
 
 }  // namespace robosched::cli
