@@ -174,9 +174,9 @@ TEST(ExecuteCli, KilledMidRunContinuesFromTheJournalExactlyOnce) {
   ASSERT_TRUE(robot.up());
   const std::string journal = (dir.path() / "run.jsonl").string();
   const std::string trace = (dir.path() / "trace.csv").string();
-  const std::string args = fmt::format(
-      "execute {} --driver {} --time-scale 400 --motion line --journal {} --trace {}",
-      Paper(), robot.spec(), journal, trace);
+  const std::string args =
+      fmt::format("execute {} --driver {} --time-scale 400 --motion line --journal {} --trace {}",
+                  Paper(), robot.spec(), journal, trace);
   const pid_t first =
       Spawn(args, (dir.path() / "first.out").string(), (dir.path() / "first.err").string());
   // Wait until the robot has done a few grasps, then kill robosched outright.
