@@ -9,3 +9,13 @@ robosched_add_test(cli_exit_codes_cli_test
   LIBS robosched::sim
   CLI ROBOSCHED_CLI
 )
+# The progress reporter of every command (library), and -q/-v and progress of the executable.
+robosched_add_test(cli_progress_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli/progress_test.cpp
+  LIBS robosched::sweep
+)
+robosched_add_test(cli_verbosity_cli_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli/verbosity_cli_test.cpp
+  LIBS robosched::sim
+  CLI ROBOSCHED_CLI
+)
