@@ -22,25 +22,10 @@ std::size_t After(std::string_view text, std::size_t from, std::string_view end)
   return p == std::string_view::npos ? p : p + end.size();
 }
 
-/// Position just after the '>' closing a tag that starts at `from`, skipping quoted attribute
-/// values; npos when unterminated.
-std::size_t TagEnd(std::string_view text, std::size_t from) {
-  char quote = 0;
-  for (std::size_t i = from; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quote != 0) {
-      if (c == quote) quote = 0;
-    } else if (c == '"' || c == '\'') {
-      quote = c;
-    } else if (c == '>') {
-      return i + 1;
-    }
-  }
-  return std::string_view::npos;
-}
-
-/// Position just after a <!DOCTYPE ...> (with an internal subset in brackets), or npos.
-std::size_t DeclarationEnd(std::string_view text, std::size_t from) {
+/// Position just after the '>' closing markup that starts at `from`, skipping quoted attribute
+/// values and, with `subset` (a <!DOCTYPE ...>), an internal subset in brackets; npos when
+/// unterminated.
+std::size_t MarkupEnd(std::string_view text, std::size_t from, bool subset) {
   int brackets = 0;
   char quote = 0;
   for (std::size_t i = from; i < text.size(); ++i) {
@@ -49,9 +34,9 @@ std::size_t DeclarationEnd(std::string_view text, std::size_t from) {
       if (c == quote) quote = 0;
     } else if (c == '"' || c == '\'') {
       quote = c;
-    } else if (c == '[') {
+    } else if (subset && c == '[') {
       ++brackets;
-    } else if (c == ']') {
+    } else if (subset && c == ']') {
       --brackets;
     } else if (c == '>' && brackets <= 0) {
       return i + 1;
@@ -89,12 +74,12 @@ void CheckXmlLimits(std::string_view xml, const std::string& source, const XmlLi
     } else if (rest.starts_with("<![CDATA[")) {
       next = After(xml, at + 9, "]]>");
     } else if (rest.starts_with("<!")) {
-      next = DeclarationEnd(xml, at + 2);
+      next = MarkupEnd(xml, at + 2, true);
     } else if (rest.starts_with("</")) {
-      next = TagEnd(xml, at + 2);
+      next = MarkupEnd(xml, at + 2, false);
       if (depth > 0) --depth;
     } else {
-      next = TagEnd(xml, at + 1);
+      next = MarkupEnd(xml, at + 1, false);
       const bool self_closing = next != std::string_view::npos && next >= 2 && xml[next - 2] == '/';
       if (!self_closing && ++depth > limits.max_depth) {
         throw RobotModelError(
