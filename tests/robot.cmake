@@ -1,9 +1,10 @@
-# Tests of the robot model (planning/): URDF loading, meshes, kinematics, IK.
+# Tests of the robot model (planning/): URDF and SRDF loading, meshes, kinematics, IK.
 robosched_add_test(robot_model_tests
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/planning/robot_model_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/planning/inverse_kinematics_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/planning/mesh_io_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/planning/srdf_test.cpp
   LIBS robosched::planning
 )
 

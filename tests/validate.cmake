@@ -13,3 +13,9 @@ robosched_add_test(validate_cli_test
   LIBS robosched::sim)
 target_compile_definitions(validate_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
 add_dependencies(validate_cli_test robosched)
+# A user's own robot (URDF + SRDF, tool frame) through validate and reach.
+robosched_add_test(own_robot_cli_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/own_robot_cli_test.cpp
+  LIBS robosched::sim)
+target_compile_definitions(own_robot_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
+add_dependencies(own_robot_cli_test robosched)

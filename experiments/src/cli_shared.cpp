@@ -11,6 +11,7 @@
 #include "plot_script.hpp"
 #include "robosched/behaviors/json_text.hpp"
 #include "robosched/sim/validation.hpp"
+#include "robosched/sim/workcell_robot.hpp"
 
 namespace robosched::cli {
 namespace {
@@ -179,6 +180,10 @@ void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args) {
   cmd.add_option("--robot", args.robot,
                  "Robot URDF (default: the scenario's robot.urdf, else the project's KUKA LWR 4)")
       ->check(CLI::ExistingFile);
+  cmd.add_option("--srdf", args.srdf,
+                 "The robot's SRDF (MoveIt's semantic description: disable_collisions, groups, "
+                 "group_state poses); default: the scenario's robot.srdf")
+      ->check(CLI::ExistingFile);
   cmd.add_option("--motion", args.motion,
                  "Timing of the schedule: robot (TCP limits and the joints' velocity limits, "
                  "default) or line (TCP limits only, as `run`)")
@@ -197,8 +202,11 @@ Schedule LoadSchedule(const ScheduleArgs& args) {
            : !sc.workcell.robot_urdf.empty()
                ? sc.workcell.robot_urdf
                : ExperimentsDir() + "/robots/kuka_lwr4/kuka_lwr4.urdf";
-  s.robot = std::make_shared<const planning::RobotModel>(planning::RobotModel::LoadUrdf(s.urdf));
+  if (!args.srdf.empty()) sc.workcell.robot_srdf = args.srdf;
+  s.robot = std::make_shared<const planning::RobotModel>(
+      planning::RobotModel::LoadUrdf(s.urdf, WorkcellTool(sc.workcell)));
   for (const auto& w : s.robot->warnings()) fmt::print(stderr, "robosched: warning: {}\n", w);
+  WorkcellAllowedCollisions(sc, *s.robot);  // The SRDF and the allowed pairs name its links.
   if (args.motion == "robot") {
     s.timed = std::make_unique<RobotMotionModel>(sc.limits, s.robot, sc.workcell.robot_base,
                                                  HomeJoints(sc, *s.robot));

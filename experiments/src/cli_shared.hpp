@@ -51,12 +51,13 @@ std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const s
 
 /// What `validate` and `execute` take to set up a schedule on the robot model.
 struct ScheduleArgs {
-  std::string scenario, robot;
+  std::string scenario, robot, srdf;
   PolicyArgs policy;
   std::string motion = "robot";
   std::vector<std::vector<double>> obstacles;  ///< One x,y,z,sx,sy,sz list per --add-obstacle.
 };
-/// Adds the positional scenario, the policy options, --robot, --motion and --add-obstacle.
+/// Adds the positional scenario, the policy options, --robot, --srdf, --motion and
+/// --add-obstacle.
 void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args);
 
 /// A scenario set up as ScheduleArgs say: scheduler and quantum applied, the robot loaded (its

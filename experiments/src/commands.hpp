@@ -14,6 +14,8 @@ void RegisterLearningCommands(CLI::App& app);
 void RegisterRobotCommands(CLI::App& app);
 /// validate: check and replan every motion of a schedule on the robot model.
 void RegisterValidateCommands(CLI::App& app);
+/// reach: every pose a schedule needs, checked on the robot model; a base placement search.
+void RegisterReachCommand(CLI::App& app);
 /// sweep, merge, summarize: parameter sweeps over many episodes.
 void RegisterSweepCommands(CLI::App& app);
 /// fake-robot: a fake robot serving the line protocol on a TCP port.

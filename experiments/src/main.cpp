@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   RegisterLearningCommands(app);
   RegisterRobotCommands(app);
   RegisterValidateCommands(app);
+  RegisterReachCommand(app);
   RegisterSweepCommands(app);
   RegisterFakeRobotCommand(app);
   RegisterExecuteCommands(app);

@@ -128,6 +128,73 @@ PlacementPolicy ReadPlacementPolicy(const std::string& src, const YAML::Node& n,
   return policy;
 }
 
+/// A file named relative to the scenario's folder, which must exist: its normalised path.
+std::string ExistingFile(const std::string& src, const YAML::Node& n, const std::string& f,
+                         const std::string& base_dir) {
+  const std::filesystem::path path = std::filesystem::path(base_dir) / yaml::String(src, n, f);
+  if (!std::filesystem::is_regular_file(path)) {
+    yaml::Fail(src, n, f,
+               fmt::format("robot description {} not found", input::Quote(path.string())));
+  }
+  return path.lexically_normal().string();
+}
+
+/// robot.allowed_collisions: [[link_a, link_b], ...]; the names are checked against the robot
+/// when it is loaded.
+void ReadAllowedCollisions(const std::string& src, const YAML::Node& n, Workcell& w) {
+  yaml::ExpectSequence(src, n, "robot.allowed_collisions");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string f = fmt::format("robot.allowed_collisions[{}]", i);
+    yaml::ExpectSequence(src, n[i], f);
+    if (n[i].size() != 2) yaml::Fail(src, n[i], f, "expected a pair [link_a, link_b]");
+    const std::string a = yaml::String(src, n[i][0], f + "[0]");
+    const std::string b = yaml::String(src, n[i][1], f + "[1]");
+    if (a == b) yaml::Fail(src, n[i], f, fmt::format("names link {} twice", input::Quote(a)));
+    w.allowed_collisions.emplace_back(a, b);
+  }
+}
+
+/// robot.tcp: {link: NAME, offset: {position: [x, y, z], orientation: [w, x, y, z]}}.
+void ReadTcp(const std::string& src, const YAML::Node& n, Workcell& w) {
+  yaml::ExpectMap(src, n, "robot.tcp", {"link", "offset"});
+  w.tcp_link =
+      yaml::String(src, yaml::Required(src, n, "link", "robot.tcp.link"), "robot.tcp.link");
+  if (n["offset"]) w.tcp_offset = yaml::ReadPose(src, n["offset"], "robot.tcp.offset");
+}
+
+/// robot.tool_geometry: [{box: [sx, sy, sz], pose}, {cylinder: {radius, length}, pose}, ...].
+void ReadToolGeometry(const std::string& src, const YAML::Node& n, Workcell& w) {
+  yaml::ExpectSequence(src, n, "robot.tool_geometry");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string f = fmt::format("robot.tool_geometry[{}]", i);
+    yaml::ExpectMap(src, n[i], f, {"box", "cylinder", "pose"});
+    ToolShape shape;
+    if (n[i]["box"].IsDefined() == n[i]["cylinder"].IsDefined()) {
+      yaml::Fail(src, n[i], f,
+                 "expected exactly one of box: [sx, sy, sz] or cylinder: {radius, length}");
+    }
+    if (n[i]["box"]) {
+      const auto size = yaml::Numbers(src, n[i]["box"], f + ".box", 3);
+      for (std::size_t k = 0; k < 3; ++k) {
+        if (!(size[k] > 0.0))
+          yaml::Fail(src, n[i]["box"], f + ".box", "box sizes must be > 0 (metres)");
+        yaml::Metres(src, n[i]["box"][k], fmt::format("{}.box[{}]", f, k), 0.0);
+      }
+      shape.size_m = Eigen::Vector3d(size[0], size[1], size[2]);
+    } else {
+      const YAML::Node c = n[i]["cylinder"];
+      yaml::ExpectMap(src, c, f + ".cylinder", {"radius", "length"});
+      shape.kind = ToolShape::Kind::kCylinder;
+      shape.radius_m = yaml::Positive(src, yaml::Required(src, c, "radius", f + ".cylinder.radius"),
+                                      f + ".cylinder.radius");
+      shape.length_m = yaml::Positive(src, yaml::Required(src, c, "length", f + ".cylinder.length"),
+                                      f + ".cylinder.length");
+    }
+    if (n[i]["pose"]) shape.pose = yaml::ReadPose(src, n[i]["pose"], f + ".pose");
+    w.tool_geometry.push_back(shape);
+  }
+}
+
 /// A copy of `b` with another placement policy.
 Behavior WithPlacementPolicy(const Behavior& b, PlacementPolicy policy) {
   BehaviorBuilder builder(b.name());
@@ -155,21 +222,17 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
   s.limits = RobotLimits{0.0, 0.0, 0.0, 0.0};
   if (!has_jobs) s.limits = RobotLimits{};
   if (const YAML::Node r = root["robot"]) {
-    yaml::ExpectMap(src, r, "robot",
-                    {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s",
-                     "release_s", "urdf", "base", "home_joints"});
+    yaml::ExpectMap(
+        src, r, "robot",
+        {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s", "release_s", "urdf",
+         "base", "home_joints", "srdf", "allowed_collisions", "tcp", "tool_geometry"});
     if (r["home"]) s.home = yaml::ReadPose(src, r["home"], "robot.home");
-    if (r["urdf"]) {
-      const std::filesystem::path path =
-          std::filesystem::path(base_dir) / yaml::String(src, r["urdf"], "robot.urdf");
-      if (!std::filesystem::is_regular_file(path)) {
-        yaml::Fail(src, r["urdf"], "robot.urdf",
-                   fmt::format("robot description {} not found", input::Quote(path.string())));
-      }
-      s.workcell.robot_urdf = path.lexically_normal().string();
-    }
+    if (r["urdf"]) s.workcell.robot_urdf = ExistingFile(src, r["urdf"], "robot.urdf", base_dir);
     if (r["base"]) s.workcell.robot_base = yaml::ReadPose(src, r["base"], "robot.base");
-    if (r["home_joints"]) {
+    if (r["srdf"]) s.workcell.robot_srdf = ExistingFile(src, r["srdf"], "robot.srdf", base_dir);
+    if (r["home_joints"] && r["home_joints"].IsScalar()) {
+      s.workcell.home_state = yaml::String(src, r["home_joints"], "robot.home_joints");
+    } else if (r["home_joints"]) {
       yaml::ExpectSequence(src, r["home_joints"], "robot.home_joints");
       s.workcell.home_joints =
           yaml::Numbers(src, r["home_joints"], "robot.home_joints", r["home_joints"].size());
@@ -179,6 +242,9 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
                       -input::kMaxLengthM, input::kMaxLengthM, "rad or m");
       }
     }
+    if (r["allowed_collisions"]) ReadAllowedCollisions(src, r["allowed_collisions"], s.workcell);
+    if (r["tcp"]) ReadTcp(src, r["tcp"], s.workcell);
+    if (r["tool_geometry"]) ReadToolGeometry(src, r["tool_geometry"], s.workcell);
     if (r["linear_speed_m_per_s"]) {
       s.limits.linear_speed_m_per_s =
           yaml::InRange(src, r["linear_speed_m_per_s"], "robot.linear_speed_m_per_s",

@@ -8,6 +8,7 @@
 #include "robosched/behaviors/json_text.hpp"
 #include "robosched/planning/collision_scene.hpp"
 #include "robosched/planning/joint_planner.hpp"
+#include "robosched/sim/workcell_robot.hpp"
 
 namespace robosched {
 
@@ -128,6 +129,14 @@ struct Validator {
     }
     for (const auto& b : sc.workcell.obstacles) fixed.AddObstacle(b.id, BoxOf(b));
     for (const auto& b : opt.extra_obstacles) fixed.AddObstacle(b.id, BoxOf(b));
+    fixed.AllowCollisions(WorkcellAllowedCollisions(sc, *robot));
+    // The SRDF's end effector (fingers on their own joints) touches what it holds, too.
+    if (const auto srdf = WorkcellSrdf(sc.workcell, *robot)) {
+      for (const auto& link : planning::EndEffectorLinks(*srdf, *robot)) {
+        if (std::find(gripper.begin(), gripper.end(), link) == gripper.end())
+          gripper.push_back(link);
+      }
+    }
   }
 
   /// The objects of the motion's frame and whatever rests on them (parts already dropped
@@ -162,12 +171,35 @@ struct Validator {
 
   Eigen::VectorXd HomeConfiguration() const {
     const Eigen::VectorXd q = HomeJoints(sc, *robot);
+    RefuseSelfCollision(q);
     try {
       fixed.ValidateStartState(q);
     } catch (const planning::CollisionSceneError& e) {
       throw ValidationError(fmt::format("the robot's start configuration: {}", e.what()));
     }
     return q;
+  }
+
+  /// Two robot bodies in contact at the start: the message names them and how to allow the
+  /// pair when their collision shapes always overlap.
+  void RefuseSelfCollision(const Eigen::VectorXd& q) const {
+    const std::vector<std::string> bodies = fixed.robot_body_names();
+    auto is_robot = [&](const std::string& n) {
+      return std::find(bodies.begin(), bodies.end(), n) != bodies.end();
+    };
+    for (const planning::CollisionReport& c : fixed.AllContacts(q)) {
+      if (!is_robot(c.body_a) || !is_robot(c.body_b)) continue;
+      const std::string where = sc.workcell.robot_srdf.empty()
+                                    ? std::string("an SRDF (robot.srdf or --srdf)")
+                                    : fmt::format("the SRDF {}", sc.workcell.robot_srdf);
+      throw ValidationError(fmt::format(
+          "the robot's start configuration is in self-collision: links '{}' and '{}' overlap "
+          "(depth {:.4f} m). If their collision shapes always overlap, allow the pair in {} "
+          "with <disable_collisions link1=\"{}\" link2=\"{}\" reason=\"Never\"/>, or in the "
+          "scenario with robot.allowed_collisions: [[{}, {}]]",
+          c.body_a, c.body_b, c.penetration_depth_m, where, c.body_a, c.body_b, c.body_a,
+          c.body_b));
+    }
   }
 
   /// The scene a motion moves through: fixed geometry, the other objects, the held object.
@@ -396,6 +428,16 @@ Eigen::VectorXd HomeJoints(const Scenario& sc, const planning::RobotModel& robot
     seed = Eigen::Map<const Eigen::VectorXd>(sc.workcell.home_joints.data(), robot.dof());
   } else {
     seed = (robot.lower_limits() + robot.upper_limits()) / 2.0;
+  }
+  if (!sc.workcell.home_state.empty()) {
+    const auto srdf = WorkcellSrdf(sc.workcell, robot);
+    if (!srdf) {
+      throw ValidationError(
+          fmt::format("{}: robot.home_joints names the SRDF group_state '{}', but there is no SRDF "
+                      "(robot.srdf or --srdf)",
+                      sc.source, sc.workcell.home_state));
+    }
+    seed = planning::GroupStateJoints(*srdf, robot, sc.workcell.home_state, seed);
   }
   const Eigen::Isometry3d target =
       sc.workcell.robot_base.ToIsometry().inverse() * sc.home.ToIsometry();

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "robosched/behaviors/behavior.hpp"
@@ -60,12 +61,29 @@ struct WorkcellBox {
   Pose pose;
 };
 
+/// A box or cylinder of a tool that is not in the URDF (robot.tool_geometry), collision-checked
+/// as part of the robot.
+struct ToolShape {
+  enum class Kind { kBox, kCylinder };
+  Kind kind = Kind::kBox;
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< kBox: full extents, metres.
+  double radius_m = 0.0, length_m = 0.0;             ///< kCylinder, axis along its local z.
+  Pose pose;                                         ///< Centre pose in the TCP link's frame.
+};
+
 /// The robot and the fixed geometry that planning-aware validation checks motions against.
 /// The event engine does not use it.
 struct Workcell {
   std::string robot_urdf;           ///< Resolved path; empty: the project's default robot.
   Pose robot_base;                  ///< The robot's root frame in the world.
   std::vector<double> home_joints;  ///< Joint values (rad) near the home pose; empty: default.
+  std::string robot_srdf;           ///< Resolved path of the SRDF; empty: none.
+  std::string home_state;           ///< robot.home_joints as the name of an SRDF group_state.
+  /// Link pairs never checked for collision (robot.allowed_collisions), as written.
+  std::vector<std::pair<std::string, std::string>> allowed_collisions;
+  std::string tcp_link;  ///< robot.tcp.link; empty: the robot's own tool link.
+  Pose tcp_offset;       ///< robot.tcp.offset: the TCP in the frame of tcp_link.
+  std::vector<ToolShape> tool_geometry;
   std::optional<WorkcellBox> table =
       WorkcellBox{"table", Eigen::Vector3d(1.2, 1.4, 0.04),
                   Pose{Eigen::Vector3d(0.45, 0.0, -0.02), Eigen::Quaterniond::Identity()}};

@@ -1,0 +1,63 @@
+#include "robosched/sim/workcell_robot.hpp"
+
+#include <fmt/format.h>
+
+#include <vector>
+
+#include "robosched/behaviors/input_limits.hpp"
+#include "robosched/planning/shape_distance.hpp"
+
+namespace robosched {
+
+planning::Tool WorkcellTool(const Workcell& w) {
+  planning::Tool tool;
+  tool.attach_link = w.tcp_link;
+  tool.tcp = w.tcp_offset.ToIsometry();
+  for (const ToolShape& s : w.tool_geometry) {
+    tool.collision.push_back(
+        s.kind == ToolShape::Kind::kBox
+            ? planning::BoxShape(s.size_m, s.pose.ToIsometry())
+            : planning::CylinderShape(s.radius_m, s.length_m, s.pose.ToIsometry()));
+  }
+  return tool;
+}
+
+std::optional<planning::SemanticDescription> WorkcellSrdf(const Workcell& w,
+                                                          const planning::RobotModel& robot) {
+  if (w.robot_srdf.empty()) return std::nullopt;
+  planning::SemanticDescription srdf = planning::LoadSrdf(w.robot_srdf);
+  planning::CheckAgainst(srdf, robot);
+  return srdf;
+}
+
+planning::AllowedCollisionMatrix WorkcellAllowedCollisions(const Scenario& sc,
+                                                           const planning::RobotModel& robot) {
+  planning::AllowedCollisionMatrix acm;
+  if (const auto srdf = WorkcellSrdf(sc.workcell, robot)) {
+    planning::AddDisabledCollisions(*srdf, &acm);
+  }
+  auto known = [&](const std::string& name) {
+    if (robot.LinkIndex(name) >= 0 || name == "tool") return true;
+    if (sc.workcell.table && sc.workcell.table->id == name) return true;
+    for (const auto& o : sc.workcell.obstacles) {
+      if (o.id == name) return true;
+    }
+    return false;
+  };
+  std::vector<std::string> unknown;
+  for (const auto& [a, b] : sc.workcell.allowed_collisions) {
+    for (const std::string* n : {&a, &b}) {
+      if (!known(*n)) unknown.push_back(input::Quote(*n));
+    }
+    acm.Allow(a, b);
+  }
+  if (!unknown.empty()) {
+    throw planning::RobotModelError(fmt::format(
+        "{}: robot.allowed_collisions names {} that robot {} ({}) does not have (expected its "
+        "links, `tool`, the table or an obstacle id)",
+        sc.source, fmt::join(unknown, ", "), input::Quote(robot.name()), robot.source()));
+  }
+  return acm;
+}
+
+}  // namespace robosched
