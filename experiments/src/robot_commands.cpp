@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "robosched/behaviors/json_text.hpp"
 #include "robosched/planning/robot_model.hpp"
+#include "robosched/planning/srdf.hpp"
 
 namespace robosched::cli {
 namespace {
@@ -24,7 +25,7 @@ using planning::RobotModel;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 struct RobotArgs {
-  std::string urdf;
+  std::string urdf, srdf;
   std::vector<double> fk;
   bool fk_given = false;
   std::string link;
@@ -105,7 +106,8 @@ void PrintText(const RobotModel& robot, const Eigen::VectorXd* q, int link) {
              quat.x(), quat.y(), quat.z());
 }
 
-void PrintJson(const RobotModel& robot, const Eigen::VectorXd* q, int link) {
+void PrintJson(const RobotModel& robot, const Eigen::VectorXd* q, int link,
+               const std::string& srdf) {
   std::string out = "{\"joints\": [";
   for (int k = 0; k < robot.dof(); ++k) {
     const Joint& j = robot.joints()[static_cast<std::size_t>(
@@ -126,13 +128,35 @@ void PrintJson(const RobotModel& robot, const Eigen::VectorXd* q, int link) {
                     JsonString(robot.links()[static_cast<std::size_t>(link)].name), p.x(), p.y(),
                     p.z(), quat.w(), quat.x(), quat.y(), quat.z());
   }
-  out += "}\n";
+  out += srdf + "}\n";
   fmt::print("{}", out);
+}
+
+/// The SRDF's groups, named poses and disabled pairs in one line of text or a JSON member.
+std::string SrdfSummary(const planning::SemanticDescription& srdf, bool json) {
+  std::vector<std::string> groups, states;
+  for (const auto& g : srdf.groups) groups.push_back(json ? JsonString(g.name) : g.name);
+  for (const auto& s : srdf.group_states) states.push_back(json ? JsonString(s.name) : s.name);
+  if (json) {
+    return fmt::format(
+        ", \"srdf\": {{\"groups\": [{}], \"group_states\": [{}], "
+        "\"disabled_collisions\": {}}}",
+        fmt::join(groups, ", "), fmt::join(states, ", "), srdf.disabled_collisions.size());
+  }
+  return fmt::format("SRDF {}: groups {}; group states {}; {} disabled collision pairs\n",
+                     srdf.source, fmt::join(groups, ", "), fmt::join(states, ", "),
+                     srdf.disabled_collisions.size());
 }
 
 void RunRobot(const RobotArgs& a) {
   const RobotModel robot = RobotModel::LoadUrdf(a.urdf);
   for (const auto& w : robot.warnings()) fmt::print(stderr, "robosched: warning: {}\n", w);
+  std::string srdf;
+  if (!a.srdf.empty()) {
+    const planning::SemanticDescription d = planning::LoadSrdf(a.srdf);
+    planning::CheckAgainst(d, robot);
+    srdf = SrdfSummary(d, a.format == "json");
+  }
   const int link = ResolveLink(robot, a.link);
   Eigen::VectorXd q;
   if (a.fk_given) q = JointValues(a.fk, robot);
@@ -141,9 +165,10 @@ void RunRobot(const RobotArgs& a) {
   }
   const Eigen::VectorXd* qp = a.fk_given ? &q : nullptr;
   if (a.format == "json") {
-    PrintJson(robot, qp, link);
+    PrintJson(robot, qp, link, srdf);
   } else {
     PrintText(robot, qp, link);
+    fmt::print("{}", srdf);
   }
 }
 
@@ -177,10 +202,16 @@ void RegisterRobotCommands(CLI::App& app) {
                   "Link whose pose --fk prints; default: the tool/TCP link (the robot's tool "
                   "link: for the default robot 'tcp', otherwise the tip of the longest chain of "
                   "revolute joints, continued through unique fixed children)");
+  cmd->add_option("--srdf", args->srdf,
+                  "Also read the robot's SRDF (MoveIt's semantic description), check its link "
+                  "and joint names against the URDF and list its groups, group states and "
+                  "disabled collision pairs")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--format", args->format,
                   "text: a table with units; json: one object {\"joints\": [{\"name\", \"type\", "
                   "\"lower\", \"upper\", \"velocity\"}...], and with --fk \"link\", "
-                  "\"position\": [x, y, z] (m), \"orientation\": [w, x, y, z]}")
+                  "\"position\": [x, y, z] (m), \"orientation\": [w, x, y, z], and with --srdf "
+                  "\"srdf\": {\"groups\", \"group_states\", \"disabled_collisions\"}}")
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json"}));
   cmd->callback([args] { RunRobot(*args); });

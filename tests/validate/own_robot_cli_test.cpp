@@ -178,5 +178,23 @@ TEST(OwnRobotCliTest, ReachSuggestsABaseThatReachesEverything) {
   EXPECT_NE(r.out.find(" poses reachable"), std::string::npos) << r.out;
 }
 
+TEST(OwnRobotCliTest, RobotCommandReadsTheSrdf) {
+  const std::string urdf = (ArmDir() / "overlap_arm.urdf").string();
+  CliRun r = Cli("robot " + urdf + " --srdf " + ArmSrdf());
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("groups arm, gripper; group states home; 2 disabled collision pairs"),
+            std::string::npos)
+      << r.out;
+  r = Cli("robot " + urdf + " --srdf " + ArmSrdf() + " --format json");
+  EXPECT_NE(r.out.find("\"srdf\": {\"groups\": [\"arm\", \"gripper\"], \"group_states\": "
+                       "[\"home\"], \"disabled_collisions\": 2}}"),
+            std::string::npos)
+      << r.out;
+  const std::string panda = ROBOSCHED_SHARED_DIR "/robots/franka_panda_pybullet/panda.srdf";
+  r = Cli("robot " + urdf + " --srdf " + panda);
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("not in robot 'overlap_arm'"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace robosched
