@@ -196,5 +196,22 @@ TEST(OwnRobotCliTest, RobotCommandReadsTheSrdf) {
   EXPECT_NE(r.err.find("not in robot 'overlap_arm'"), std::string::npos) << r.err;
 }
 
+TEST(OwnRobotCliTest, PandaExampleValidatesWhereReachPlacedItsBase) {
+  const fs::path scenario =
+      testing::SourceDir() / "experiments/scenarios/examples/panda/panda_setting1.yaml";
+  if (!fs::exists(testing::SourceDir() / "../shared/robots/franka_panda_pybullet/panda.urdf")) {
+    GTEST_SKIP() << "no ../shared/robots beside the checkout";
+  }
+  CliRun r = Cli("validate " + scenario.string() + " --quiet");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("60 ok, 0 replanned, 0 failed"), std::string::npos) << r.out;
+  r = Cli("reach " + scenario.string() + " --format json");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("\"base\": {\"position\": [-0.100000, 0.000000, 0.000000]"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\"reachable\": 17, \"unreachable\": 0"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace robosched
