@@ -5,6 +5,7 @@ add_library(robosched_sim_validation
   ${CMAKE_CURRENT_LIST_DIR}/src/validation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/robot_motion.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/workcell_robot.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/layout_warnings.cpp
 )
 add_library(robosched::sim_validation ALIAS robosched_sim_validation)
 target_link_libraries(robosched_sim_validation

@@ -19,3 +19,8 @@ robosched_add_test(own_robot_cli_test
   LIBS robosched::sim)
 target_compile_definitions(own_robot_cli_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
 add_dependencies(own_robot_cli_test robosched)
+# The robot section of a scenario (own robot keys) and the layout warnings.
+robosched_add_test(workcell_checks_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/layout_warnings_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/validate/robot_section_test.cpp
+  LIBS robosched::sim_validation)

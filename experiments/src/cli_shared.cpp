@@ -167,6 +167,16 @@ WorkcellBox MakeObstacle(const std::vector<double>& v, std::size_t index) {
   return b;
 }
 
+void AddRobotOptions(CLI::App& cmd, ScheduleArgs& args) {
+  cmd.add_option("--robot", args.robot,
+                 "Robot URDF (default: the scenario's robot.urdf, else the project's KUKA LWR 4)")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--srdf", args.srdf,
+                 "The robot's SRDF (MoveIt's semantic description: disable_collisions, groups, "
+                 "group_state poses); default: the scenario's robot.srdf")
+      ->check(CLI::ExistingFile);
+}
+
 void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args) {
   cmd.add_option("scenario", args.scenario, "Scenario file (YAML; see docs/scenario-format.md)")
       ->required()
@@ -177,13 +187,7 @@ void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args) {
                  "metres, world frame, axis-aligned (repeatable)")
       ->delimiter(',')
       ->check(FiniteNumber("metres"));
-  cmd.add_option("--robot", args.robot,
-                 "Robot URDF (default: the scenario's robot.urdf, else the project's KUKA LWR 4)")
-      ->check(CLI::ExistingFile);
-  cmd.add_option("--srdf", args.srdf,
-                 "The robot's SRDF (MoveIt's semantic description: disable_collisions, groups, "
-                 "group_state poses); default: the scenario's robot.srdf")
-      ->check(CLI::ExistingFile);
+  AddRobotOptions(cmd, args);
   cmd.add_option("--motion", args.motion,
                  "Timing of the schedule: robot (TCP limits and the joints' velocity limits, "
                  "default) or line (TCP limits only, as `run`)")

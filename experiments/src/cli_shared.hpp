@@ -56,6 +56,8 @@ struct ScheduleArgs {
   std::string motion = "robot";
   std::vector<std::vector<double>> obstacles;  ///< One x,y,z,sx,sy,sz list per --add-obstacle.
 };
+/// Adds --robot (URDF) and --srdf, replacing the scenario's robot.urdf and robot.srdf.
+void AddRobotOptions(CLI::App& cmd, ScheduleArgs& args);
 /// Adds the positional scenario, the policy options, --robot, --srdf, --motion and
 /// --add-obstacle.
 void AddScheduleOptions(CLI::App& cmd, ScheduleArgs& args);

@@ -18,6 +18,7 @@
 #include "robosched/behaviors/json_text.hpp"
 #include "robosched/planning/collision_scene.hpp"
 #include "robosched/planning/shape_distance.hpp"
+#include "robosched/sim/layout_warnings.hpp"
 #include "robosched/sim/validation.hpp"
 #include "robosched/sim/workcell_robot.hpp"
 
@@ -312,13 +313,7 @@ void RegisterReachCommand(CLI::App& app) {
   cmd->add_option("scenario", a->schedule.scenario, "Scenario file (YAML; docs/scenario-format.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--robot", a->schedule.robot,
-                  "Robot URDF (default: the scenario's robot.urdf, else the project's KUKA LWR 4)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--srdf", a->schedule.srdf,
-                  "The robot's SRDF (disable_collisions, group_state poses); default: the "
-                  "scenario's robot.srdf")
-      ->check(CLI::ExistingFile);
+  AddRobotOptions(*cmd, a->schedule);
   cmd->add_option("--format", a->format,
                   "text: a table; json: {\"scenario\", \"robot\", \"at\": {\"base\", "
                   "\"reachable\", \"unreachable\", \"worst_margin_rad\", \"poses\": [{\"label\", "
@@ -341,6 +336,8 @@ void RegisterReachCommand(CLI::App& app) {
     const Schedule s = LoadSchedule(a->schedule);
     const planning::AllowedCollisionMatrix allowed =
         WorkcellAllowedCollisions(s.scenario, *s.robot);
+    for (const auto& w : LayoutWarnings(s.scenario))
+      fmt::print(stderr, "robosched: warning: {}\n", w);
     const std::vector<NeededPose> poses = NeededPoses(s.scenario, *s.policy);
     const Placement at = Evaluate(s, allowed, poses, s.scenario.workcell.robot_base, 6);
     std::unique_ptr<Placement> suggested;

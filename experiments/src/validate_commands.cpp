@@ -68,6 +68,7 @@ void RegisterValidateCommands(CLI::App& app) {
       throw CLI::RuntimeError(kExitStuck);
     }
     const ValidationReport report = ValidateSchedule(sc, run, robot, vo);
+    for (const auto& w : report.warnings) fmt::print(stderr, "robosched: warning: {}\n", w);
     fmt::print("validate {} with {} on {} ({} motions)\n", sc.name, run.scheduler, urdf,
                report.motions.size());
     fmt::print("{:>5} {:<9} {:<16} {:>10} {:>10}  {}\n", "#", "kind", "process", "start_s", "end_s",

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <set>
+#include <string_view>
 
 #include "robosched/behaviors/behavior_io.hpp"
 #include "robosched/behaviors/input_limits.hpp"
@@ -185,10 +186,13 @@ void ReadToolGeometry(const std::string& src, const YAML::Node& n, Workcell& w) 
       const YAML::Node c = n[i]["cylinder"];
       yaml::ExpectMap(src, c, f + ".cylinder", {"radius", "length"});
       shape.kind = ToolShape::Kind::kCylinder;
-      shape.radius_m = yaml::Positive(src, yaml::Required(src, c, "radius", f + ".cylinder.radius"),
-                                      f + ".cylinder.radius");
-      shape.length_m = yaml::Positive(src, yaml::Required(src, c, "length", f + ".cylinder.length"),
-                                      f + ".cylinder.length");
+      for (const char* key : {"radius", "length"}) {
+        const std::string field = f + ".cylinder." + key;
+        const YAML::Node v = yaml::Required(src, c, key, field);
+        const double m = yaml::Metres(src, v, field, 0.0);
+        if (!(m > 0.0)) yaml::Fail(src, v, field, "must be > 0 (metres)");
+        (std::string_view(key) == "radius" ? shape.radius_m : shape.length_m) = m;
+      }
     }
     if (n[i]["pose"]) shape.pose = yaml::ReadPose(src, n[i]["pose"], f + ".pose");
     w.tool_geometry.push_back(shape);

@@ -8,6 +8,7 @@
 #include "robosched/behaviors/json_text.hpp"
 #include "robosched/planning/collision_scene.hpp"
 #include "robosched/planning/joint_planner.hpp"
+#include "robosched/sim/layout_warnings.hpp"
 #include "robosched/sim/workcell_robot.hpp"
 
 namespace robosched {
@@ -180,6 +181,20 @@ struct Validator {
     return q;
   }
 
+  /// Why no replanning can help: the motion's start or goal configuration itself collides.
+  static std::string EndpointInCollision(const CollisionScene& scene, const Eigen::VectorXd& from,
+                                         const Eigen::VectorXd& to) {
+    for (const auto& [q, which] : {std::pair{&from, "start"}, std::pair{&to, "goal"}}) {
+      const planning::CollisionReport r = scene.CheckState(*q);
+      if (r.collision) {
+        return fmt::format(
+            ": its {} configuration itself is in collision ({} with {}), so no path can avoid it",
+            which, r.body_a, r.body_b);
+      }
+    }
+    return "";
+  }
+
   /// Two robot bodies in contact at the start: the message names them and how to allow the
   /// pair when their collision shapes always overlap.
   void RefuseSelfCollision(const Eigen::VectorXd& q) const {
@@ -309,6 +324,7 @@ struct Validator {
             c.status = MotionStatus::kFailed;
             c.reason = fmt::format("{} collides with {} at {:.3f} s and replanning found no path",
                                    r.body_a, r.body_b, t);
+            c.reason += EndpointInCollision(scene, piece.front(), piece.back());
           } else {
             replaced = true;
             if (c.status == MotionStatus::kOk) c.status = MotionStatus::kReplanned;
@@ -451,6 +467,7 @@ ValidationReport ValidateSchedule(const Scenario& scenario, const RunResult& run
                                   const ValidationOptions& options) {
   Validator v(scenario, run, std::move(robot), options);
   ValidationReport report = v.Run();
+  report.warnings = LayoutWarnings(scenario);
   report.placements = run.placements;
   report.unstable = run.unstable_placements();
   for (const auto& p : run.processes) {

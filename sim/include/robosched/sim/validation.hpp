@@ -79,6 +79,8 @@ struct ValidationReport {
   int unstable = 0;                         ///< Unstable placements.
   /// Processes of the run that failed (ProcessMetrics::failed): name and why.
   std::vector<std::pair<std::string, std::string>> failed_processes;
+  /// Layout problems found before checking (LayoutWarnings): they do not fail validation.
+  std::vector<std::string> warnings;
   bool passed() const { return failed == 0 && unstable == 0; }
 };
 
