@@ -1,5 +1,6 @@
 # The robot model: URDF loading (urdfdom), the SRDF (TinyXML), collision meshes, kinematics and
-# IK (Eigen). The behaviors layer is linked only for the input limits every reader shares (input_limits.hpp).
+# IK (Eigen). The behaviors layer is linked only for the input limits every reader shares
+# (input_limits.hpp).
 robosched_add_library(planning
   src/robot_model.cpp
   src/robot_model_urdf.cpp

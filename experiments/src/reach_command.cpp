@@ -9,6 +9,7 @@
 #include <memory>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -221,6 +222,13 @@ Placement SuggestBase(const Schedule& s, const planning::AllowedCollisionMatrix&
                       const std::vector<NeededPose>& poses, double radius, double step) {
   const Pose start = s.scenario.workcell.robot_base;
   const int n = static_cast<int>(std::floor(radius / step + 1e-9));
+  constexpr int kMaxPositions = 2500;  // minutes of IK, not hours
+  if ((2 * n + 1) * (2 * n + 1) > kMaxPositions) {
+    throw std::invalid_argument(fmt::format(
+        "--search-radius {} / --grid-step {}: {} x {} base positions, more than {}; take a "
+        "coarser step or a smaller radius",
+        radius, step, 2 * n + 1, 2 * n + 1, kMaxPositions));
+  }
   Placement best = Evaluate(s, allowed, poses, start, 2);
   for (int ix = -n; ix <= n; ++ix) {
     for (int iy = -n; iy <= n; ++iy) {
@@ -326,7 +334,8 @@ void RegisterReachCommand(CLI::App& app) {
                 "(same height and orientation) and propose the one where the fewest poses fail "
                 "and, among those, the worst-case joint-limit margin is largest");
   cmd->add_option("--search-radius", a->radius,
-                  "Half-width of the --suggest-base grid, metres (default 0.2)")
+                  "Half-width of the --suggest-base grid, metres (default 0.2; at most 2500 "
+                  "positions in all)")
       ->check(CLI::Range(0.0, 5.0));
   cmd->add_option("--grid-step", a->step,
                   "Spacing of the --suggest-base grid, metres (default 0.05)")

@@ -176,6 +176,11 @@ TEST(OwnRobotCliTest, ReachSuggestsABaseThatReachesEverything) {
   const CliRun r = Cli("reach " + v.path() + " --suggest-base --search-radius 0.3 --grid-step 0.1");
   EXPECT_NE(r.out.find("suggested base: position ["), std::string::npos) << r.out << r.err;
   EXPECT_NE(r.out.find(" poses reachable"), std::string::npos) << r.out;
+  const CliRun huge =
+      Cli("reach " + v.path() + " --suggest-base --search-radius 5 --grid-step 0.01");
+  EXPECT_EQ(huge.code, 2) << huge.out << huge.err;
+  EXPECT_NE(huge.err.find("1001 x 1001 base positions, more than 2500"), std::string::npos)
+      << huge.err;
 }
 
 TEST(OwnRobotCliTest, RobotCommandReadsTheSrdf) {
