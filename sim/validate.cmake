@@ -2,6 +2,7 @@
 # planning layer, in their own library robosched::sim_validation (robosched::sim itself needs no
 # planning library).
 # robosched::planning is PUBLIC: validation.hpp and robot_motion.hpp take its RobotModel.
-robosched_add_library(sim_validation src/validation.cpp src/robot_motion.cpp)
+robosched_add_library(sim_validation src/validation.cpp src/robot_motion.cpp
+                      src/workcell_robot.cpp src/layout_warnings.cpp)
 target_link_libraries(robosched_sim_validation
   PUBLIC robosched::sim robosched::planning PRIVATE fmt::fmt)

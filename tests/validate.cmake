@@ -12,3 +12,13 @@ robosched_add_test(validate_cli_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/validate_cli_test.cpp
   LIBS robosched::sim
   CLI ROBOSCHED_CLI)
+# A user's own robot (URDF + SRDF, tool frame) through validate and reach.
+robosched_add_test(own_robot_cli_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/own_robot_cli_test.cpp
+  LIBS robosched::sim
+  CLI ROBOSCHED_CLI)
+# The robot section of a scenario (own robot keys) and the layout warnings.
+robosched_add_test(workcell_checks_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/layout_warnings_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/validate/robot_section_test.cpp
+  LIBS robosched::sim_validation)

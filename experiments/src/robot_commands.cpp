@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "commands.hpp"
 #include "robosched/common/json_writer.hpp"
 #include "robosched/planning/robot_model.hpp"
+#include "robosched/planning/srdf.hpp"
 
 namespace robosched::cli {
 namespace {
@@ -24,7 +26,7 @@ using planning::RobotModel;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 struct RobotArgs {
-  std::string urdf;
+  std::string urdf, srdf;
   std::vector<double> fk;
   bool fk_given = false;
   std::string link;
@@ -105,7 +107,8 @@ void PrintText(const RobotModel& robot, const Eigen::VectorXd* q, int link) {
              quat.x(), quat.y(), quat.z());
 }
 
-void PrintJson(const RobotModel& robot, const Eigen::VectorXd* q, int link) {
+void PrintJson(const RobotModel& robot, const Eigen::VectorXd* q, int link,
+               const planning::SemanticDescription* srdf) {
   Json joints = Json::array();
   for (int k = 0; k < robot.dof(); ++k) {
     const Joint& j = robot.joints()[static_cast<std::size_t>(
@@ -127,12 +130,35 @@ void PrintJson(const RobotModel& robot, const Eigen::VectorXd* q, int link) {
     doc["position"] = {p.x(), p.y(), p.z()};
     doc["orientation"] = {quat.w(), quat.x(), quat.y(), quat.z()};
   }
+  if (srdf != nullptr) {
+    Json groups = Json::array(), states = Json::array();
+    for (const auto& g : srdf->groups) groups.push_back(g.name);
+    for (const auto& st : srdf->group_states) states.push_back(st.name);
+    doc["srdf"] = {{"groups", std::move(groups)},
+                   {"group_states", std::move(states)},
+                   {"disabled_collisions", srdf->disabled_collisions.size()}};
+  }
   fmt::print("{}", WriteJson(doc, JsonLayout{}));  // one line, shortest round-trip numbers
+}
+
+/// The SRDF's groups, named poses and disabled pairs in one line of text.
+std::string SrdfSummary(const planning::SemanticDescription& srdf) {
+  std::vector<std::string> groups, states;
+  for (const auto& g : srdf.groups) groups.push_back(g.name);
+  for (const auto& st : srdf.group_states) states.push_back(st.name);
+  return fmt::format("SRDF {}: groups {}; group states {}; {} disabled collision pairs\n",
+                     srdf.source, fmt::join(groups, ", "), fmt::join(states, ", "),
+                     srdf.disabled_collisions.size());
 }
 
 void RunRobot(const RobotArgs& a) {
   const RobotModel robot = RobotModel::LoadUrdf(a.urdf);
   ReportRobotWarnings(robot);
+  std::optional<planning::SemanticDescription> srdf;
+  if (!a.srdf.empty()) {
+    srdf = planning::LoadSrdf(a.srdf);
+    planning::CheckAgainst(*srdf, robot);
+  }
   const int link = ResolveLink(robot, a.link);
   Eigen::VectorXd q;
   if (a.fk_given) q = JointValues(a.fk, robot);
@@ -141,9 +167,10 @@ void RunRobot(const RobotArgs& a) {
   }
   const Eigen::VectorXd* qp = a.fk_given ? &q : nullptr;
   if (a.format == "json") {
-    PrintJson(robot, qp, link);
+    PrintJson(robot, qp, link, srdf ? &*srdf : nullptr);
   } else {
     PrintText(robot, qp, link);
+    if (srdf) fmt::print("{}", SrdfSummary(*srdf));
   }
 }
 
@@ -177,10 +204,16 @@ void RegisterRobotCommands(CLI::App& app) {
                   "Link whose pose --fk prints; default: the tool/TCP link (the robot's tool "
                   "link: for the default robot 'tcp', otherwise the tip of the longest chain of "
                   "revolute joints, continued through unique fixed children)");
+  cmd->add_option("--srdf", args->srdf,
+                  "Also read the robot's SRDF (MoveIt's semantic description), check its link "
+                  "and joint names against the URDF and list its groups, group states and "
+                  "disabled collision pairs")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--format", args->format,
                   "text: a table with units; json: one object {\"joints\": [{\"name\", \"type\", "
                   "\"lower\", \"upper\", \"velocity\"}...], and with --fk \"link\", "
-                  "\"position\": [x, y, z] (m), \"orientation\": [w, x, y, z]}")
+                  "\"position\": [x, y, z] (m), \"orientation\": [w, x, y, z], and with --srdf "
+                  "\"srdf\": {\"groups\", \"group_states\", \"disabled_collisions\"}}")
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json"}));
   cmd->callback([args] { RunRobot(*args); });

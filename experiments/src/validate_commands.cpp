@@ -70,6 +70,7 @@ void RegisterValidateCommands(CLI::App& app) {
     }
     const ValidationReport report =
         ValidateWithProgress(fmt::format("validate {}", sc.name), sc, run, robot, vo);
+    for (const auto& w : report.warnings) Warn(w);
     fmt::print("validate {} with {} on {} ({} motions)\n", sc.name, run.scheduler, urdf,
                report.motions.size());
     fmt::print("{:>5} {:<9} {:<16} {:>10} {:>10}  {}\n", "#", "kind", "process", "start_s", "end_s",

@@ -9,6 +9,8 @@
 #include "robosched/common/json_writer.hpp"
 #include "robosched/planning/collision_scene.hpp"
 #include "robosched/planning/joint_planner.hpp"
+#include "robosched/sim/layout_warnings.hpp"
+#include "robosched/sim/workcell_robot.hpp"
 
 namespace robosched {
 
@@ -129,6 +131,14 @@ struct Validator {
     }
     for (const auto& b : sc.workcell.obstacles) fixed.AddObstacle(b.id, BoxOf(b));
     for (const auto& b : opt.extra_obstacles) fixed.AddObstacle(b.id, BoxOf(b));
+    fixed.AllowCollisions(WorkcellAllowedCollisions(sc, *robot));
+    // The SRDF's end effector (fingers on their own joints) touches what it holds, too.
+    if (const auto srdf = WorkcellSrdf(sc.workcell, *robot)) {
+      for (const auto& link : planning::EndEffectorLinks(*srdf, *robot)) {
+        if (std::find(gripper.begin(), gripper.end(), link) == gripper.end())
+          gripper.push_back(link);
+      }
+    }
   }
 
   /// The objects of the motion's frame and whatever rests on them (parts already dropped
@@ -163,12 +173,49 @@ struct Validator {
 
   Eigen::VectorXd HomeConfiguration() const {
     const Eigen::VectorXd q = HomeJoints(sc, *robot);
+    RefuseSelfCollision(q);
     try {
       fixed.ValidateStartState(q);
     } catch (const planning::CollisionSceneError& e) {
       throw ValidationError(fmt::format("the robot's start configuration: {}", e.what()));
     }
     return q;
+  }
+
+  /// Why no replanning can help: the motion's start or goal configuration itself collides.
+  static std::string EndpointInCollision(const CollisionScene& scene, const Eigen::VectorXd& from,
+                                         const Eigen::VectorXd& to) {
+    for (const auto& [q, which] : {std::pair{&from, "start"}, std::pair{&to, "goal"}}) {
+      const planning::CollisionReport r = scene.CheckState(*q);
+      if (r.collision) {
+        return fmt::format(
+            ": its {} configuration itself is in collision ({} with {}), so no path can avoid it",
+            which, r.body_a, r.body_b);
+      }
+    }
+    return "";
+  }
+
+  /// Two robot bodies in contact at the start: the message names them and how to allow the
+  /// pair when their collision shapes always overlap.
+  void RefuseSelfCollision(const Eigen::VectorXd& q) const {
+    const std::vector<std::string> bodies = fixed.robot_body_names();
+    auto is_robot = [&](const std::string& n) {
+      return std::find(bodies.begin(), bodies.end(), n) != bodies.end();
+    };
+    for (const planning::CollisionReport& c : fixed.AllContacts(q)) {
+      if (!is_robot(c.body_a) || !is_robot(c.body_b)) continue;
+      const std::string where = sc.workcell.robot_srdf.empty()
+                                    ? std::string("an SRDF (robot.srdf or --srdf)")
+                                    : fmt::format("the SRDF {}", sc.workcell.robot_srdf);
+      throw ValidationError(fmt::format(
+          "the robot's start configuration is in self-collision: links '{}' and '{}' overlap "
+          "(depth {:.4f} m). If their collision shapes always overlap, allow the pair in {} "
+          "with <disable_collisions link1=\"{}\" link2=\"{}\" reason=\"Never\"/>, or in the "
+          "scenario with robot.allowed_collisions: [[{}, {}]]",
+          c.body_a, c.body_b, c.penetration_depth_m, where, c.body_a, c.body_b, c.body_a,
+          c.body_b));
+    }
   }
 
   /// The scene a motion moves through: fixed geometry, the other objects, the held object.
@@ -280,6 +327,7 @@ struct Validator {
             c.status = MotionStatus::kFailed;
             c.reason = fmt::format("{} collides with {} at {:.3f} s and replanning found no path",
                                    r.body_a, r.body_b, t);
+            c.reason += EndpointInCollision(scene, piece.front(), piece.back());
           } else {
             replaced = true;
             if (c.status == MotionStatus::kOk) c.status = MotionStatus::kReplanned;
@@ -405,6 +453,16 @@ Eigen::VectorXd HomeJoints(const Scenario& sc, const planning::RobotModel& robot
   } else {
     seed = (robot.lower_limits() + robot.upper_limits()) / 2.0;
   }
+  if (!sc.workcell.home_state.empty()) {
+    const auto srdf = WorkcellSrdf(sc.workcell, robot);
+    if (!srdf) {
+      throw ValidationError(
+          fmt::format("{}: robot.home_joints names the SRDF group_state '{}', but there is no SRDF "
+                      "(robot.srdf or --srdf)",
+                      sc.source, sc.workcell.home_state));
+    }
+    seed = planning::GroupStateJoints(*srdf, robot, sc.workcell.home_state, seed);
+  }
   const Eigen::Isometry3d target =
       sc.workcell.robot_base.ToIsometry().inverse() * sc.home.ToIsometry();
   const planning::IkResult ik = planning::SolveIk(robot, target, seed, IkSettings());
@@ -417,6 +475,7 @@ ValidationReport ValidateSchedule(const Scenario& scenario, const RunResult& run
                                   const ValidationOptions& options) {
   Validator v(scenario, run, std::move(robot), options);
   ValidationReport report = v.Run();
+  report.warnings = LayoutWarnings(scenario);
   report.placements = run.placements;
   report.unstable = run.unstable_placements();
   for (const auto& p : run.processes) {
@@ -458,18 +517,20 @@ std::string ValidationReportJson(const ValidationReport& r) {
     if (!p.stable) j["reason"] = p.reason;
     placements.push_back(std::move(j));
   }
-  const Json doc = {{"passed", r.passed()},
-                    {"counts", {{"ok", r.ok}, {"replanned", r.replanned}, {"failed", r.failed}}},
-                    {"joints", r.joint_names},
-                    {"motions", std::move(motions)},
-                    {"unstable_placements", r.unstable},
-                    {"failed_processes", std::move(failed)},
-                    {"placements", std::move(placements)}};
+  Json doc = {{"passed", r.passed()},
+              {"counts", {{"ok", r.ok}, {"replanned", r.replanned}, {"failed", r.failed}}},
+              {"joints", r.joint_names},
+              {"motions", std::move(motions)},
+              {"unstable_placements", r.unstable},
+              {"failed_processes", std::move(failed)},
+              {"placements", std::move(placements)}};
+  // Layout warnings (docs/robot-model.md) only when there are any, one a line.
+  if (!r.warnings.empty()) doc["warnings"] = r.warnings;
   static const JsonLayout kLayout = [] {
     JsonLayout l;
     l.decimals = 6;
     l.break_top_level = true;
-    l.broken_arrays = {"motions", "placements"};
+    l.broken_arrays = {"motions", "placements", "warnings"};
     return l;
   }();
   return WriteJson(doc, kLayout);
