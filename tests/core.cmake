@@ -35,6 +35,11 @@ robosched_add_test(invariants_test
 robosched_add_test(paper_table_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/paper_table_test.cpp
   LIBS robosched::sim)
+# The SimPy model of the engine-scaling figures (benchmarks/python/simpy_rr.py) agrees with the
+# simulator to the nanosecond.
+robosched_add_test(simpy_peer_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/simpy_peer_test.cpp
+  LIBS robosched::sim)
 robosched_add_test(golden_trace_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/golden_trace_test.cpp
   LIBS robosched::sim)

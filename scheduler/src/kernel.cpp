@@ -74,6 +74,7 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
   }
   pools_.resize(key_ids_.size());
   spawners_of_key_.resize(key_ids_.size());
+  key_watchers_.resize(key_ids_.size());
   transition_pools_.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) {
     transition_pools_[b].resize(keys[b].size());
@@ -88,6 +89,7 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
     }
     dirty_list_.push_back(b);
   }
+  transition_keys_ = std::move(keys);
   for (Resource& r : resources) AddResource(std::move(r));
 }
 
@@ -120,20 +122,97 @@ void Kernel::WakeSpawners(ResourceIndex r) {
 void Kernel::Acquire(ResourceIndex r, ProcessId id) {
   owners_[r] = id;
   auto& held = held_[static_cast<std::size_t>(id)];
-  held.insert(std::lower_bound(held.begin(), held.end(), r), r);
+  if (held.empty() || held.back() < r) {
+    held.push_back(r);
+  } else {
+    held.insert(std::lower_bound(held.begin(), held.end(), r), r);
+  }
+  if (!resources_[r].preemptive) Notify(r);
 }
 
-void Kernel::Release(ResourceIndex r) {
-  const ProcessId id = owners_[r];
-  auto& held = held_[static_cast<std::size_t>(id)];
-  held.erase(std::lower_bound(held.begin(), held.end(), r));
+void Kernel::Free(ResourceIndex r) {
   owners_[r] = kNoProcess;
   // A freed object may let a behavior start; the arm and gripper count as available to a
   // new process whoever holds them (Eq. 2), so freeing them changes nothing there.
-  if (!resources_[r].preemptive) WakeSpawners(r);
+  if (!resources_[r].preemptive) {
+    WakeSpawners(r);
+    Notify(r);
+  }
+}
+
+bool Kernel::Current(const Watch& w) const {
+  return generation_[static_cast<std::size_t>(w.process)] == w.generation;
+}
+
+void Kernel::AddWatch(std::vector<Watch>& list, ProcessId id) {
+  if (list.size() == list.capacity() && list.size() >= 16) {
+    // Drop the stale watches before growing; keep room for as many again, so that the
+    // next sweep is as far away as this list is long (amortized constant per watch).
+    std::erase_if(list, [&](const Watch& w) { return !Current(w); });
+    if (list.size() > list.capacity() / 2) list.reserve(2 * list.capacity());
+  }
+  list.push_back({id, generation_[static_cast<std::size_t>(id)]});
+}
+
+void Kernel::Rewatch(ProcessId id) {
+  const auto i = static_cast<std::size_t>(id);
+  ++generation_[i];
+  MarkChanged(id);
+  const Process& p = processes_[i];
+  if (p.status == ProcessStatus::kTerminated) return;
+  auto watch = [&](std::size_t t) {
+    const auto& conds = behaviors_[p.behavior].behavior->transitions()[t].conditions;
+    for (std::size_t c = 0; c < conds.size(); ++c) {
+      auto bound = conds[c].ref.empty() || p.bindings.empty() ? p.bindings.end()
+                                                              : p.bindings.find(conds[c].ref);
+      if (bound == p.bindings.end()) {
+        AddWatch(key_watchers_[transition_keys_[p.behavior][t][c]], id);
+      } else if (bound->second < resources_.size() && !resources_[bound->second].preemptive) {
+        AddWatch(resource_watchers_[bound->second], id);
+      }
+    }
+  };
+  if (p.current_transition) {
+    watch(*p.current_transition);
+  } else {
+    for (std::size_t t : outgoing_[p.behavior][p.state]) watch(t);
+  }
+}
+
+void Kernel::NotifyList(std::vector<Watch>& list) {
+  std::size_t keep = 0;
+  for (const Watch& w : list) {
+    if (!Current(w)) continue;
+    MarkChanged(w.process);
+    list[keep++] = w;
+  }
+  list.resize(keep);
+}
+
+void Kernel::Notify(ResourceIndex r) {
+  NotifyList(resource_watchers_[r]);
+  for (PoolKey k : keys_of_resource_[r]) NotifyList(key_watchers_[k]);
+}
+
+void Kernel::MarkChanged(ProcessId id) {
+  char& c = changed_[static_cast<std::size_t>(id)];
+  if (!c) {
+    c = 1;
+    changed_list_.push_back(id);
+  }
+}
+
+void Kernel::TakeStatusChanges(std::vector<ProcessId>& out) {
+  for (ProcessId id : changed_list_) {
+    changed_[static_cast<std::size_t>(id)] = 0;
+    if (processes_[static_cast<std::size_t>(id)].status != ProcessStatus::kTerminated)
+      out.push_back(id);
+  }
+  changed_list_.clear();
 }
 
 void Kernel::Terminate(Process& p) {
+  ++generation_[static_cast<std::size_t>(p.id)];  // its watches are stale
   p.current_transition.reset();
   p.status = ProcessStatus::kTerminated;
   --live_[p.behavior];
@@ -145,9 +224,11 @@ void Kernel::Terminate(Process& p) {
 ResourceIndex Kernel::AddResource(Resource r) {
   resources_.push_back(std::move(r));
   owners_.push_back(kNoProcess);
+  resource_watchers_.emplace_back();
   const ResourceIndex idx = resources_.size() - 1;
   IndexResource(idx);
   WakeSpawners(idx);
+  Notify(idx);
   return idx;
 }
 
@@ -161,14 +242,21 @@ ConditionCheck Kernel::Check(const Process& p, std::size_t transition) const {
                          transition_pools_[p.behavior][transition]);
 }
 
+bool Kernel::Holds(const Process& p, std::size_t transition, bool counting_withdrawable) const {
+  const Behavior& beh = *behaviors_[p.behavior].behavior;
+  return ConditionsHold(beh.transitions()[transition].conditions, p.bindings, p.id, View(), ws_,
+                        transition_pools_[p.behavior][transition], counting_withdrawable);
+}
+
 std::vector<ProcessId> Kernel::SpawnProcesses() {
   std::vector<ProcessId> created;
   if (dirty_list_.empty()) return created;
   // Only behaviors something changed for since their last check: for the others the check
   // would fail again (nothing they can match became free, and creating processes only takes
   // resources). Declared order, as a full scan would visit them.
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t>& todo = todo_;
   todo.swap(dirty_list_);
+  dirty_list_.clear();
   std::sort(todo.begin(), todo.end());
   for (std::size_t b : todo) dirty_[b] = 0;
   static const std::map<std::string, ResourceIndex> kNoBindings;
@@ -208,6 +296,8 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       p.state = beh.initial_state();
       p.status = ProcessStatus::kReady;
       held_.emplace_back();
+      generation_.push_back(0);
+      changed_.push_back(0);
       for (std::size_t c = 0; c < start.size(); ++c) {
         const ResourceIndex r = check.assignment[c];
         if (resources_[r].preemptive) continue;
@@ -218,6 +308,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       live_ids_.push_back(p.id);
       processes_.push_back(std::move(p));
       created.push_back(processes_.back().id);
+      Rewatch(created.back());
     }
     for (ResourceIndex r : masked) owners_[r] = kNoProcess;
   }
@@ -248,12 +339,34 @@ Kernel::NextTransition Kernel::Next(ProcessId id) const {
 ProcessStatus Kernel::EvaluateStatus(ProcessId id) const {
   const Process& p = process(id);
   if (p.status == ProcessStatus::kTerminated) return p.status;
-  return Next(id).check.ready ? ProcessStatus::kReady : ProcessStatus::kBlocked;
+  // Next(id).check.ready: the transition Next picks is ready exactly when one of the
+  // candidates is (it prefers one that can run, then one that is ready).
+  if (p.current_transition) {
+    return Holds(p, *p.current_transition, true) ? ProcessStatus::kReady : ProcessStatus::kBlocked;
+  }
+  const auto& outgoing = outgoing_[p.behavior][p.state];
+  Demand(!outgoing.empty());
+  for (std::size_t t : outgoing) {
+    if (Holds(p, t, true)) return ProcessStatus::kReady;
+  }
+  return ProcessStatus::kBlocked;
+}
+
+bool Kernel::CanRun(ProcessId id) const {
+  const Process& p = process(id);
+  if (p.current_transition) return Holds(p, *p.current_transition, false);
+  const auto& outgoing = outgoing_[p.behavior][p.state];
+  Demand(!outgoing.empty());
+  for (std::size_t t : outgoing) {
+    if (Holds(p, t, false)) return true;
+  }
+  return false;
 }
 
 void Kernel::SetStatus(ProcessId id, ProcessStatus status) {
   Process& p = processes_.at(static_cast<std::size_t>(id));
   Demand(p.status != ProcessStatus::kTerminated && status != ProcessStatus::kTerminated);
+  MarkChanged(id);
   if (status == ProcessStatus::kActive) {
     Demand(active_ == kNoProcess || active_ == id);  // one arm: one active process
     active_ = id;
@@ -275,6 +388,7 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
     if (!conds[c].ref.empty()) p.bindings[conds[c].ref] = r;
   }
   p.current_transition = nt.transition;
+  Rewatch(id);
   return nt.transition;
 }
 
@@ -284,11 +398,15 @@ bool Kernel::CompleteTransition(ProcessId id) {
   const Behavior& beh = *behaviors_[p.behavior].behavior;
   p.state = beh.transitions()[*p.current_transition].to;
   p.current_transition.reset();
-  if (!beh.IsFinal(p.state)) return false;
-  const std::vector<ResourceIndex> held = held_[static_cast<std::size_t>(id)];
+  if (!beh.IsFinal(p.state)) {
+    Rewatch(id);
+    return false;
+  }
+  std::vector<ResourceIndex> held = std::move(held_[static_cast<std::size_t>(id)]);
+  held_[static_cast<std::size_t>(id)].clear();
   for (ResourceIndex r : held) {
     if (!resources_[r].preemptive) ++resources_[r].applied[beh.name()];
-    Release(r);
+    Free(r);
   }
   Terminate(p);
   return true;
@@ -298,6 +416,7 @@ void Kernel::AbortTransition(ProcessId id) {
   Process& p = processes_.at(static_cast<std::size_t>(id));
   Demand(p.status != ProcessStatus::kTerminated && p.current_transition.has_value());
   p.current_transition.reset();
+  Rewatch(id);
 }
 
 void Kernel::FailProcess(ProcessId id, const std::vector<ResourceIndex>& not_again) {
@@ -309,22 +428,32 @@ void Kernel::FailProcess(ProcessId id, const std::vector<ResourceIndex>& not_aga
     auto it = std::lower_bound(failed.begin(), failed.end(), r);
     if (it == failed.end() || *it != r) failed.insert(it, r);
   }
-  const std::vector<ResourceIndex> held = held_[static_cast<std::size_t>(id)];
-  for (ResourceIndex r : held) Release(r);
+  std::vector<ResourceIndex> held = std::move(held_[static_cast<std::size_t>(id)]);
+  held_[static_cast<std::size_t>(id)].clear();
+  for (ResourceIndex r : held) Free(r);
   Terminate(p);
   p.failed = true;
 }
 
 void Kernel::WithdrawPreemptive(ProcessId id) {
   Process& p = processes_.at(static_cast<std::size_t>(id));
-  const std::vector<ResourceIndex> held = held_[static_cast<std::size_t>(id)];
-  for (ResourceIndex r : held) {
-    if (resources_[r].preemptive) Release(r);
-  }
+  auto& held = held_[static_cast<std::size_t>(id)];
+  std::erase_if(held, [&](ResourceIndex r) {
+    if (!resources_[r].preemptive) return false;
+    Free(r);
+    return true;
+  });
   // Preemptive refs are re-bound on the next acquisition.
+  bool unbound = false;
   for (auto it = p.bindings.begin(); it != p.bindings.end();) {
-    it = resources_[it->second].preemptive ? p.bindings.erase(it) : std::next(it);
+    if (resources_[it->second].preemptive) {
+      it = p.bindings.erase(it);
+      unbound = true;
+    } else {
+      ++it;
+    }
   }
+  if (unbound) Rewatch(id);
 }
 
 std::vector<ResourceIndex> Kernel::Held(ProcessId id) const {

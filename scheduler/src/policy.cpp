@@ -35,6 +35,7 @@ class PriorityPolicy final : public SchedulingPolicy {
  public:
   explicit PriorityPolicy(bool preemptive) : preemptive_(preemptive) {}
   bool preemptive() const override { return preemptive_; }
+  RankKey rank_key() const override { return RankKey::kPriority; }
   std::string name() const override { return preemptive_ ? "PS" : "PS-NP"; }
 
  protected:
@@ -51,6 +52,7 @@ class ShortestJobPolicy final : public SchedulingPolicy {
  public:
   explicit ShortestJobPolicy(bool preemptive) : preemptive_(preemptive) {}
   bool preemptive() const override { return preemptive_; }
+  RankKey rank_key() const override { return RankKey::kRemaining; }
   std::string name() const override { return preemptive_ ? "SRTF" : "SJF"; }
 
  protected:
@@ -66,6 +68,7 @@ class ShortestJobPolicy final : public SchedulingPolicy {
 class FcfsPolicy final : public SchedulingPolicy {
  public:
   bool preemptive() const override { return false; }
+  RankKey rank_key() const override { return RankKey::kStamp; }
   std::string name() const override { return "FCFS"; }
 
  protected:
@@ -80,6 +83,7 @@ class RoundRobinPolicy final : public SchedulingPolicy {
   RoundRobinPolicy(std::int64_t quantum_ns, double quantum_s)
       : quantum_ns_(quantum_ns), quantum_s_(quantum_s) {}
   bool preemptive() const override { return true; }
+  RankKey rank_key() const override { return RankKey::kStamp; }
   std::optional<std::int64_t> quantum_ns() const override { return quantum_ns_; }
   std::string name() const override { return fmt::format("RR({})", quantum_s_); }
 

@@ -70,124 +70,157 @@ std::size_t MaxMatching(std::size_t n, const ResourceView& v, ProcessId self, Av
 
 }  // namespace
 
-ConditionCheck CheckConditions(std::span<const Condition> conditions,
-                               const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
-                               const ResourceView& view, StatusWorkspace& ws,
-                               std::span<const CandidatePool* const> pools) {
-  const std::size_t n = conditions.size();
-  const std::size_t nr = view.resources.size();
-  ConditionCheck out;
-  if (ws.candidates.size() < n) ws.candidates.resize(n);
-  if (ws.match_of_resource.size() < nr) {
-    ws.match_of_resource.resize(nr, -1);
-    ws.visit_mark.resize(nr, 0);
-    ws.claimed_by_group.resize(nr, -1);
-  }
+namespace {
 
-  // Candidates per condition, in preference order: held, free, withdrawable; then index.
-  for (std::size_t c = 0; c < n; ++c) {
-    auto& cand = ws.candidates[c];
-    cand.clear();
-    const Condition& cond = conditions[c];
-    auto bound = cond.ref.empty() ? bindings.end() : bindings.find(cond.ref);
-    if (bound != bindings.end()) {
-      const ResourceIndex r = bound->second;
-      if (r < nr && Match(cond, view.resources[r]) && Availability(view, r, self) != Avail::kNone) {
+// The candidates and groups of one check, built once in the workspace; Evaluate then decides
+// Equation (1) (max_avail = kFree) or (2) (kWithdrawable) on them.
+class Check {
+ public:
+  Check(std::span<const Condition> conditions, const std::map<std::string, ResourceIndex>& bindings,
+        ProcessId self, const ResourceView& view, StatusWorkspace& ws,
+        std::span<const CandidatePool* const> pools)
+      : conditions_(conditions), self_(self), view_(view), ws_(ws), n_(conditions.size()) {
+    const std::size_t nr = view.resources.size();
+    if (ws.candidates.size() < n_) ws.candidates.resize(n_);
+    if (ws.match_of_resource.size() < nr) {
+      ws.match_of_resource.resize(nr, -1);
+      ws.visit_mark.resize(nr, 0);
+      ws.claimed_by_group.resize(nr, -1);
+    }
+    ws.bound.assign(n_, 0);
+    // Candidates per condition, in preference order: held, free, withdrawable; then index.
+    for (std::size_t c = 0; c < n_; ++c) {
+      auto& cand = ws.candidates[c];
+      cand.clear();
+      const Condition& cond = conditions[c];
+      auto bound = cond.ref.empty() || bindings.empty() ? bindings.end() : bindings.find(cond.ref);
+      if (bound != bindings.end()) {
+        ws.bound[c] = 1;
+        const ResourceIndex r = bound->second;
+        if (r < nr && Match(cond, view.resources[r]) &&
+            Availability(view, r, self) != Avail::kNone) {
+          cand.push_back(r);
+        }
+        continue;
+      }
+      const CandidatePool* pool = c < pools.size() ? pools[c] : nullptr;
+      bool sorted = true;  // already in preference order (then index)
+      Avail last = Avail::kHeld;
+      auto consider = [&](ResourceIndex r) {
+        const Avail a = Availability(view, r, self);
+        if (a == Avail::kNone || !Match(cond, view.resources[r])) return;
+        sorted = sorted && a >= last;
+        last = a;
         cand.push_back(r);
+      };
+      if (pool != nullptr) {
+        for (ResourceIndex r : *pool) consider(r);
+      } else {
+        for (ResourceIndex r = 0; r < nr; ++r) consider(r);
       }
-      continue;
-    }
-    const CandidatePool* pool = c < pools.size() ? pools[c] : nullptr;
-    if (pool != nullptr) {
-      for (ResourceIndex r : *pool) {
-        if (Availability(view, r, self) == Avail::kNone) continue;
-        if (Match(cond, view.resources[r])) cand.push_back(r);
-      }
-    } else {
-      for (ResourceIndex r = 0; r < nr; ++r) {
-        if (Availability(view, r, self) == Avail::kNone) continue;
-        if (Match(cond, view.resources[r])) cand.push_back(r);
+      if (!sorted) {
+        std::stable_sort(cand.begin(), cand.end(), [&](ResourceIndex a, ResourceIndex b) {
+          return Availability(view, a, self) < Availability(view, b, self);
+        });
       }
     }
-    std::stable_sort(cand.begin(), cand.end(), [&](ResourceIndex a, ResourceIndex b) {
-      return Availability(view, a, self) < Availability(view, b, self);
-    });
-  }
 
-  // Groups G_g of identical conditions (unbound ones with the same requirements).
-  ws.group_of_condition.assign(n, -1);
-  int groups = 0;
-  for (std::size_t c = 0; c < n; ++c) {
-    if (ws.group_of_condition[c] >= 0) continue;
-    ws.group_of_condition[c] = groups;
-    const bool bound_c = !conditions[c].ref.empty() && bindings.count(conditions[c].ref);
-    if (!bound_c) {
-      for (std::size_t d = c + 1; d < n; ++d) {
-        const bool bound_d = !conditions[d].ref.empty() && bindings.count(conditions[d].ref);
-        if (!bound_d && ws.group_of_condition[d] < 0 &&
-            conditions[c].SameRequirements(conditions[d])) {
-          ws.group_of_condition[d] = groups;
+    // Groups G_g of identical conditions (unbound ones with the same requirements).
+    ws.group_of_condition.assign(n_, -1);
+    for (std::size_t c = 0; c < n_; ++c) {
+      if (ws.group_of_condition[c] >= 0) continue;
+      ws.group_of_condition[c] = groups_;
+      if (!ws.bound[c]) {
+        for (std::size_t d = c + 1; d < n_; ++d) {
+          if (!ws.bound[d] && ws.group_of_condition[d] < 0 &&
+              conditions[c].SameRequirements(conditions[d])) {
+            ws.group_of_condition[d] = groups_;
+          }
+        }
+      }
+      ++groups_;
+    }
+    // Fast path: if no resource is a candidate of two groups, counting per group is exact.
+    for (std::size_t c = 0; c < n_ && disjoint_; ++c) {
+      for (ResourceIndex r : ws.candidates[c]) {
+        int& g = ws.claimed_by_group[r];
+        if (g < 0) {
+          g = ws.group_of_condition[c];
+        } else if (g != ws.group_of_condition[c]) {
+          disjoint_ = false;
+          break;
         }
       }
     }
-    ++groups;
-  }
-  // Fast path: if no resource is a candidate of two groups, counting per group is exact.
-  bool disjoint = true;
-  for (std::size_t c = 0; c < n && disjoint; ++c) {
-    for (ResourceIndex r : ws.candidates[c]) {
-      int& g = ws.claimed_by_group[r];
-      if (g < 0) {
-        g = ws.group_of_condition[c];
-      } else if (g != ws.group_of_condition[c]) {
-        disjoint = false;
-        break;
-      }
+    for (std::size_t c = 0; c < n_; ++c) {
+      for (ResourceIndex r : ws.candidates[c]) ws.claimed_by_group[r] = -1;
     }
-  }
-  for (std::size_t c = 0; c < n; ++c) {
-    for (ResourceIndex r : ws.candidates[c]) ws.claimed_by_group[r] = -1;
   }
 
-  auto evaluate = [&](Avail max_avail, std::vector<ResourceIndex>& assign) -> bool {
-    if (!disjoint) {
-      out.used_matching = true;
-      return MaxMatching(n, view, self, max_avail, ws, assign) == n;
-    }
+  bool disjoint() const { return disjoint_; }
+
+  // Equation (1) or (2); `assign` receives the resource of each condition (kUnassigned where
+  // none is left).
+  bool Evaluate(Avail max_avail, std::vector<ResourceIndex>& assign) {
+    if (!disjoint_) return MaxMatching(n_, view_, self_, max_avail, ws_, assign) == n_;
     // Equation (1)/(2) per group: m_g <= |H_g| + |V_g| (+ |W_g|); members take the
     // group's candidates in preference order.
-    assign.assign(n, kUnassigned);
+    assign.assign(n_, kUnassigned);
     bool ok = true;
-    for (int g = 0; g < groups; ++g) {
+    for (int g = 0; g < groups_; ++g) {
       std::size_t next = 0;
-      const std::vector<ResourceIndex>* cand = nullptr;
-      for (std::size_t c = 0; c < n; ++c) {
-        if (ws.group_of_condition[c] != g) continue;
-        cand = &ws.candidates[c];
-        while (next < cand->size() && Availability(view, (*cand)[next], self) > max_avail) ++next;
-        if (next < cand->size()) {
-          assign[c] = (*cand)[next++];
+      for (std::size_t c = 0; c < n_; ++c) {
+        if (ws_.group_of_condition[c] != g) continue;
+        const std::vector<ResourceIndex>& cand = ws_.candidates[c];
+        while (next < cand.size() && Availability(view_, cand[next], self_) > max_avail) ++next;
+        if (next < cand.size()) {
+          assign[c] = cand[next++];
         } else {
           ok = false;
         }
       }
     }
     return ok;
-  };
+  }
 
-  std::vector<ResourceIndex> assign;
-  out.can_run = evaluate(Avail::kFree, assign);
+ private:
+  std::span<const Condition> conditions_;
+  ProcessId self_;
+  const ResourceView& view_;
+  StatusWorkspace& ws_;
+  std::size_t n_;
+  int groups_ = 0;
+  bool disjoint_ = true;
+};
+
+}  // namespace
+
+ConditionCheck CheckConditions(std::span<const Condition> conditions,
+                               const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
+                               const ResourceView& view, StatusWorkspace& ws,
+                               std::span<const CandidatePool* const> pools) {
+  Check check(conditions, bindings, self, view, ws, pools);
+  ConditionCheck out;
+  out.used_matching = !check.disjoint();
+  out.can_run = check.Evaluate(Avail::kFree, out.assignment);
   if (out.can_run) {
     out.ready = true;
-    out.assignment = std::move(assign);
     return out;
   }
-  out.ready = evaluate(Avail::kWithdrawable, assign);
-  out.assignment = std::move(assign);
-  for (std::size_t c = 0; c < n; ++c) {
+  out.ready = check.Evaluate(Avail::kWithdrawable, out.assignment);
+  for (std::size_t c = 0; c < conditions.size(); ++c) {
     if (out.assignment[c] == kUnassigned) out.unmatched.push_back(c);
   }
   return out;
+}
+
+bool ConditionsHold(std::span<const Condition> conditions,
+                    const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
+                    const ResourceView& view, StatusWorkspace& ws,
+                    std::span<const CandidatePool* const> pools, bool counting_withdrawable) {
+  Check check(conditions, bindings, self, view, ws, pools);
+  // Equation (1) implies (2): one evaluation decides either.
+  return check.Evaluate(counting_withdrawable ? Avail::kWithdrawable : Avail::kFree, ws.assign);
 }
 
 }  // namespace robosched

@@ -209,14 +209,39 @@ bool AnyActive(const reference::ReferenceKernel& ref) {
   return false;
 }
 
+// The status a caller keeps from the kernel's reports of changes (TakeStatusChanges): a process
+// not reported keeps the status it had.
+struct TrackedStatus {
+  std::vector<ProcessStatus> status;
+  std::size_t reported = 0, live_seen = 0;
+
+  void Update(Kernel& k) {
+    std::vector<ProcessId> changed;
+    k.TakeStatusChanges(changed);
+    status.resize(k.processes().size(), ProcessStatus::kTerminated);
+    for (ProcessId p : changed) status[static_cast<std::size_t>(p)] = k.EvaluateStatus(p);
+    reported += changed.size();
+    live_seen += k.live().size();
+  }
+  void ExpectMatches(const reference::ReferenceKernel& ref, const std::string& where) const {
+    for (const Process& p : ref.processes()) {
+      if (p.status == ProcessStatus::kTerminated) continue;
+      EXPECT_EQ(status.at(static_cast<std::size_t>(p.id)), ref.EvaluateStatus(p.id))
+          << where << " " << p.name << ": a status change was not reported";
+    }
+  }
+};
+
 TEST(KernelDifferential, SameAnswersAsTheFromScratchReference) {
   int begun = 0, completed = 0, failed = 0, matched = 0;
+  std::size_t reported = 0, live_seen = 0;
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
     Rng rng(seed);
     int next_object = 0;
     World w = RandomWorld(rng, next_object);
     Kernel k(w.entries, w.initial);
     reference::ReferenceKernel ref(w.entries, w.initial);
+    TrackedStatus tracked;
     const int n_jobs = static_cast<int>(std::count_if(
         w.behaviors.begin(), w.behaviors.end(), [](const auto& b) { return b->name()[0] == 'J'; }));
     for (int step = 0; step < 80 && !::testing::Test::HasFailure(); ++step) {
@@ -274,10 +299,16 @@ TEST(KernelDifferential, SameAnswersAsTheFromScratchReference) {
         }
       }
       ExpectSame(k, ref, where);
+      tracked.Update(k);
+      tracked.ExpectMatches(ref, where);
       for (ProcessId p : Live(ref)) matched += ref.Next(p).check.used_matching ? 1 : 0;
     }
     ASSERT_FALSE(::testing::Test::HasFailure()) << "seed " << seed;
+    reported += tracked.reported;
+    live_seen += tracked.live_seen;
   }
+  // The reports are selective: most live processes are not reported at most steps.
+  EXPECT_LT(reported * 2, live_seen) << reported << " reports for " << live_seen;
   // The scenarios exercised what they are meant to.
   EXPECT_GT(begun, 1000);
   EXPECT_GT(completed, 500);
@@ -296,6 +327,7 @@ TEST(KernelDifferential, ArrivalsOfManyJobsMatchTheReference) {
   }
   Kernel k(entries, {Robot("arm")});
   reference::ReferenceKernel ref(entries, {Robot("arm")});
+  TrackedStatus tracked;
   Rng rng(7);
   for (int step = 0; step < 300; ++step) {
     const Resource r = Job(fmt::format("J{}", rng.Int(0, 299)));
@@ -315,6 +347,8 @@ TEST(KernelDifferential, ArrivalsOfManyJobsMatchTheReference) {
       EXPECT_TRUE(ref.CompleteTransition(p));
     }
     ExpectSame(k, ref, fmt::format("step {}", step));
+    tracked.Update(k);
+    tracked.ExpectMatches(ref, fmt::format("step {}", step));
   }
 }
 

@@ -9,55 +9,45 @@
 #include <cstdlib>
 
 namespace robosched::engine {
-namespace {
 
-void Demand(bool ok, const char* what) {
+void Coordinator::Demand(bool ok, const char* what) {
   if (!ok) {
     fmt::print(stderr, "robosched: broken invariant: {}\n", what);
     std::abort();
   }
 }
 
-}  // namespace
-
 Coordinator::Coordinator(const CoordinatorParts& parts)
-    : sc_(parts.scenario),
-      policy_(parts.policy),
-      motion_(parts.motion),
-      kernel_(parts.kernel),
-      world_(parts.world),
-      physics_(parts.physics),
-      planner_(parts.planner),
-      loop_(parts.loop),
-      robot_(parts.robot),
-      obs_(parts.observer),
+    : CoordinatorParts(parts),
       trajectories_(parts.robot.wants_trajectories()),
-      tracing_(parts.observer.wants_trace()) {}
+      tracing_(parts.observer.wants_trace()),
+      rank_(parts.policy.rank_key()) {}
 
 void Coordinator::Run(RunResult& result) {
-  for (std::size_t i = 0; i < sc_.objects.size(); ++i) {
-    loop_.Schedule(SimTime::Seconds(sc_.objects[i].arrival_s), Timer{Timer::Kind::kArrival, i, 0});
+  for (std::size_t i = 0; i < scenario.objects.size(); ++i) {
+    loop.Schedule(SimTime::Seconds(scenario.objects[i].arrival_s),
+                  Timer{Timer::Kind::kArrival, i, 0});
   }
-  if (loop_.Run(*this) == LoopEnd::kTimeLimit) outcome_ = RunOutcome::kTimeLimit;
+  if (loop.Run(*this) == LoopEnd::kTimeLimit) outcome_ = RunOutcome::kTimeLimit;
   Finish(result);
 }
 
-void Coordinator::Trace(ProcessId p, const char* event, std::string detail) {
+void Coordinator::Trace(ProcessId p, const char* event, std::string_view detail) {
   if (!tracing_) return;
   TraceEvent e;
   e.time = trace_at_ ? *trace_at_ : now();
   if (p != kNoProcess) {
-    e.process = kernel_.process(p).name;
-    e.behavior = kernel_.behavior_of(p).name();
+    e.process = kernel.process(p).name;
+    e.behavior = kernel.behavior_of(p).name();
   }
   e.event = event;
-  e.detail = std::move(detail);
-  obs_.OnTrace(e);
+  e.detail = std::string(detail);
+  observer.OnTrace(e);
 }
 
 void Coordinator::SetStatus(ProcessId p, ProcessStatus s) {
   ProcessContext& c = Ctx(p);
-  obs_.OnStatusSpent(p, c.last_status, now() - c.since);
+  observer.OnStatusSpent(p, c.last_status, now() - c.since);
   c.since = now();
   if (s != c.last_status && s != ProcessStatus::kActive && s != ProcessStatus::kTerminated) {
     Trace(p, s == ProcessStatus::kReady ? "ready" : "blocked");
@@ -65,14 +55,80 @@ void Coordinator::SetStatus(ProcessId p, ProcessStatus s) {
   if (s == ProcessStatus::kReady && c.last_status != ProcessStatus::kReady && !c.restamped)
     Stamp(p);
   c.last_status = s;
-  if (s != ProcessStatus::kTerminated) kernel_.SetStatus(p, s);
+  if (s == ProcessStatus::kReady) {
+    if (c.queue_token == 0) Enqueue(p);
+  } else if (c.queue_token != 0) {
+    Dequeue(p);
+  }
+  if (s != ProcessStatus::kTerminated) kernel.SetStatus(p, s);
+}
+
+// ---- the ready queue ------------------------------------------------------------------------
+std::int64_t Coordinator::RankValue(ProcessId p) {
+  switch (rank_) {
+    case RankKey::kPriority:
+      return kernel.behaviors()[kernel.process(p).behavior].priority;
+    case RankKey::kRemaining:
+      // A process waits with its action stopped: its remaining time is fixed until it runs.
+      return RemainingNominal(kernel, p, Ctx(p), 0);
+    case RankKey::kStamp:
+    case RankKey::kAll:
+      break;
+  }
+  return 0;
+}
+
+void Coordinator::Enqueue(ProcessId p) {
+  ProcessContext& c = Ctx(p);
+  c.queue_token = next_token_++;
+  queue_.push_back({RankValue(p), c.stamp, p, c.queue_token});
+  std::push_heap(queue_.begin(), queue_.end(), Later);
+  ++queued_;
+}
+
+void Coordinator::Dequeue(ProcessId p) {
+  Ctx(p).queue_token = 0;
+  --queued_;
+  if (queue_.size() > 2 * queued_ + 64) {  // mostly entries that left: rebuild
+    std::erase_if(queue_, [&](const Queued& q) { return !Current(q); });
+    std::make_heap(queue_.begin(), queue_.end(), Later);
+  }
+}
+
+ProcessId Coordinator::BestQueued() {
+  ProcessId best = kNoProcess;
+  skipped_.clear();
+  while (!queue_.empty()) {
+    const Queued top = queue_.front();
+    const bool current = Current(top);
+    if (current && !world.Buried(top.id)) {
+      best = top.id;
+      break;
+    }
+    std::pop_heap(queue_.begin(), queue_.end(), Later);
+    queue_.pop_back();
+    if (current) skipped_.push_back(top);  // buried: it stays queued
+  }
+  for (const Queued& q : skipped_) {
+    queue_.push_back(q);
+    std::push_heap(queue_.begin(), queue_.end(), Later);
+  }
+  return best;
+}
+
+void Coordinator::AllQueued(std::vector<ProcessId>& out) const {
+  out.clear();
+  for (const Queued& q : queue_) {
+    if (Current(q) && !world.Buried(q.id)) out.push_back(q.id);
+  }
+  std::sort(out.begin(), out.end());
 }
 
 // ---- the phases of one instant --------------------------------------------------------------
 void Coordinator::OnArrival(std::size_t object) {
-  const ScenarioObject& o = sc_.objects[object];
-  const ResourceIndex r = kernel_.AddResource(o.resource);
-  world_.SetPlace(r, Place::kScene);
+  const ScenarioObject& o = scenario.objects[object];
+  const ResourceIndex r = kernel.AddResource(o.resource);
+  world.SetPlace(r, Place::kScene);
   Trace(kNoProcess, "arrival", o.resource.id);
 }
 
@@ -90,24 +146,27 @@ bool Coordinator::Decide() {
   // suspension in Dispatch did not stamp it again.
   if (restamped_ != kNoProcess) Ctx(restamped_).restamped = false;
   restamped_ = kNoProcess;
-  obs_.OnInstantEnd(active_, mode_ == Mode::kRunning);
+  observer.OnInstantEnd(active_, mode_ == Mode::kRunning);
   return true;
 }
 
 // ---- dispatch -------------------------------------------------------------------------------
 void Coordinator::Spawn() {
-  for (ProcessId p : kernel_.SpawnProcesses()) {
+  for (ProcessId p : kernel.SpawnProcesses()) {
     ctx_.emplace_back();
     ProcessContext& c = Ctx(p);
     c.since = now();
-    obs_.OnCreated(p, kernel_.process(p).name, kernel_.behavior_of(p).name(), now());
-    for (const auto& [ref, r] : kernel_.process(p).bindings)
-      c.frame_poses[ref] = kernel_.resources()[r].pose;
-    c.nominal = NominalDurations(kernel_, p, c, motion_, sc_.limits, sc_.home);
+    observer.OnCreated(p, kernel.process(p).name, kernel.behavior_of(p).name(), now());
+    for (const auto& [ref, r] : kernel.process(p).bindings)
+      c.frame_poses[ref] = kernel.resources()[r].pose;
+    c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
     Stamp(p);
-    std::vector<std::string> objs;
-    for (const auto& [ref, r] : kernel_.process(p).bindings) objs.push_back(ref + "=" + Id(r));
-    Trace(p, "created", fmt::format("{}", fmt::join(objs, " ")));
+    Enqueue(p);  // ready, until its status is evaluated
+    if (tracing_) {
+      std::vector<std::string> objs;
+      for (const auto& [ref, r] : kernel.process(p).bindings) objs.push_back(ref + "=" + Id(r));
+      Trace(p, "created", fmt::format("{}", fmt::join(objs, " ")));
+    }
   }
 }
 
@@ -121,47 +180,63 @@ void Coordinator::Restamp() {
 Candidate Coordinator::MakeCandidate(ProcessId p) {
   Candidate c;
   c.id = p;
-  c.priority = kernel_.behaviors()[kernel_.process(p).behavior].priority;
+  c.priority = kernel.behaviors()[kernel.process(p).behavior].priority;
   const std::int64_t running =
       p == active_ && mode_ == Mode::kRunning ? (now() - action_start_).ns() : 0;
-  c.remaining_ns = RemainingNominal(kernel_, p, Ctx(p), running);
+  c.remaining_ns = RemainingNominal(kernel, p, Ctx(p), running);
   c.queue_stamp = Ctx(p).stamp;
   return c;
 }
 
 void Coordinator::Dispatch() {
-  const bool after = sc_.rr_arrival_order == RrArrivalOrder::kAfterPreempted;
+  const bool after = scenario.rr_arrival_order == RrArrivalOrder::kAfterPreempted;
   if (slice_expired_ && after) Restamp();
   Spawn();
   if (slice_expired_ && !after) Restamp();
   if (mode_ == Mode::kSwitching) return;
 
-  // Refresh the lists of the processes that are not active (the live ones only: the cost of
-  // an instant follows the processes alive, not all that ever were).
-  std::vector<Candidate> cands;
-  for (const ProcessId id : kernel_.live()) {
-    const Process& proc = kernel_.process(id);
-    if (proc.id == active_) continue;
-    const ProcessStatus s = kernel_.EvaluateStatus(proc.id);
-    if (s != Ctx(proc.id).last_status) SetStatus(proc.id, s);
-    if (s != ProcessStatus::kReady) continue;
-    if (world_.Buried(proc.id)) {
-      // Its deployed object has others on top: not dispatchable until it is on top again.
-      if (!Ctx(proc.id).buried_noted) Trace(proc.id, "buried", world_.DescribeBuried(proc.id));
-      Ctx(proc.id).buried_noted = true;
+  // Refresh the lists of the processes that are not active: those whose status may have
+  // changed (the kernel reports them) and those with a deposit (buried or not), in id order as
+  // a scan of every live process would meet them; for the others nothing changed. So the cost
+  // of an instant follows what happened in it, not the processes alive.
+  visit_.swap(pending_);
+  pending_.clear();
+  kernel.TakeStatusChanges(visit_);
+  visit_.insert(visit_.end(), world.depositors().begin(), world.depositors().end());
+  std::sort(visit_.begin(), visit_.end());
+  visit_.erase(std::unique(visit_.begin(), visit_.end()), visit_.end());
+  for (const ProcessId id : visit_) {
+    if (kernel.process(id).status == ProcessStatus::kTerminated) continue;
+    if (id == active_) {
+      pending_.push_back(id);  // evaluated once it is no longer active
       continue;
     }
-    cands.push_back(MakeCandidate(proc.id));
+    const ProcessStatus s = kernel.EvaluateStatus(id);
+    if (s != Ctx(id).last_status) SetStatus(id, s);
+    if (s == ProcessStatus::kReady && world.Buried(id)) {
+      // Its deployed object has others on top: not dispatchable until it is on top again.
+      if (!Ctx(id).buried_noted && tracing_) Trace(id, "buried", world.DescribeBuried(id));
+      Ctx(id).buried_noted = true;
+    }
+  }
+  // The runnable processes the policy needs to see: with a rank key, the best of the ready
+  // queue (it cannot choose another of them); else all of it. Then the active process.
+  cands_.clear();
+  if (rank_ == RankKey::kAll) {
+    AllQueued(scratch_);
+    for (const ProcessId id : scratch_) cands_.push_back(MakeCandidate(id));
+  } else if (const ProcessId best = BestQueued(); best != kNoProcess) {
+    cands_.push_back(MakeCandidate(best));
   }
   bool active_can_continue = false;
   if (active_ != kNoProcess) {
-    active_can_continue = mode_ == Mode::kRunning || kernel_.Next(active_).check.can_run;
-    if (active_can_continue) cands.push_back(MakeCandidate(active_));
+    active_can_continue = mode_ == Mode::kRunning || kernel.CanRun(active_);
+    if (active_can_continue) cands_.push_back(MakeCandidate(active_));
   }
-  std::sort(cands.begin(), cands.end(),
+  std::sort(cands_.begin(), cands_.end(),
             [](const Candidate& a, const Candidate& b) { return a.id < b.id; });
-  SchedulingInput in{cands, active_can_continue ? active_ : kNoProcess, slice_expired_};
-  ProcessId chosen = policy_.Select(in);
+  SchedulingInput in{cands_, active_can_continue ? active_ : kNoProcess, slice_expired_};
+  ProcessId chosen = policy.Select(in);
   const bool expired = slice_expired_;
   slice_expired_ = false;
 
@@ -186,12 +261,13 @@ void Coordinator::Dispatch() {
       ApplyTools(active_, Ctx(active_).progress + (now() - action_start_).ns());
     }
   }
-  const auto& held = world_.held();
-  if (chosen != kNoProcess && held && world_.held_by() != chosen && !world_.FreeSlot(chosen)) {
+  const auto& held = world.held();
+  if (chosen != kNoProcess && held && world.held_by() != chosen && !world.FreeSlot(chosen)) {
     // Nowhere to set the held object down: only its holder may use the robot.
-    const ProcessId holder = world_.held_by();
-    const bool holder_runnable =
-        std::any_of(cands.begin(), cands.end(), [&](const Candidate& c) { return c.id == holder; });
+    const ProcessId holder = world.held_by();
+    const bool holder_runnable = holder == active_
+                                     ? active_can_continue
+                                     : Ctx(holder).queue_token != 0 && !world.Buried(holder);
     if (holder_runnable && holder == active_) {
       Trace(active_, "no_deploy_slot", "preemption refused");
       if (halted) {
@@ -204,7 +280,8 @@ void Coordinator::Dispatch() {
     if (!holder_runnable) {
       // The holder waits and the object blocks the gripper: nobody can run until the holder can.
       if (active_ != kNoProcess) {
-        Trace(holder, "no_deploy_slot", fmt::format("{} stays in the gripper", Id(*held)));
+        if (tracing_)
+          Trace(holder, "no_deploy_slot", fmt::format("{} stays in the gripper", Id(*held)));
         Suspend(active_, active_can_continue);
       }
       return;
@@ -218,8 +295,8 @@ void Coordinator::Dispatch() {
 
 void Coordinator::NewSlice() {
   slice_running_ = true;
-  loop_.Schedule(now() + SimTime::Nanoseconds(*policy_.quantum_ns()),
-                 Timer{Timer::Kind::kSliceExpiry, 0, ++slice_gen_});
+  loop.Schedule(now() + SimTime::Nanoseconds(*policy.quantum_ns()),
+                Timer{Timer::Kind::kSliceExpiry, 0, ++slice_gen_});
 }
 
 void Coordinator::EndSlice() {
@@ -231,117 +308,144 @@ void Coordinator::Suspend(ProcessId p, bool could_continue) {
   ProcessContext& c = Ctx(p);
   if (mode_ == Mode::kRunning) HaltRunning(p);
   if (could_continue) {
-    obs_.OnPreempted(p);
-    Trace(p, "preempted",
-          fmt::format("at {} s of the action", FormatSeconds(SimTime::Nanoseconds(c.progress))));
+    observer.OnPreempted(p);
+    if (tracing_) {
+      Trace(p, "preempted",
+            fmt::format("at {} s of the action", FormatSeconds(SimTime::Nanoseconds(c.progress))));
+    }
   }
-  c.saved_pose = world_.tcp();
-  kernel_.WithdrawPreemptive(p);
+  c.saved_pose = world.tcp();
+  kernel.WithdrawPreemptive(p);
   EndSlice();
   active_ = kNoProcess;
   // An unstable release of the interrupted action is acted on at suspension.
   if (!c.unstable.empty() && HandleUnstable(p)) return;
-  SetStatus(p, kernel_.EvaluateStatus(p));
+  SetStatus(p, kernel.EvaluateStatus(p));
 }
 
 void Coordinator::PreparePath(ProcessId p) {
   ProcessContext& c = Ctx(p);
-  if (kernel_.process(p).current_transition && c.path) {
+  if (kernel.process(p).current_transition && c.path) {
     // Interrupted: resume it, re-acquiring the preemptive resources withdrawn at suspension.
-    kernel_.BeginTransition(p);
+    kernel.BeginTransition(p);
     return;
   }
-  const std::size_t t = kernel_.BeginTransition(p);
-  const auto& tr = kernel_.behavior_of(p).transitions()[t];
-  auto resolve = [&](const std::string& ref) { return RefPose(kernel_, p, c, ref); };
-  c.path = BuildTimedPath(tr, resolve, &kernel_.process(p).bindings, motion_, sc_.limits);
+  const std::size_t t = kernel.BeginTransition(p);
+  const auto& tr = kernel.behavior_of(p).transitions()[t];
+  auto resolve = [&](const std::string& ref) { return RefPose(kernel, p, c, ref); };
+  c.path = BuildTimedPath(tr, resolve, &kernel.process(p).bindings, motion, scenario.limits);
   c.progress = 0;
   c.next_tool = 0;
 }
 
 // ---- context switches -----------------------------------------------------------------------
 DeployTarget Coordinator::ChooseDeposit(ProcessId q) const {
-  const auto slot = world_.FreeSlot(q);
+  const auto slot = world.FreeSlot(q);
   Demand(slot.has_value(), "no free deploy slot");
-  return physics_.ChooseSlot(*world_.held(), *slot, q);
+  return physics.ChooseSlot(*world.held(), *slot, q);
 }
 
 void Coordinator::ApplyDeposit(const DeployTarget& target, const SwitchPlan& plan) {
-  const ProcessId owner = world_.held_by();
-  const ResourceIndex obj = *world_.held();
-  obs_.OnMove(plan.moves.front(), now());
-  kernel_.SetResourcePose(
+  const ProcessId owner = world.held_by();
+  const ResourceIndex obj = *world.held();
+  observer.OnMove(plan.moves.front(), now());
+  kernel.SetResourcePose(
       obj, Settle(owner, obj, target.pose, target.settled, true, now() + plan.deploy));
-  world_.DepositHeld(target.slot);
+  world.DepositHeld(target.slot);
   Ctx(owner).buried_noted = false;
-  const std::size_t level = world_.stack(target.slot).size();
+  if (!tracing_) return;
+  const std::size_t level = world.stack(target.slot).size();
   Trace(owner, "deploy",
-        fmt::format("{} -> {}[{}]{} ({} s)", Id(obj), sc_.deploy_areas[target.slot.first].id,
+        fmt::format("{} -> {}[{}]{} ({} s)", Id(obj), scenario.deploy_areas[target.slot.first].id,
                     target.slot.second, level > 1 ? fmt::format(" level {}", level - 1) : "",
                     FormatSeconds(plan.deploy)));
+}
+
+void Coordinator::NoteGraspBack(ResourceIndex obj, const std::string& for_process,
+                                Notes& notes) const {
+  if (!trajectories_) return;
+  notes.emplace_back(obj, fmt::format("{}: in the scene where it came to rest (its grasp again "
+                                      "for {} was not done)",
+                                      Id(obj), for_process));
+}
+
+void Coordinator::ApplyGraspBack(ProcessId p, const std::pair<ResourceIndex, Pose>& back,
+                                 const SwitchPlan& plan) {
+  ApplyRegrasp(p, back.first, back.second, plan);
+  if (tracing_) {
+    Trace(p, "regrasp",
+          fmt::format("{} where it came to rest ({} s)", Id(back.first),
+                      FormatSeconds(plan.regrasp)));
+  }
+}
+
+void Coordinator::BeginPlan(const SwitchPlan& plan, std::string label, Notes notes) {
+  mode_ = Mode::kSwitching;
+  RobotCommand cmd = NewCommand(plan.total());
+  if (trajectories_) {
+    cmd.label = std::move(label);
+    cmd.samples = plan.samples;
+    cmd.gripper = plan.steps;
+  }
+  BeginCommand(std::move(cmd), std::move(notes));
 }
 
 void Coordinator::ApplyRegrasp(ProcessId p, ResourceIndex obj, const Pose& offset,
                                const SwitchPlan& plan) {
   for (const auto& m : plan.moves) {
-    if (m.kind == MotionKind::kRegrasp) obs_.OnMove(m, now());
+    if (m.kind == MotionKind::kRegrasp) observer.OnMove(m, now());
   }
-  world_.Grasp(obj, p, offset);
+  world.Grasp(obj, p, offset);
 }
 
 void Coordinator::SwitchTo(ProcessId q) {
   ContextSwitch sw;
   sw.time = now();
-  sw.from = last_dispatched_ == kNoProcess ? "" : kernel_.process(last_dispatched_).name;
-  sw.to = kernel_.process(q).name;
+  sw.from = last_dispatched_ == kNoProcess ? "" : kernel.process(last_dispatched_).name;
+  sw.to = kernel.process(q).name;
   ProcessContext& c = Ctx(q);
   // What the switch must do: the deposit, the regrasp, the pose to restore.
   SwitchRequest req;
-  req.tcp = world_.tcp();
+  req.tcp = world.tcp();
   req.process = q;
   Notes notes;
   std::optional<DeployTarget> deposit;
-  if (world_.held() && world_.held_by() != q) {
+  if (world.held() && world.held_by() != q) {
     deposit = ChooseDeposit(q);
-    const ResourceIndex obj = *world_.held();
-    const auto& stack = world_.stack(deposit->slot);
+    const ResourceIndex obj = *world.held();
+    const auto& stack = world.stack(deposit->slot);
     std::vector<std::string> contacts;  // stacked: the object is set down on the one below
     if (!stack.empty()) contacts.push_back(Id(stack.back()));
-    req.deposit = SwitchRequest::Deposit{world_.held_by(), Id(obj), deposit->pose,
-                                         world_.grasp_offset(), contacts};
+    req.deposit = SwitchRequest::Deposit{world.held_by(), Id(obj), deposit->pose,
+                                         world.grasp_offset(), contacts};
     if (trajectories_) {
       notes.emplace_back(
           obj, fmt::format("{}: in the gripper (held for {}; its deposit in "
                            "{}[{}] was not done)",
-                           Id(obj), kernel_.process(world_.held_by()).name,
-                           sc_.deploy_areas[deposit->slot.first].id, deposit->slot.second));
+                           Id(obj), kernel.process(world.held_by()).name,
+                           scenario.deploy_areas[deposit->slot.first].id, deposit->slot.second));
     }
   }
-  const Deposit* own = world_.deposit(q);
+  const Deposit* own = world.deposit(q);
   const bool from_slot = own != nullptr;  // (the pointer does not outlive the deposit below)
   std::optional<std::pair<ResourceIndex, Pose>> regrasp;
   if (from_slot) {
-    Demand(!world_.Buried(q), "regrasp of a buried object");
+    Demand(!world.Buried(q), "regrasp of a buried object");
     regrasp = std::make_pair(own->object, own->offset);
     if (trajectories_) {
       notes.emplace_back(
           own->object,
           fmt::format("{}: in deploy slot {}[{}] (its regrasp for {} was not done)",
-                      Id(own->object), sc_.deploy_areas[own->area].id, own->slot, sw.to));
+                      Id(own->object), scenario.deploy_areas[own->area].id, own->slot, sw.to));
     }
   } else if (c.grasp_back) {
     // Rolled back while suspended: grasp the object again where it came to rest.
     regrasp = c.grasp_back;
-    if (trajectories_) {
-      notes.emplace_back(c.grasp_back->first,
-                         fmt::format("{}: in the scene where it came to rest (its grasp again "
-                                     "for {} was not done)",
-                                     Id(c.grasp_back->first), sw.to));
-    }
+    NoteGraspBack(c.grasp_back->first, sw.to, notes);
   }
   if (regrasp) {
     req.regrasp = SwitchRequest::Regrasp{q, Id(regrasp->first),
-                                         kernel_.resources()[regrasp->first].pose, regrasp->second};
+                                         kernel.resources()[regrasp->first].pose, regrasp->second};
   }
   PreparePath(q);
   if (c.saved_pose) {
@@ -349,7 +453,7 @@ void Coordinator::SwitchTo(ProcessId q) {
   } else if (!c.path->abstract) {
     req.target = c.path->poses.front();
   }
-  const SwitchPlan plan = planner_.Plan(req);
+  const SwitchPlan plan = planner.Plan(req);
   sw.deploy = plan.deploy;
   sw.regrasp = plan.regrasp;
   sw.restore = plan.restore;
@@ -358,43 +462,40 @@ void Coordinator::SwitchTo(ProcessId q) {
   if (deposit) ApplyDeposit(*deposit, plan);
   SetStatus(q, ProcessStatus::kActive);
   active_ = q;
-  obs_.OnActivated(q, now());
+  observer.OnActivated(q, now());
   Trace(q, "active");
   if (from_slot) {
-    const Deposit d = world_.TakeDeposit(q);
+    const Deposit d = world.TakeDeposit(q);
     ApplyRegrasp(q, d.object, d.offset, plan);
-    const std::size_t below = world_.stack({d.area, d.slot}).size();
-    Trace(
-        q, "regrasp",
-        fmt::format("{} from {}[{}]{} ({} s)", Id(d.object), sc_.deploy_areas[d.area].id, d.slot,
-                    below == 0 ? "" : fmt::format(" level {}", below), FormatSeconds(sw.regrasp)));
+    if (tracing_) {
+      const std::size_t below = world.stack({d.area, d.slot}).size();
+      Trace(q, "regrasp",
+            fmt::format("{} from {}[{}]{} ({} s)", Id(d.object), scenario.deploy_areas[d.area].id,
+                        d.slot, below == 0 ? "" : fmt::format(" level {}", below),
+                        FormatSeconds(sw.regrasp)));
+    }
   } else if (regrasp) {
     c.grasp_back.reset();
-    ApplyRegrasp(q, regrasp->first, regrasp->second, plan);
-    Trace(q, "regrasp",
-          fmt::format("{} where it came to rest ({} s)", Id(regrasp->first),
-                      FormatSeconds(sw.regrasp)));
+    ApplyGraspBack(q, *regrasp, plan);
   }
-  if (plan.restore > SimTime::Zero()) obs_.OnMove(plan.moves.back(), now());
-  world_.set_tcp(plan.end);
-  if (sw.restore > SimTime::Zero())
+  if (plan.restore > SimTime::Zero()) observer.OnMove(plan.moves.back(), now());
+  world.set_tcp(plan.end);
+  if (sw.restore > SimTime::Zero() && tracing_)
     Trace(q, "restore", fmt::format("{} s", FormatSeconds(sw.restore)));
   c.saved_pose.reset();
   const SimTime total = plan.total();
   const bool counted = last_dispatched_ != kNoProcess && last_dispatched_ != q;
-  if (counted) Trace(q, "switch", fmt::format("from {} ({} s)", sw.from, FormatSeconds(total)));
-  obs_.OnSwitch(sw, total, counted);
+  if (counted && tracing_)
+    Trace(q, "switch", fmt::format("from {} ({} s)", sw.from, FormatSeconds(total)));
+  observer.OnSwitch(sw, total, counted);
   last_dispatched_ = q;
   EndSlice();
   if (total > SimTime::Zero()) {
-    mode_ = Mode::kSwitching;
-    RobotCommand cmd = NewCommand(total);
-    if (trajectories_) {
-      cmd.label = fmt::format("switch {} -> {}", sw.from.empty() ? "(none)" : sw.from, sw.to);
-      cmd.samples = plan.samples;
-      cmd.gripper = plan.steps;
-    }
-    BeginCommand(std::move(cmd), std::move(notes));
+    BeginPlan(plan,
+              trajectories_
+                  ? fmt::format("switch {} -> {}", sw.from.empty() ? "(none)" : sw.from, sw.to)
+                  : std::string(),
+              std::move(notes));
   } else {
     StartAction();
   }
@@ -403,7 +504,7 @@ void Coordinator::SwitchTo(ProcessId q) {
 void Coordinator::BeginNext(ProcessId p) {
   ProcessContext& c = Ctx(p);
   SwitchRequest req;
-  req.tcp = world_.tcp();
+  req.tcp = world.tcp();
   req.process = p;
   req.last_kind = MotionKind::kConnect;
   Notes notes;
@@ -412,36 +513,22 @@ void Coordinator::BeginNext(ProcessId p) {
     // A rolled-back transition: first grasp the object again where it came to rest.
     const auto [obj, offset] = *grasp_back;
     c.grasp_back.reset();
-    if (trajectories_) {
-      notes.emplace_back(obj, fmt::format("{}: in the scene where it came to rest (its "
-                                          "grasp again for {} was not done)",
-                                          Id(obj), kernel_.process(p).name));
-    }
-    req.regrasp = SwitchRequest::Regrasp{p, Id(obj), kernel_.resources()[obj].pose, offset};
+    NoteGraspBack(obj, kernel.process(p).name, notes);
+    req.regrasp = SwitchRequest::Regrasp{p, Id(obj), kernel.resources()[obj].pose, offset};
   }
   PreparePath(p);
   if (!c.path->abstract) req.target = c.path->poses.front();
-  const SwitchPlan plan = planner_.Plan(req);
-  if (grasp_back) {
-    ApplyRegrasp(p, grasp_back->first, grasp_back->second, plan);
-    Trace(p, "regrasp",
-          fmt::format("{} where it came to rest ({} s)", Id(grasp_back->first),
-                      FormatSeconds(plan.regrasp)));
-  }
-  if (plan.restore > SimTime::Zero()) obs_.OnMove(plan.moves.back(), now());
-  world_.set_tcp(plan.end);
+  const SwitchPlan plan = planner.Plan(req);
+  if (grasp_back) ApplyGraspBack(p, *grasp_back, plan);
+  if (plan.restore > SimTime::Zero()) observer.OnMove(plan.moves.back(), now());
+  world.set_tcp(plan.end);
   const SimTime total = plan.total();
   if (total > SimTime::Zero()) {
     // A gap between consecutive segments (and a grasp after a rollback) is task motion.
-    obs_.OnTaskMotion(total);
-    mode_ = Mode::kSwitching;
-    RobotCommand cmd = NewCommand(total);
-    if (trajectories_) {
-      cmd.label = fmt::format("connect {}", kernel_.process(p).name);
-      cmd.samples = plan.samples;
-      cmd.gripper = plan.steps;
-    }
-    BeginCommand(std::move(cmd), std::move(notes));
+    observer.OnTaskMotion(total);
+    BeginPlan(plan,
+              trajectories_ ? fmt::format("connect {}", kernel.process(p).name) : std::string(),
+              std::move(notes));
     return;
   }
   StartAction();
@@ -449,11 +536,11 @@ void Coordinator::BeginNext(ProcessId p) {
 
 // ---- the end --------------------------------------------------------------------------------
 void Coordinator::Finish(RunResult& result) {
-  obs_.OnRunEnd();
+  observer.OnRunEnd();
   result.end_time = now();
-  result.events = loop_.events();
+  result.events = loop.events();
   bool all_done = true;
-  for (const auto& proc : kernel_.processes()) {
+  for (const auto& proc : kernel.processes()) {
     if (proc.status == ProcessStatus::kTerminated) continue;
     all_done = false;
     SetStatus(proc.id, Ctx(proc.id).last_status);  // close the open interval
@@ -464,17 +551,17 @@ void Coordinator::Finish(RunResult& result) {
         outcome_ == RunOutcome::kStuck
             ? fmt::format("stuck at {} s: no process can ever run again", FormatSeconds(now()))
             : fmt::format("time limit reached at {} s", FormatSeconds(now())));
-    for (const auto& proc : kernel_.processes()) {
+    for (const auto& proc : kernel.processes()) {
       if (proc.status == ProcessStatus::kTerminated) continue;
-      if (world_.Buried(proc.id)) {
-        report_.push_back(world_.DescribeBuried(proc.id) + ": it cannot be regrasped first");
+      if (world.Buried(proc.id)) {
+        report_.push_back(world.DescribeBuried(proc.id) + ": it cannot be regrasped first");
         continue;
       }
-      for (auto& line : kernel_.DescribeWait(proc.id)) report_.push_back(line);
+      for (auto& line : kernel.DescribeWait(proc.id)) report_.push_back(line);
     }
-    if (world_.held() && !world_.FreeSlot()) {
+    if (world.held() && !world.FreeSlot()) {
       report_.push_back(fmt::format("the gripper holds {} for {} and no deploy slot is free",
-                                    Id(*world_.held()), kernel_.process(world_.held_by()).name));
+                                    Id(*world.held()), kernel.process(world.held_by()).name));
     }
     for (const auto& line : report_) Trace(kNoProcess, "stuck", line);
   }

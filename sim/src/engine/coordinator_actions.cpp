@@ -10,16 +10,6 @@
 #include "robosched/sim/engine/coordinator.hpp"
 
 namespace robosched::engine {
-namespace {
-
-void Demand(bool ok, const char* what) {
-  if (!ok) {
-    fmt::print(stderr, "robosched: broken invariant: {}\n", what);
-    std::abort();
-  }
-}
-
-}  // namespace
 
 RobotCommand Coordinator::NewCommand(SimTime duration) {
   RobotCommand cmd;
@@ -31,7 +21,7 @@ RobotCommand Coordinator::NewCommand(SimTime duration) {
 void Coordinator::BeginCommand(RobotCommand cmd, Notes notes) {
   robot_cmd_ = cmd.id;
   switch_notes_ = std::move(notes);
-  robot_.Begin(cmd, now());
+  robot.Begin(cmd, now());
 }
 
 // ---- task actions ---------------------------------------------------------------------------
@@ -44,64 +34,65 @@ void Coordinator::StartAction() {
   run_from_ = c.progress;
   if (c.progress == 0) {
     c.held_at_start.reset();
-    if (world_.Holds(active_))
-      c.held_at_start = std::make_pair(*world_.held(), world_.grasp_offset());
+    if (world.Holds(active_)) c.held_at_start = std::make_pair(*world.held(), world.grasp_offset());
   }
-  obs_.OnTaskBegin(active_, c.progress, action_start_);
-  const std::size_t transition = *kernel_.process(active_).current_transition;
-  Trace(active_, c.progress > 0 ? "resume" : "transition_start",
-        fmt::format("transition {} at {} s of {} s", transition,
-                    FormatSeconds(SimTime::Nanoseconds(c.progress)),
-                    FormatSeconds(SimTime::Nanoseconds(c.path->duration))));
+  observer.OnTaskBegin(active_, c.progress, action_start_);
+  const std::size_t transition = *kernel.process(active_).current_transition;
+  if (tracing_) {
+    Trace(active_, c.progress > 0 ? "resume" : "transition_start",
+          fmt::format("transition {} at {} s of {} s", transition,
+                      FormatSeconds(SimTime::Nanoseconds(c.progress)),
+                      FormatSeconds(SimTime::Nanoseconds(c.path->duration))));
+  }
   cmd_first_tool_ = c.next_tool;
   RobotCommand cmd = NewCommand(SimTime::Nanoseconds(c.path->duration - c.progress));
   if (trajectories_) {
-    cmd.label = fmt::format("task {} transition {}", kernel_.process(active_).name, transition);
+    cmd.label = fmt::format("task {} transition {}", kernel.process(active_).name, transition);
     std::optional<ResourceIndex> holding;
-    if (world_.Holds(active_)) holding = world_.held();
-    FillTaskCommand(cmd, *c.path, c.progress, c.next_tool, world_.tcp(), holding,
-                    kernel_.resources());
+    if (world.Holds(active_)) holding = world.held();
+    FillTaskCommand(cmd, *c.path, c.progress, c.next_tool, world.tcp(), holding,
+                    kernel.resources());
   }
   BeginCommand(std::move(cmd));
-  if (policy_.quantum_ns() && !slice_running_) NewSlice();
+  if (policy.quantum_ns() && !slice_running_) NewSlice();
 }
 
 void Coordinator::FinishAction() {
   const ProcessId p = active_;
   ProcessContext& c = Ctx(p);
   ApplyTools(p, c.path->duration);
-  obs_.OnTaskEnd(p, *c.path, c.path->duration, world_.tcp());
-  if (!c.path->abstract) world_.set_tcp(c.path->poses.back());
-  obs_.OnTaskMotion(now() - action_start_);
+  observer.OnTaskEnd(p, *c.path, c.path->duration, world.tcp());
+  if (!c.path->abstract) world.set_tcp(c.path->poses.back());
+  observer.OnTaskMotion(now() - action_start_);
   c.ClearAction();
   mode_ = Mode::kIdle;
-  const std::size_t t = *kernel_.process(p).current_transition;
+  const std::size_t t = *kernel.process(p).current_transition;
   // Unstable releases of this action are acted on now that it has ended.
   if (!c.unstable.empty()) {
-    if (HandleUnstable(p)) return;                       // failed
-    if (!kernel_.process(p).current_transition) return;  // rolled back: runs again
+    if (HandleUnstable(p)) return;                      // failed
+    if (!kernel.process(p).current_transition) return;  // rolled back: runs again
   }
   c.retries = 0;
-  if (kernel_.CompleteTransition(p)) {
+  if (kernel.CompleteTransition(p)) {
     SetStatus(p, ProcessStatus::kTerminated);
-    obs_.OnTerminated(p, now());
+    observer.OnTerminated(p, now());
     Trace(p, "terminated");
     active_ = kNoProcess;
     EndSlice();
-    if (world_.Holds(p)) {  // a behavior ended holding an object: it stays in the gripper
+    if (world.Holds(p)) {  // a behavior ended holding an object: it stays in the gripper
       Trace(p, "warning", "terminated holding an object");
     }
   } else {
-    Trace(p, "transition_done", fmt::format("transition {}", t));
+    if (tracing_) Trace(p, "transition_done", fmt::format("transition {}", t));
   }
 }
 
 void Coordinator::HaltRunning(ProcessId p) {
   ProcessContext& c = Ctx(p);
   // Stop at the next safe point; the robot says how far it got.
-  const TimedRobotEvent halted = robot_.Halt(now());
+  const TimedRobotEvent halted = robot.Halt(now());
   robot_cmd_ = 0;
-  loop_.AdvanceTo(halted.time);
+  loop.AdvanceTo(halted.time);
   c.progress = halted.event.kind == RobotEvent::Kind::kDone
                    ? c.path->duration
                    : std::min(c.path->duration, run_from_ + halted.event.progress_ns);
@@ -110,9 +101,9 @@ void Coordinator::HaltRunning(ProcessId p) {
   } else {
     ApplyTools(p, c.progress);
   }
-  obs_.OnTaskEnd(p, *c.path, c.progress, world_.tcp());
-  if (!c.path->abstract) world_.set_tcp(c.path->PoseAt(c.progress));
-  obs_.OnTaskMotion(now() - action_start_);
+  observer.OnTaskEnd(p, *c.path, c.progress, world.tcp());
+  if (!c.path->abstract) world.set_tcp(c.path->PoseAt(c.progress));
+  observer.OnTaskMotion(now() - action_start_);
   mode_ = Mode::kIdle;
 }
 
@@ -138,18 +129,18 @@ void Coordinator::ApplyTool(ProcessId p) {
   const SimTime when = action_start_ + SimTime::Nanoseconds(tool.at - run_from_);
   trace_at_ = when;
   if (tool.kind == ToolCommand::Kind::kClose) {
-    if (tool.object && !world_.held()) {
-      world_.Grasp(*tool.object, p, tcp.Inverse() * kernel_.resources()[*tool.object].pose);
+    if (tool.object && !world.held()) {
+      world.Grasp(*tool.object, p, tcp.Inverse() * kernel.resources()[*tool.object].pose);
       Trace(p, "grasp", Id(*tool.object));
-      obs_.OnTool(tool.at, true, Id(*tool.object));
+      observer.OnTool(tool.at, true, Id(*tool.object));
     }
-  } else if (world_.held()) {
-    const ResourceIndex obj = *world_.held();
-    obs_.OnTool(tool.at, false, Id(obj));
-    kernel_.SetResourcePose(obj,
-                            Settle(p, obj, tcp * world_.grasp_offset(), std::nullopt, false, when));
-    world_.SetPlace(obj, Place::kScene);
-    world_.Release();
+  } else if (world.held()) {
+    const ResourceIndex obj = *world.held();
+    observer.OnTool(tool.at, false, Id(obj));
+    kernel.SetResourcePose(obj,
+                           Settle(p, obj, tcp * world.grasp_offset(), std::nullopt, false, when));
+    world.SetPlace(obj, Place::kScene);
+    world.Release();
     Trace(p, "release", Id(obj));
   }
   trace_at_.reset();
@@ -197,50 +188,51 @@ void Coordinator::Fault(const RobotEvent& e) {
     if (e.fault == FaultKind::kGrasp && c.next_tool < c.path->tools.size() &&
         c.path->tools[c.next_tool].object) {
       const ResourceIndex obj = *c.path->tools[c.next_tool].object;
-      if (world_.place(obj) == Place::kScene) world_.SetPlace(obj, Place::kUnknown);
+      if (world.place(obj) == Place::kScene) world.SetPlace(obj, Place::kUnknown);
     }
     const std::int64_t at = std::min(c.path->duration, run_from_ + e.progress_ns);
     rep.push_back(
         fmt::format("{} suspended at {} s of transition {} ({} s long); the arm is stopped",
-                    kernel_.process(active_).name, FormatSeconds(SimTime::Nanoseconds(at)),
-                    *kernel_.process(active_).current_transition,
+                    kernel.process(active_).name, FormatSeconds(SimTime::Nanoseconds(at)),
+                    *kernel.process(active_).current_transition,
                     FormatSeconds(SimTime::Nanoseconds(c.path->duration))));
   } else if (active_ != kNoProcess) {
     rep.push_back(
         fmt::format("{}: robot moves before its next action were interrupted; the "
                     "arm is stopped",
-                    kernel_.process(active_).name));
+                    kernel.process(active_).name));
     for (std::size_t i = e.gripper_done; i < switch_notes_.size(); ++i)
       override_line[switch_notes_[i].first] = switch_notes_[i].second;
   }
-  const auto& res = kernel_.resources();
+  const auto& res = kernel.resources();
   for (ResourceIndex r = 0; r < res.size(); ++r) {
     if (res[r].preemptive) continue;
     if (auto it = override_line.find(r); it != override_line.end()) {
       rep.push_back(it->second);
       continue;
     }
-    rep.push_back(world_.Whereabouts(r));
+    rep.push_back(world.Whereabouts(r));
   }
   for (const auto& line : rep) Trace(kNoProcess, "fault", line);
 }
 
 void Coordinator::Perceive(const RobotEvent& e) {
-  const auto& res = kernel_.resources();
+  const auto& res = kernel.resources();
   for (ResourceIndex r = 0; r < res.size(); ++r) {
-    if (res[r].preemptive || res[r].id != e.object || world_.place(r) == Place::kAbsent) continue;
+    if (res[r].preemptive || res[r].id != e.object || world.place(r) == Place::kAbsent) continue;
     if (e.kind == RobotEvent::Kind::kObjectSeen &&
-        (world_.place(r) == Place::kScene || world_.place(r) == Place::kUnknown)) {
-      kernel_.SetResourcePose(r, e.pose);
-      world_.SetPlace(r, Place::kScene);
+        (world.place(r) == Place::kScene || world.place(r) == Place::kUnknown)) {
+      kernel.SetResourcePose(r, e.pose);
+      world.SetPlace(r, Place::kScene);
       Trace(kNoProcess, "seen", e.object);
-    } else if (e.kind == RobotEvent::Kind::kObjectGone && world_.place(r) == Place::kScene) {
-      world_.SetPlace(r, Place::kUnknown);
+    } else if (e.kind == RobotEvent::Kind::kObjectGone && world.place(r) == Place::kScene) {
+      world.SetPlace(r, Place::kUnknown);
       Trace(kNoProcess, "gone", e.object);
     }
     return;
   }
-  Trace(kNoProcess, "perception", fmt::format("{}: not an object of the scenario", e.object));
+  if (tracing_)
+    Trace(kNoProcess, "perception", fmt::format("{}: not an object of the scenario", e.object));
 }
 
 // ---- unstable placements --------------------------------------------------------------------
@@ -249,27 +241,27 @@ bool Coordinator::HandleUnstable(ProcessId p) {
   const auto unstable = std::move(c.unstable);
   c.unstable.clear();
   if (unstable.empty()) return false;
-  const PlacementPolicy& policy = kernel_.behavior_of(p).placement_policy();
-  if (policy.on_unstable == UnstablePlacementPolicy::kContinue) return false;
+  const PlacementPolicy& placement = kernel.behavior_of(p).placement_policy();
+  if (placement.on_unstable == UnstablePlacementPolicy::kContinue) return false;
   std::vector<std::string> what;
   std::vector<ResourceIndex> objects;
   for (const auto& [obj, reason] : unstable) {
     what.push_back(fmt::format("{}: {}", Id(obj), reason));
     objects.push_back(obj);
   }
-  const std::size_t t = *kernel_.process(p).current_transition;
+  const std::size_t t = *kernel.process(p).current_transition;
   std::string why =
       fmt::format("unstable placement in transition {}: {}", t, fmt::join(what, "; "));
-  if (policy.on_unstable == UnstablePlacementPolicy::kRetry) {
-    if (c.retries >= policy.max_retries) {
+  if (placement.on_unstable == UnstablePlacementPolicy::kRetry) {
+    if (c.retries >= placement.max_retries) {
       why += fmt::format(" (after {} {})", c.retries, c.retries == 1 ? "retry" : "retries");
     } else if (const std::string blocker = RollBack(p); !blocker.empty()) {
       why += " (" + blocker + ")";
     } else {
       ++c.retries;
-      obs_.OnRetry(p);
+      observer.OnRetry(p);
       Trace(p, "retry",
-            fmt::format("transition {} again ({} of {}): {}", t, c.retries, policy.max_retries,
+            fmt::format("transition {} again ({} of {}): {}", t, c.retries, placement.max_retries,
                         fmt::join(what, "; ")));
       return false;
     }
@@ -280,15 +272,15 @@ bool Coordinator::HandleUnstable(ProcessId p) {
 
 std::string Coordinator::RollBack(ProcessId p) {
   ProcessContext& c = Ctx(p);
-  const bool holds = world_.Holds(p);
-  if (holds && (!c.held_at_start || c.held_at_start->first != *world_.held()))
+  const bool holds = world.Holds(p);
+  if (holds && (!c.held_at_start || c.held_at_start->first != *world.held()))
     return "the gripper holds an object grasped after the release: no rollback";
-  kernel_.AbortTransition(p);
+  kernel.AbortTransition(p);
   c.ClearAction();
-  for (const auto& [ref, r] : kernel_.process(p).bindings) {
+  for (const auto& [ref, r] : kernel.process(p).bindings) {
     const auto it = c.frame_poses.find(ref);
-    if (it != c.frame_poses.end() && !kernel_.resources()[r].preemptive)
-      it->second = kernel_.resources()[r].pose;
+    if (it != c.frame_poses.end() && !kernel.resources()[r].preemptive)
+      it->second = kernel.resources()[r].pose;
   }
   if (c.held_at_start && !holds) c.grasp_back = c.held_at_start;
   return {};
@@ -297,21 +289,21 @@ std::string Coordinator::RollBack(ProcessId p) {
 void Coordinator::FailProcess(ProcessId p, const std::string& why,
                               const std::vector<ResourceIndex>& objects) {
   ProcessContext& c = Ctx(p);
-  Demand(world_.deposit(p) == nullptr, "a failing process has a deployed object");
-  if (world_.Holds(p)) {
-    const ResourceIndex obj = *world_.held();
-    kernel_.SetResourcePose(
-        obj, Settle(p, obj, world_.tcp() * world_.grasp_offset(), std::nullopt, false));
-    world_.SetPlace(obj, Place::kScene);
-    world_.Release();
+  Demand(world.deposit(p) == nullptr, "a failing process has a deployed object");
+  if (world.Holds(p)) {
+    const ResourceIndex obj = *world.held();
+    kernel.SetResourcePose(obj,
+                           Settle(p, obj, world.tcp() * world.grasp_offset(), std::nullopt, false));
+    world.SetPlace(obj, Place::kScene);
+    world.Release();
     Trace(p, "release", Id(obj));
     c.unstable.clear();
   }
   SetStatus(p, ProcessStatus::kTerminated);
-  kernel_.FailProcess(p, objects);
+  kernel.FailProcess(p, objects);
   c.ClearAction();
   c.grasp_back.reset();
-  obs_.OnFailed(p, now(), why);
+  observer.OnFailed(p, now(), why);
   Trace(p, "failed", why);
   if (active_ == p) {
     active_ = kNoProcess;
@@ -323,22 +315,22 @@ void Coordinator::FailProcess(ProcessId p, const std::string& why,
 Pose Coordinator::Settle(ProcessId p, ResourceIndex obj, const Pose& released,
                          std::optional<PlacementResult> known, bool deploy,
                          std::optional<SimTime> at) {
-  const Resource& r = kernel_.resources()[obj];
+  const Resource& r = kernel.resources()[obj];
   PlacementRecord rec;
-  rec.process = p == kNoProcess ? "" : kernel_.process(p).name;
+  rec.process = p == kNoProcess ? "" : kernel.process(p).name;
   rec.object = r.id;
   rec.time = at ? *at : now();
   rec.deploy = deploy;
   rec.pose = released;
-  if (physics_.enabled() && PlacementAdapter::HasShape(r)) {
-    const PlacementResult res = known ? *known : physics_.SettleRelease(obj, released);
+  if (physics.enabled() && PlacementAdapter::HasShape(r)) {
+    const PlacementResult res = known ? *known : physics.SettleRelease(obj, released);
     rec.pose = res.settled;
     rec.stable = res.stable();
     rec.reason = res.reason;
     if (!rec.stable && res.outcome != PlacementOutcome::kNotSettled) {
       // Parts dropped into a container (a bin) may tumble and pile up: inside its footprint
       // and above the table is where they belong, whatever their attitude.
-      if (const auto bin = physics_.ContainerUnder(obj, res.settled.position)) {
+      if (const auto bin = physics.ContainerUnder(obj, res.settled.position)) {
         rec.stable = true;
         rec.reason.clear();
         Trace(p, "in_container", fmt::format("{} rests in {} ({})", r.id, *bin, res.reason));
@@ -349,7 +341,7 @@ Pose Coordinator::Settle(ProcessId p, ResourceIndex obj, const Pose& released,
       if (!deploy && p != kNoProcess) Ctx(p).unstable.emplace_back(obj, res.reason);
     }
   }
-  obs_.OnPlacement(rec);
+  observer.OnPlacement(rec);
   return rec.pose;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 
 #include "robosched/sim/placement.hpp"
@@ -82,6 +83,9 @@ void WorkcellState::DepositHeld(SlotKey slot) {
   const ProcessId owner = held_by_;
   const auto i = static_cast<std::size_t>(owner);
   if (deposits_.size() <= i) deposits_.resize(i + 1);
+  if (!deposits_[i]) {
+    depositors_.insert(std::lower_bound(depositors_.begin(), depositors_.end(), owner), owner);
+  }
   deposits_[i] = Deposit{*held_, slot.first, slot.second, grasp_offset_};
   slots_[slot.first][static_cast<std::size_t>(slot.second)].push_back(*held_);
   SetPlace(*held_, Place::kDeployed);
@@ -92,6 +96,7 @@ Deposit WorkcellState::TakeDeposit(ProcessId p) {
   auto& d = deposits_.at(static_cast<std::size_t>(p));
   const Deposit out = *d;
   d.reset();
+  depositors_.erase(std::lower_bound(depositors_.begin(), depositors_.end(), p));
   slots_[out.area][static_cast<std::size_t>(out.slot)].pop_back();
   return out;
 }

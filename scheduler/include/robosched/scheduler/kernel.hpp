@@ -3,6 +3,7 @@
 /// The scheduler kernel: the process table, resource ownership and process status. Only the
 /// kernel changes them; the simulator and executors ask, the kernel decides.
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -79,6 +80,20 @@ class Kernel {
   NextTransition Next(ProcessId id) const;
   /// Status from Next(): kReady if Eq. (2) holds, kBlocked otherwise (for a live process).
   ProcessStatus EvaluateStatus(ProcessId id) const;
+  /// Next(id).check.can_run, without building the check: Eq. (1) holds for the interrupted
+  /// transition, or for one of the state's outgoing transitions.
+  bool CanRun(ProcessId id) const;
+  /// Appends to `out`, each once and in no particular order, the live processes whose
+  /// EvaluateStatus may have changed since the last call, and those whose status was set or
+  /// that were created since. A live process not reported has the EvaluateStatus it had then:
+  /// whether Eq. (2) holds depends only on the process itself and on the non-preemptive
+  /// resources its next transitions could use (who holds the arm or the gripper never changes
+  /// it), and each of those changes reports the processes that watch it.
+  void TakeStatusChanges(std::vector<ProcessId>& out);
+  /// The outgoing transitions of `state` of behavior `behavior`, in declared order.
+  const std::vector<std::size_t>& Outgoing(std::size_t behavior, std::size_t state) const {
+    return outgoing_[behavior][state];
+  }
   /// Sets a live process's list (ready/blocked) or makes it the active process.
   void SetStatus(ProcessId id, ProcessStatus status);
 
@@ -120,12 +135,30 @@ class Kernel {
   PoolKey KeyOf(const Condition& c);
   void IndexResource(ResourceIndex r);
   void Acquire(ResourceIndex r, ProcessId id);
-  void Release(ResourceIndex r);
+  /// Marks `r` free and reports the change; the caller keeps the held lists.
+  void Free(ResourceIndex r);
   /// Marks the behaviors whose start conditions may match `r` for the next SpawnProcesses.
   void WakeSpawners(ResourceIndex r);
   void MarkDirty(std::size_t behavior);
   void Terminate(Process& p);
   ConditionCheck Check(const Process& p, std::size_t transition) const;
+  bool Holds(const Process& p, std::size_t transition, bool counting_withdrawable) const;
+
+  // Status-change reports. A watch is a process waiting on a resource (a bound ref) or on a
+  // candidate pool (an unbound condition); it is stale once the process's generation moved on
+  // (its next transitions changed, or it terminated) and is dropped when met.
+  struct Watch {
+    ProcessId process;
+    std::uint32_t generation;
+  };
+  bool Current(const Watch& w) const;
+  void AddWatch(std::vector<Watch>& list, ProcessId id);
+  /// Re-registers a process's watches for the transitions it may take next; reports it.
+  void Rewatch(ProcessId id);
+  /// A non-preemptive resource changed (arrived, owner, applied counts): reports its watchers.
+  void Notify(ResourceIndex r);
+  void NotifyList(std::vector<Watch>& list);
+  void MarkChanged(ProcessId id);
 
   std::vector<BehaviorEntry> behaviors_;
   std::vector<Resource> resources_;
@@ -157,6 +190,14 @@ class Kernel {
   /// Behaviors to check at the next SpawnProcesses.
   std::vector<char> dirty_;
   std::vector<std::size_t> dirty_list_;
+  std::vector<std::size_t> todo_;  ///< SpawnProcesses' scratch.
+  /// Per behavior, transition and condition, the pool key (parallel to transition_pools_).
+  std::vector<std::vector<std::vector<PoolKey>>> transition_keys_;
+  std::vector<std::vector<Watch>> key_watchers_;       ///< Per pool key.
+  std::vector<std::vector<Watch>> resource_watchers_;  ///< Per resource.
+  std::vector<std::uint32_t> generation_;              ///< Per process.
+  std::vector<char> changed_;                          ///< Per process.
+  std::vector<ProcessId> changed_list_;
   mutable StatusWorkspace ws_;
 };
 

@@ -30,10 +30,25 @@ struct SchedulingInput {
   bool slice_expired = false;           ///< RR: the active process used up its quantum.
 };
 
+/// What a policy ranks the runnable processes by. A policy with a rank key chooses the
+/// minimum of (key, the active process first, queue stamp, id) among the runnable processes,
+/// or keeps the active process: so among the processes that are not active it can only choose
+/// the least by (key, queue stamp, id), and a caller that keeps them ordered by it may hand
+/// Select just that one besides the active process, with the same choice as among all.
+enum class RankKey {
+  kAll,        ///< No such key: Select must see every runnable process.
+  kStamp,      ///< The queue stamp alone (FCFS, RR).
+  kPriority,   ///< Candidate::priority (PS, PS-NP).
+  kRemaining,  ///< Candidate::remaining_ns (SJF, SRTF).
+};
+
 /// One scheduling policy. Immutable after construction; Select is const and thread-safe.
 class SchedulingPolicy {
  public:
   virtual ~SchedulingPolicy() = default;
+
+  /// See RankKey. Default: kAll.
+  virtual RankKey rank_key() const { return RankKey::kAll; }
 
   /// Returns the process to be active now, or kNoProcess when nothing can run. Checks that
   /// the choice is a runnable process.

@@ -53,6 +53,8 @@ struct StatusWorkspace {
   std::vector<int> visit_mark;
   std::vector<int> group_of_condition;
   std::vector<int> claimed_by_group;  ///< -1 everywhere between checks.
+  std::vector<char> bound;            ///< Per condition: its ref is bound.
+  std::vector<ResourceIndex> assign;  ///< The assignment of a check that returns none.
   int visit_epoch = 0;
 };
 
@@ -71,5 +73,13 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
                                const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                                const ResourceView& view, StatusWorkspace& ws,
                                std::span<const CandidatePool* const> pools = {});
+
+/// The verdict of CheckConditions alone, without the assignment: Equation (2) (ready) with
+/// `counting_withdrawable`, else Equation (1) (can run). Allocates nothing once the workspace
+/// has grown.
+bool ConditionsHold(std::span<const Condition> conditions,
+                    const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
+                    const ResourceView& view, StatusWorkspace& ws,
+                    std::span<const CandidatePool* const> pools, bool counting_withdrawable);
 
 }  // namespace robosched

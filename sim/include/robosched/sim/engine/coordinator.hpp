@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -40,8 +42,8 @@ struct CoordinatorParts {
   EngineObserver& observer;
 };
 
-/// One run. Not copyable.
-class Coordinator final : public InstantHandler {
+/// One run. Not copyable. It works with its parts under their names in CoordinatorParts.
+class Coordinator final : public InstantHandler, private CoordinatorParts {
  public:
   explicit Coordinator(const CoordinatorParts& parts);
   Coordinator(const Coordinator&) = delete;
@@ -62,12 +64,38 @@ class Coordinator final : public InstantHandler {
   enum class Mode { kIdle, kSwitching, kRunning };
   using Notes = std::vector<std::pair<ResourceIndex, std::string>>;
 
-  SimTime now() const { return loop_.now(); }
-  ProcessContext& Ctx(ProcessId p) { return ctx_.at(static_cast<std::size_t>(p)); }
-  const std::string& Id(ResourceIndex r) const { return kernel_.resources()[r].id; }
-  void Trace(ProcessId p, const char* event, std::string detail = {});
+  /// Aborts on a broken invariant, saying which.
+  static void Demand(bool ok, const char* what);
+  SimTime now() const { return loop.now(); }
+  ProcessContext& Ctx(ProcessId p) { return ctx_[static_cast<std::size_t>(p)]; }
+  const std::string& Id(ResourceIndex r) const { return kernel.resources()[r].id; }
+  /// A trace line. Callers that format its detail do so only when tracing_ is set.
+  void Trace(ProcessId p, const char* event, std::string_view detail = {});
   void SetStatus(ProcessId p, ProcessStatus s);
   void Stamp(ProcessId p) { Ctx(p).stamp = next_stamp_++; }
+
+  // ---- the ready queue: the processes whose status is ready, ordered by the policy's rank
+  // key, queue stamp and id (a binary heap; entries of processes that left it are skipped)
+  struct Queued {
+    std::int64_t key;
+    std::uint64_t stamp;
+    ProcessId id;
+    std::uint64_t token;  ///< Matches the process's queue_token while it is queued.
+  };
+  static bool Later(const Queued& a, const Queued& b) {
+    return std::tie(a.key, a.stamp, a.id) > std::tie(b.key, b.stamp, b.id);
+  }
+  void Enqueue(ProcessId p);
+  void Dequeue(ProcessId p);
+  bool Current(const Queued& q) const {
+    return ctx_[static_cast<std::size_t>(q.id)].queue_token == q.token;
+  }
+  /// The first queued process that is not buried, or kNoProcess.
+  ProcessId BestQueued();
+  /// Every queued process that is not buried, in id order (a policy without rank key).
+  void AllQueued(std::vector<ProcessId>& out) const;
+  /// The ready process's key for the policy's RankKey (its queue key while it waits).
+  std::int64_t RankValue(ProcessId p);
 
   // ---- the decision (coordinator.cpp) -----------------------------------------------------
   void Dispatch();
@@ -84,6 +112,13 @@ class Coordinator final : public InstantHandler {
   void ApplyDeposit(const DeployTarget& target, const SwitchPlan& plan);
   /// Applies a regrasp of a plan: `obj` is in the gripper for `p`.
   void ApplyRegrasp(ProcessId p, ResourceIndex obj, const Pose& offset, const SwitchPlan& plan);
+  /// For the robot: what the grasp of `obj` again where it came to rest means if not done.
+  void NoteGraspBack(ResourceIndex obj, const std::string& for_process, Notes& notes) const;
+  /// Applies the grasp again of a rolled-back object where it came to rest.
+  void ApplyGraspBack(ProcessId p, const std::pair<ResourceIndex, Pose>& back,
+                      const SwitchPlan& plan);
+  /// Begins the robot command of a plan's moves; `label` is for robots that want trajectories.
+  void BeginPlan(const SwitchPlan& plan, std::string label, Notes notes);
   void NewSlice();
   void EndSlice();
   void Finish(RunResult& result);
@@ -107,16 +142,6 @@ class Coordinator final : public InstantHandler {
               std::optional<PlacementResult> known, bool deploy,
               std::optional<SimTime> at = std::nullopt);
 
-  const Scenario& sc_;
-  const SchedulingPolicy& policy_;
-  const MotionModel& motion_;
-  Kernel& kernel_;
-  WorkcellState& world_;
-  const PlacementAdapter& physics_;
-  const ContextSwitchPlanner& planner_;
-  EventLoop& loop_;
-  RobotPort& robot_;
-  EngineObserver& obs_;
   const bool trajectories_;  ///< The robot wants samples and gripper steps with commands.
   const bool tracing_;       ///< Someone wants trace lines.
 
@@ -138,6 +163,13 @@ class Coordinator final : public InstantHandler {
   bool slice_running_ = false;
   bool slice_expired_ = false;
   std::optional<SimTime> trace_at_;  ///< Time of the trace events being written, if not now.
+  const RankKey rank_;
+  std::vector<Queued> queue_;  ///< A min-heap by Later.
+  std::size_t queued_ = 0;     ///< Processes queued (entries with a current token).
+  std::uint64_t next_token_ = 1;
+  std::vector<ProcessId> visit_, pending_, scratch_;  ///< Dispatch's lists.
+  std::vector<Candidate> cands_;
+  std::vector<Queued> skipped_;
   RunOutcome outcome_ = RunOutcome::kCompleted;
   std::vector<std::string> report_;
 };

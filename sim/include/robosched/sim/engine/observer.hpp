@@ -117,14 +117,17 @@ class TraceRecorder final : public EngineObserver {
 /// The paper's metrics: per-process times, switches, robot time, placements. Always on.
 class MetricsRecorder final : public EngineObserver {
  public:
+  // The times of each process: created (ready from then), in each status, first active, end.
   void OnCreated(ProcessId p, const std::string& name, const std::string& behavior,
                  SimTime now) override;
   void OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) override;
   void OnActivated(ProcessId p, SimTime now) override;
-  void OnPreempted(ProcessId p) override;
-  void OnRetry(ProcessId p) override;
   void OnTerminated(ProcessId p, SimTime now) override;
   void OnFailed(ProcessId p, SimTime now, const std::string& why) override;
+  // What interrupted it.
+  void OnPreempted(ProcessId p) override;
+  void OnRetry(ProcessId p) override;
+  // Robot time (task motion, context switches) and where objects came to rest.
   void OnTaskMotion(SimTime duration) override { task_motion_ += duration; }
   void OnSwitch(const ContextSwitch& sw, SimTime total, bool counted) override;
   void OnPlacement(const PlacementRecord& placement) override;

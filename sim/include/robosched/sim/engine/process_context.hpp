@@ -71,6 +71,7 @@ struct ProcessContext {
   std::map<std::string, Pose> frame_poses;  ///< Pose of each bound ref when it was first bound.
   std::vector<std::int64_t> nominal;        ///< Nominal duration of each transition (ns).
   std::uint64_t stamp = 0;                  ///< Ready-queue position (FIFO order).
+  std::uint64_t queue_token = 0;            ///< In the coordinator's ready queue: nonzero.
   bool restamped = false;                   ///< Re-stamped at a slice expiry in this instant.
   ProcessStatus last_status = ProcessStatus::kReady;
   SimTime since;  ///< When last_status began.

@@ -69,6 +69,8 @@ class WorkcellState {
   std::size_t slot_count(std::size_t area) const { return slots_[area].size(); }
   /// The deposit of process `p`, nullptr when it has none.
   const Deposit* deposit(ProcessId p) const;
+  /// The processes that have a deposit, increasing.
+  const std::vector<ProcessId>& depositors() const { return depositors_; }
   /// Sets the held object down in `slot` for its holder: the gripper is empty afterwards.
   void DepositHeld(SlotKey slot);
   /// Takes `p`'s deposit off the top of its slot (it is about to be regrasped).
@@ -96,6 +98,7 @@ class WorkcellState {
   /// Per deploy area, per slot: the objects in it, bottom first (at most the area's stack).
   std::vector<std::vector<std::vector<ResourceIndex>>> slots_;
   std::vector<std::optional<Deposit>> deposits_;  ///< Per process id.
+  std::vector<ProcessId> depositors_;             ///< Increasing.
   std::optional<ResourceIndex> held_;
   ProcessId held_by_ = kNoProcess;
   Pose grasp_offset_;
