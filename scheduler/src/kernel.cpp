@@ -278,14 +278,16 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       }
     }
     while (behaviors_[b].instance_limit < 0 || live_[b] < behaviors_[b].instance_limit) {
-      const ConditionCheck check =
-          CheckConditions(start, kNoBindings, kNoProcess, View(), ws_, pools);
-      if (!check.ready) break;
+      if (AssignConditions(start, kNoBindings, kNoProcess, View(), ws_, pools) ==
+          Verdict::kNeither) {
+        break;
+      }
+      const std::vector<ResourceIndex>& assignment = assign_ = ws_.assign;
       // A process needs at least one free non-preemptive resource to bind; otherwise a
       // behavior that needs only robot components would spawn without end.
       bool binds_object = false;
       for (std::size_t c = 0; c < start.size(); ++c) {
-        binds_object = binds_object || !resources_[check.assignment[c]].preemptive;
+        binds_object = binds_object || !resources_[assignment[c]].preemptive;
       }
       if (!binds_object && instances_created_[b] > 0) break;
       Process p;
@@ -299,7 +301,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       generation_.push_back(0);
       changed_.push_back(0);
       for (std::size_t c = 0; c < start.size(); ++c) {
-        const ResourceIndex r = check.assignment[c];
+        const ResourceIndex r = assignment[c];
         if (resources_[r].preemptive) continue;
         Acquire(r, p.id);
         if (!start[c].ref.empty()) p.bindings[start[c].ref] = r;
@@ -377,19 +379,36 @@ void Kernel::SetStatus(ProcessId id, ProcessStatus status) {
 }
 
 std::size_t Kernel::BeginTransition(ProcessId id) {
-  const NextTransition nt = Next(id);
-  Demand(nt.check.can_run);
   Process& p = processes_.at(static_cast<std::size_t>(id));
-  const auto& conds = behaviors_[p.behavior].behavior->transitions()[nt.transition].conditions;
+  const Behavior& beh = *behaviors_[p.behavior].behavior;
+  // The transition Next chooses: the interrupted one, else the first that can run.
+  auto can_run = [&](std::size_t t) {
+    return AssignConditions(beh.transitions()[t].conditions, p.bindings, p.id, View(), ws_,
+                            transition_pools_[p.behavior][t]) == Verdict::kCanRun;
+  };
+  std::optional<std::size_t> chosen;
+  if (p.current_transition) {
+    if (can_run(*p.current_transition)) chosen = p.current_transition;
+  } else {
+    for (std::size_t t : outgoing_[p.behavior][p.state]) {
+      if (can_run(t)) {
+        chosen = t;
+        break;
+      }
+    }
+  }
+  Demand(chosen.has_value());
+  assign_ = ws_.assign;
+  const auto& conds = beh.transitions()[*chosen].conditions;
   for (std::size_t c = 0; c < conds.size(); ++c) {
-    const ResourceIndex r = nt.check.assignment[c];
+    const ResourceIndex r = assign_[c];
     Demand(owners_[r] == kNoProcess || owners_[r] == id);
     if (owners_[r] != id) Acquire(r, id);
     if (!conds[c].ref.empty()) p.bindings[conds[c].ref] = r;
   }
-  p.current_transition = nt.transition;
+  p.current_transition = chosen;
   Rewatch(id);
-  return nt.transition;
+  return *chosen;
 }
 
 bool Kernel::CompleteTransition(ProcessId id) {

@@ -214,6 +214,15 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
   return out;
 }
 
+Verdict AssignConditions(std::span<const Condition> conditions,
+                         const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
+                         const ResourceView& view, StatusWorkspace& ws,
+                         std::span<const CandidatePool* const> pools) {
+  Check check(conditions, bindings, self, view, ws, pools);
+  if (check.Evaluate(Avail::kFree, ws.assign)) return Verdict::kCanRun;
+  return check.Evaluate(Avail::kWithdrawable, ws.assign) ? Verdict::kReady : Verdict::kNeither;
+}
+
 bool ConditionsHold(std::span<const Condition> conditions,
                     const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,

@@ -17,22 +17,21 @@ LoopEnd EventLoop::Run(InstantHandler& handler) {
     now_ = t;
     batch.clear();
     while (!queue_.empty() && queue_.Top().time == now_) batch.push_back(queue_.Pop());
-    std::stable_sort(batch.begin(), batch.end(), [](const auto& a, const auto& b) {
-      return static_cast<int>(a.payload.kind) < static_cast<int>(b.payload.kind);
-    });
-    // Phase order: arrivals, the robot's event, slice expiries, then the decision.
-    std::size_t k = 0;
-    for (; k < batch.size() && batch[k].payload.kind == Timer::Kind::kArrival; ++k) {
+    // Phase order: arrivals, the robot's event, slice expiries, then the decision; each kind
+    // in (time, sequence) order.
+    for (const auto& e : batch) {
+      if (e.payload.kind != Timer::Kind::kArrival) continue;
       ++events_;
-      handler.OnArrival(batch[k].payload.object);
+      handler.OnArrival(e.payload.object);
     }
     if (robot) {
       ++events_;
       handler.OnRobotEvent(robot->event);
     }
-    for (; k < batch.size(); ++k) {
+    for (const auto& e : batch) {
+      if (e.payload.kind != Timer::Kind::kSliceExpiry) continue;
       ++events_;
-      handler.OnSliceExpiry(batch[k].payload.generation);
+      handler.OnSliceExpiry(e.payload.generation);
     }
     if (!handler.Decide()) return LoopEnd::kStopped;
   }

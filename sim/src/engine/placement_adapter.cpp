@@ -20,7 +20,9 @@ PlacementAdapter::PlacementAdapter(const Scenario& scenario, const PlacementMode
     table_.size_xy_m = b.size_m.head<2>();
     table_.thickness_m = b.size_m.z();
   }
-  for (const auto& o : sc_.objects) physics_[o.resource.id] = o.physics;
+  if (model_) {  // only settling needs the objects' physical properties
+    for (const auto& o : sc_.objects) physics_[o.resource.id] = o.physics;
+  }
 }
 
 bool PlacementAdapter::IsContainer(const Resource& r) {

@@ -141,7 +141,7 @@ std::int64_t RemainingNominal(const Kernel& kernel, ProcessId p, const ProcessCo
     state = beh.transitions()[*proc.current_transition].to;
   }
   for (std::size_t guard = 0; guard < beh.transitions().size() && !beh.IsFinal(state); ++guard) {
-    const auto out = beh.Outgoing(state);
+    const auto& out = kernel.Outgoing(proc.behavior, state);
     if (out.empty()) break;
     rem += ctx.nominal[out.front()];
     state = beh.transitions()[out.front()].to;

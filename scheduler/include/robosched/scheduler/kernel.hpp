@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "robosched/behaviors/behavior.hpp"
@@ -175,7 +176,7 @@ class Kernel {
 
   // The candidate index. Keys are interned once at construction from the behaviors'
   // conditions; a resource is entered in the pools of every key it can satisfy.
-  std::map<std::string, PoolKey> key_ids_;
+  std::unordered_map<std::string, PoolKey> key_ids_;
   std::vector<CandidatePool> pools_;
   std::vector<std::vector<PoolKey>> keys_of_resource_;
   /// Per behavior and transition, the pool of each condition (parallel to its conditions).
@@ -190,7 +191,8 @@ class Kernel {
   /// Behaviors to check at the next SpawnProcesses.
   std::vector<char> dirty_;
   std::vector<std::size_t> dirty_list_;
-  std::vector<std::size_t> todo_;  ///< SpawnProcesses' scratch.
+  std::vector<std::size_t> todo_;      ///< SpawnProcesses' scratch.
+  std::vector<ResourceIndex> assign_;  ///< The assignment being applied (scratch).
   /// Per behavior, transition and condition, the pool key (parallel to transition_pools_).
   std::vector<std::vector<std::vector<PoolKey>>> transition_keys_;
   std::vector<std::vector<Watch>> key_watchers_;       ///< Per pool key.

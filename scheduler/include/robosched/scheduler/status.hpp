@@ -77,6 +77,15 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
 /// The verdict of CheckConditions alone, without the assignment: Equation (2) (ready) with
 /// `counting_withdrawable`, else Equation (1) (can run). Allocates nothing once the workspace
 /// has grown.
+/// What CheckConditions decides, without building its result.
+enum class Verdict { kNeither, kReady, kCanRun };
+/// CheckConditions' can_run and ready as one verdict, and its assignment in `ws.assign` (valid
+/// until the workspace's next use). Allocates nothing once the workspace has grown.
+Verdict AssignConditions(std::span<const Condition> conditions,
+                         const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
+                         const ResourceView& view, StatusWorkspace& ws,
+                         std::span<const CandidatePool* const> pools);
+
 bool ConditionsHold(std::span<const Condition> conditions,
                     const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,
