@@ -46,11 +46,12 @@ def seconds_to_ns(seconds):
 
 
 class Job:
-    __slots__ = ("id", "arrival", "left", "done")
+    __slots__ = ("id", "arrival", "burst", "left", "done")
 
     def __init__(self, job_id, arrival_ns, burst_ns):
         self.id = job_id
         self.arrival = arrival_ns
+        self.burst = burst_ns
         self.left = burst_ns
         self.done = None
 

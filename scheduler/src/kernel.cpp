@@ -155,27 +155,28 @@ void Kernel::AddWatch(std::vector<Watch>& list, ProcessId id) {
 }
 
 void Kernel::Rewatch(ProcessId id) {
+  // Called when the process enters a state: it watches every outgoing transition (the one it
+  // begins later is among them), a condition bound to an object through that object, any other
+  // (unbound, or bound to the arm or gripper) through its candidate pool. Beginning, aborting or
+  // withdrawing within the state keep that set a superset of what the status depends on: a ref
+  // bound later is bound to a member of the pool already watched; an unbound arm is watched.
   const auto i = static_cast<std::size_t>(id);
   ++generation_[i];
   MarkChanged(id);
   const Process& p = processes_[i];
   if (p.status == ProcessStatus::kTerminated) return;
-  auto watch = [&](std::size_t t) {
+  for (std::size_t t : outgoing_[p.behavior][p.state]) {
     const auto& conds = behaviors_[p.behavior].behavior->transitions()[t].conditions;
     for (std::size_t c = 0; c < conds.size(); ++c) {
       auto bound = conds[c].ref.empty() || p.bindings.empty() ? p.bindings.end()
                                                               : p.bindings.find(conds[c].ref);
-      if (bound == p.bindings.end()) {
-        AddWatch(key_watchers_[transition_keys_[p.behavior][t][c]], id);
-      } else if (bound->second < resources_.size() && !resources_[bound->second].preemptive) {
+      if (bound != p.bindings.end() && bound->second < resources_.size() &&
+          !resources_[bound->second].preemptive) {
         AddWatch(resource_watchers_[bound->second], id);
+      } else {
+        AddWatch(key_watchers_[transition_keys_[p.behavior][t][c]], id);
       }
     }
-  };
-  if (p.current_transition) {
-    watch(*p.current_transition);
-  } else {
-    for (std::size_t t : outgoing_[p.behavior][p.state]) watch(t);
   }
 }
 
@@ -368,7 +369,6 @@ bool Kernel::CanRun(ProcessId id) const {
 void Kernel::SetStatus(ProcessId id, ProcessStatus status) {
   Process& p = processes_.at(static_cast<std::size_t>(id));
   Demand(p.status != ProcessStatus::kTerminated && status != ProcessStatus::kTerminated);
-  MarkChanged(id);
   if (status == ProcessStatus::kActive) {
     Demand(active_ == kNoProcess || active_ == id);  // one arm: one active process
     active_ = id;
@@ -407,7 +407,7 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
     if (!conds[c].ref.empty()) p.bindings[conds[c].ref] = r;
   }
   p.current_transition = chosen;
-  Rewatch(id);
+  MarkChanged(id);  // its watches stay (see Rewatch)
   return *chosen;
 }
 
@@ -435,7 +435,7 @@ void Kernel::AbortTransition(ProcessId id) {
   Process& p = processes_.at(static_cast<std::size_t>(id));
   Demand(p.status != ProcessStatus::kTerminated && p.current_transition.has_value());
   p.current_transition.reset();
-  Rewatch(id);
+  MarkChanged(id);  // its watches stay (see Rewatch)
 }
 
 void Kernel::FailProcess(ProcessId id, const std::vector<ResourceIndex>& not_again) {
@@ -463,16 +463,10 @@ void Kernel::WithdrawPreemptive(ProcessId id) {
     return true;
   });
   // Preemptive refs are re-bound on the next acquisition.
-  bool unbound = false;
   for (auto it = p.bindings.begin(); it != p.bindings.end();) {
-    if (resources_[it->second].preemptive) {
-      it = p.bindings.erase(it);
-      unbound = true;
-    } else {
-      ++it;
-    }
+    it = resources_[it->second].preemptive ? p.bindings.erase(it) : std::next(it);
   }
-  if (unbound) Rewatch(id);
+  MarkChanged(id);  // its watches stay (see Rewatch)
 }
 
 std::vector<ResourceIndex> Kernel::Held(ProcessId id) const {

@@ -85,8 +85,9 @@ class Kernel {
   /// transition, or for one of the state's outgoing transitions.
   bool CanRun(ProcessId id) const;
   /// Appends to `out`, each once and in no particular order, the live processes whose
-  /// EvaluateStatus may have changed since the last call, and those whose status was set or
-  /// that were created since. A live process not reported has the EvaluateStatus it had then:
+  /// EvaluateStatus may have changed since the last call (those created since among them; a
+  /// SetStatus changes nothing there). A live process not reported has the EvaluateStatus it
+  /// had then:
   /// whether Eq. (2) holds depends only on the process itself and on the non-preemptive
   /// resources its next transitions could use (who holds the arm or the gripper never changes
   /// it), and each of those changes reports the processes that watch it.
@@ -154,7 +155,8 @@ class Kernel {
   };
   bool Current(const Watch& w) const;
   void AddWatch(std::vector<Watch>& list, ProcessId id);
-  /// Re-registers a process's watches for the transitions it may take next; reports it.
+  /// Registers a process's watches as it enters a state (for every outgoing transition);
+  /// reports it.
   void Rewatch(ProcessId id);
   /// A non-preemptive resource changed (arrived, owner, applied counts): reports its watchers.
   void Notify(ResourceIndex r);
