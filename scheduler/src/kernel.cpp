@@ -75,11 +75,17 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
   pools_.resize(key_ids_.size());
   spawners_of_key_.resize(key_ids_.size());
   key_watchers_.resize(key_ids_.size());
+  conditions_of_key_.resize(key_ids_.size());
   transition_pools_.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) {
     transition_pools_[b].resize(keys[b].size());
+    const auto& ts = behaviors_[b].behavior->transitions();
     for (std::size_t t = 0; t < keys[b].size(); ++t) {
-      for (PoolKey k : keys[b][t]) transition_pools_[b][t].push_back(&pools_[k]);
+      for (std::size_t c = 0; c < keys[b][t].size(); ++c) {
+        const PoolKey k = keys[b][t][c];
+        transition_pools_[b][t].push_back(&pools_[k]);
+        conditions_of_key_[k].push_back(&ts[t].conditions[c]);
+      }
     }
     if (start_transition_[b]) {
       for (PoolKey k : keys[b][*start_transition_[b]]) {
@@ -104,6 +110,21 @@ void Kernel::IndexResource(ResourceIndex r) {
   };
   enter(TypeKey(res.type));
   for (const auto& [name, value] : res.features) enter(FeatureKey(res.type, name, value));
+}
+
+void Kernel::PruneDead(ResourceIndex r) {
+  const Resource& res = resources_[r];
+  auto never = [&](const Condition* c) {
+    return std::any_of(c->applied.begin(), c->applied.end(), [&](const auto& a) {
+      return a.at_most && res.AppliedCount(a.behavior) > *a.at_most;
+    });
+  };
+  for (PoolKey k : keys_of_resource_[r]) {
+    if (!std::all_of(conditions_of_key_[k].begin(), conditions_of_key_[k].end(), never)) continue;
+    auto& pool = pools_[k];
+    const auto it = std::lower_bound(pool.begin(), pool.end(), r);
+    if (it != pool.end() && *it == r) pool.erase(it);
+  }
 }
 
 void Kernel::MarkDirty(std::size_t behavior) {
@@ -424,7 +445,10 @@ bool Kernel::CompleteTransition(ProcessId id) {
   std::vector<ResourceIndex> held = std::move(held_[static_cast<std::size_t>(id)]);
   held_[static_cast<std::size_t>(id)].clear();
   for (ResourceIndex r : held) {
-    if (!resources_[r].preemptive) ++resources_[r].applied[beh.name()];
+    if (!resources_[r].preemptive) {
+      ++resources_[r].applied[beh.name()];
+      PruneDead(r);
+    }
     Free(r);
   }
   Terminate(p);

@@ -139,6 +139,10 @@ class Kernel {
   void Acquire(ResourceIndex r, ProcessId id);
   /// Marks `r` free and reports the change; the caller keeps the held lists.
   void Free(ResourceIndex r);
+  /// Takes `r` out of the pools whose conditions can never match it again (an applied count
+  /// above every such condition's upper limit: counts only grow), so that pools hold what can
+  /// still be used, not every object that ever arrived.
+  void PruneDead(ResourceIndex r);
   /// Marks the behaviors whose start conditions may match `r` for the next SpawnProcesses.
   void WakeSpawners(ResourceIndex r);
   void MarkDirty(std::size_t behavior);
@@ -190,6 +194,8 @@ class Kernel {
   std::vector<std::optional<std::size_t>> start_transition_;
   /// Per pool key, the behaviors whose start conditions use it, increasing.
   std::vector<std::vector<std::size_t>> spawners_of_key_;
+  /// Per pool key, the conditions that use it.
+  std::vector<std::vector<const Condition*>> conditions_of_key_;
   /// Behaviors to check at the next SpawnProcesses.
   std::vector<char> dirty_;
   std::vector<std::size_t> dirty_list_;
