@@ -10,7 +10,8 @@
 3. simpy_rr.py simulates the same file with SimPy, timed (its simulation alone, not its
    reading of the file);
 4. the two mean turnarounds are compared to the nanosecond (the sums of the integer turnaround
-   times must be equal), and the throughputs (jobs per second of wall time) are printed.
+   times must be equal), and the throughputs (jobs per second of CPU time, the best of
+   --repeat runs) are printed.
 
 Exit status 1 when the turnarounds differ. Needs Debian's python3-simpy (for /usr/bin/python3)
 and a build with the robosched and bench_scaling targets.
@@ -19,6 +20,7 @@ and a build with the robosched and bench_scaling targets.
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -59,13 +61,18 @@ def main(argv=None):
         jobs_file = os.path.join(tmp, "jobs.yaml")
         subprocess.run([bench, f"--write_jobs={jobs_file}", f"--jobs={args.jobs}"], check=True)
 
+        # CPU time (user + system), best of --repeat: the machine may be shared.
+        def children_cpu():
+            r = resource.getrusage(resource.RUSAGE_CHILDREN)
+            return r.ru_utime + r.ru_stime
+
         ours = None
         for _ in range(args.repeat):
-            start = time.perf_counter()
+            start = children_cpu()
             out = subprocess.run([robosched, "run", jobs_file, "--format", "csv"], check=True,
                                  capture_output=True, text=True).stdout
-            wall = time.perf_counter() - start
-            ours = wall if ours is None else min(ours, wall)
+            cpu = children_cpu() - start
+            ours = cpu if ours is None else min(ours, cpu)
         our_sum, our_jobs = robosched_sum_ns(out)
 
         jobs = simpy_rr.read_jobs(jobs_file)
@@ -73,19 +80,19 @@ def main(argv=None):
         for _ in range(args.repeat):
             for j in jobs:
                 j.left, j.done = j.burst, None
-            start = time.perf_counter()
+            start = time.process_time()
             simpy_rr.simulate(jobs, simpy_rr.seconds_to_ns(0.5))
-            wall = time.perf_counter() - start
-            peer = wall if peer is None else min(peer, wall)
+            cpu = time.process_time() - start
+            peer = cpu if peer is None else min(peer, cpu)
         peer_sum = sum(j.done - j.arrival for j in jobs)
 
     same = our_sum == peer_sum and our_jobs == len(jobs)
     print(json.dumps({
         "jobs": len(jobs),
         "robosched": {"mean_turnaround_ns": our_sum / our_jobs, "sum_turnaround_ns": our_sum,
-                      "wall_s_end_to_end": round(ours, 4), "jobs_per_s": round(our_jobs / ours)},
+                      "cpu_s_end_to_end": round(ours, 4), "jobs_per_s": round(our_jobs / ours)},
         "simpy": {"mean_turnaround_ns": peer_sum / len(jobs), "sum_turnaround_ns": peer_sum,
-                  "wall_s_simulation": round(peer, 4), "jobs_per_s": round(len(jobs) / peer)},
+                  "cpu_s_simulation": round(peer, 4), "jobs_per_s": round(len(jobs) / peer)},
         "same_turnaround": same,
         "throughput_ratio": round(peer / ours, 1),
     }, indent=2))
