@@ -40,6 +40,7 @@ class LeastKeyPolicy final : public SchedulingPolicy {
   LeastKeyPolicy(std::string name, bool preemptive)
       : name_(std::move(name)), preemptive_(preemptive) {}
   bool preemptive() const override { return preemptive_; }
+  RankKey rank_key() const override { return Key::kRank; }
   std::string name() const override { return name_; }
 
  protected:
@@ -54,12 +55,15 @@ class LeastKeyPolicy final : public SchedulingPolicy {
 };
 
 struct ByPriority {
+  static constexpr RankKey kRank = RankKey::kPriority;
   auto operator()(const Candidate& c) const { return c.priority; }
 };
 struct ByRemaining {
+  static constexpr RankKey kRank = RankKey::kRemaining;
   auto operator()(const Candidate& c) const { return c.remaining_ns; }
 };
 struct ByArrival {  // Every key equal: the tie rule alone (queue order).
+  static constexpr RankKey kRank = RankKey::kStamp;
   int operator()(const Candidate&) const { return 0; }
 };
 
@@ -68,6 +72,7 @@ class RoundRobinPolicy final : public SchedulingPolicy {
   RoundRobinPolicy(std::int64_t quantum_ns, double quantum_s)
       : quantum_ns_(quantum_ns), quantum_s_(quantum_s) {}
   bool preemptive() const override { return true; }
+  RankKey rank_key() const override { return RankKey::kStamp; }
   std::optional<std::int64_t> quantum_ns() const override { return quantum_ns_; }
   std::string name() const override { return fmt::format("RR({})", quantum_s_); }
 
