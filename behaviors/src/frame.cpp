@@ -46,6 +46,24 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> CompleteAxes(const Eigen::Vector3d& 
   return {z.cross(x_unit), z};
 }
 
+/// The frame with origin `origin` and axes (x, y, z), y and z completing x / |x| (CompleteAxes);
+/// its rotation part is that of the unit axes.
+Frame AxisFrame(const Eigen::Vector3d& origin, const Eigen::Vector3d& x,
+                const Eigen::Vector3d& up) {
+  const Eigen::Vector3d x_unit = x.normalized();
+  const auto [y, z] = CompleteAxes(x_unit, up);
+  Eigen::Matrix3d r;
+  r.col(0) = x_unit;
+  r.col(1) = y;
+  r.col(2) = z;
+  Frame f;
+  f.origin = origin;
+  f.rotation = Eigen::Quaterniond(r).normalized();
+  f.axes = r;
+  f.axes.col(0) = x;
+  return f;
+}
+
 }  // namespace
 
 Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3d& o_s, double d_s,
@@ -58,19 +76,7 @@ Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3
   const Eigen::Vector3d p_cut_s = o_s - d_s * dir;
   Eigen::Vector3d x = p_cut_s - p_cut_p;
   if (x.dot(dir) < kMinLength) x = kMinLength * dir;  // overlapping hulls
-  const Eigen::Vector3d x_unit = x.normalized();
-  const auto [y, z] = CompleteAxes(x_unit, up);
-  Frame f;
-  f.origin = p_cut_p;
-  f.axes.col(0) = x;
-  f.axes.col(1) = y;
-  f.axes.col(2) = z;
-  Eigen::Matrix3d r;
-  r.col(0) = x_unit;
-  r.col(1) = y;
-  r.col(2) = z;
-  f.rotation = Eigen::Quaterniond(r).normalized();
-  return f;
+  return AxisFrame(p_cut_p, x, up);
 }
 
 Frame ProgressFrame(const Eigen::Vector3d& exit, const Eigen::Vector3d& entry,
@@ -81,14 +87,7 @@ Frame ProgressFrame(const Eigen::Vector3d& exit, const Eigen::Vector3d& entry,
     if (std::abs(x.x()) + std::abs(x.y()) > 1e-9) x.z() = 0.0;
     if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
   }
-  const Eigen::Vector3d x_unit = x.normalized();
-  const auto [y, z] = CompleteAxes(x_unit, up);
-  Frame f;
-  f.origin = exit;
-  f.axes.col(0) = x_unit;
-  f.axes.col(1) = y;
-  f.axes.col(2) = z;
-  f.rotation = Eigen::Quaterniond(f.axes).normalized();
+  Frame f = AxisFrame(exit, x, up);
   // The axes are the rotation's own matrix, so ToFrame/ToWorld are exact inverses of each other
   // up to rounding and the frame is rigid.
   f.axes = f.rotation.toRotationMatrix();
