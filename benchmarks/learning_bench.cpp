@@ -66,13 +66,14 @@ void BM_SegmentReference(benchmark::State& state) {
 BENCHMARK(BM_SegmentReference)->Args({100000, 10})->Unit(benchmark::kMillisecond);
 
 // Generalizing a learned pick-and-place behavior of 10^4 samples to a scene with moved objects
-// (matching, frames, mapping to world, blending).
-void BM_Generalize(benchmark::State& state) {
+// (matching, frames, mapping to world, blending, retiming), with the default progress transfers
+// and with the paper's transfer frame.
+void RunGeneralize(benchmark::State& state, TransferRepresentation transfer) {
   DemoTask task = DefaultDemoTasks()[2];  // pick_blue, spiral transfer
   DemoParams params;
   params.sample_period_s = 0.01 * 1313.0 / static_cast<double>(state.range(0));  // ~n samples
   const Trajectory demo = GenerateDemo(task, params, 5);
-  const Behavior b = LearnBehavior(demo, task.scene, "pick_blue");
+  const Behavior b = LearnBehavior(demo, task.scene, "pick_blue", transfer);
   const Scene moved = ShiftObject(ShiftObject(task.scene, "box_blue", {0.05, -0.1, 0.0}, 0.7),
                                   "bin_blue", {-0.05, 0.05, 0.0}, -0.4);
   for (auto _ : state) {
@@ -81,7 +82,14 @@ void BM_Generalize(benchmark::State& state) {
   }
   state.counters["samples"] = static_cast<double>(demo.size());
 }
+void BM_Generalize(benchmark::State& state) {
+  RunGeneralize(state, TransferRepresentation::kProgress);
+}
+void BM_GeneralizePaper(benchmark::State& state) {
+  RunGeneralize(state, TransferRepresentation::kPaper);
+}
 BENCHMARK(BM_Generalize)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeneralizePaper)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
