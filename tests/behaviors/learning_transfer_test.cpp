@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <optional>
 
 #include "learning_test_util.hpp"
 #include "robosched/behaviors/behavior_io.hpp"
 #include "robosched/behaviors/learning/demo_generator.hpp"
+#include "robosched/behaviors/learning/demo_import.hpp"
 #include "robosched/behaviors/learning/generalization.hpp"
 #include "robosched/behaviors/learning/learner.hpp"
 #include "support/rng.hpp"
@@ -112,9 +114,34 @@ double Deviation(const Trajectory& t, std::size_t a, std::size_t b) {
   return worst;
 }
 
+/// The angular speed limit of a reproduced segment (docs/learning.md, "Timing"): the
+/// demonstrated peak, but at least the extra rotation of the reproduction (the angle between its
+/// net rotation and the demonstration's) spread along the reproduced path at the linear limit.
+double AngularLimit(const Trajectory& demo, const Trajectory& r, std::size_t a, std::size_t b,
+                    double linear_limit) {
+  const Eigen::Quaterniond net_demo =
+      demo.samples[a].pose.orientation.conjugate() * demo.samples[b].pose.orientation;
+  const Eigen::Quaterniond net_r =
+      r.samples[a].pose.orientation.conjugate() * r.samples[b].pose.orientation;
+  const double extra = AngleBetween(net_demo, net_r);
+  const double len = PathLength(r, a, b);
+  double floor = 0.0;
+  if (extra > 0.0) {
+    floor = len > 1e-12 ? extra * linear_limit / len
+                        : extra / (demo.samples[b].t_s - demo.samples[a].t_s);
+  }
+  return std::max(PeakSpeed(demo, a, b).angular, floor);
+}
+
 struct Outcome {
   bool path_ok = true, speed_ok = true, hull_ok = true, exact_ok = true;
-  double path_ratio = 0.0, bound_ratio = 0.0;
+  double path_ratio = 0.0;               ///< transport length over the demonstration's
+  double distance_ratio = 0.0;           ///< d' / d, object centre distances
+  double fixed_m = 0.0;                  ///< transport length of the demo's object-frame segments
+  double demo_len_m = 0.0, len_m = 0.0;  ///< transport lengths, m
+  double speed_ratio = 0.0, angular_ratio = 0.0;  ///< worst peak over its limit
+  double peak_angular = 0.0;                      ///< worst reproduced angular speed, rad/s
+  double hull_excess_m = -1.0;                    ///< worst deviation beyond the demonstration's, m
 };
 
 /// Learns `demo` in `scene` with `transfer`, reproduces in `moved` and checks the properties.
@@ -132,27 +159,42 @@ Outcome Check(const Trajectory& demo, const Scene& scene, const Scene& moved,
   EXPECT_LT(close, open);
   EXPECT_EQ(Crossing(r, true), close);
   EXPECT_EQ(Crossing(r, false), open);
-  // Transport (close to open) within 1.25x the demo's times the centre-distance ratio when the
-  // objects move apart; when they come closer, within 1.25x the demo's (the lift and the
-  // lowering are object-frame motions and keep their length, so the literal ratio cannot hold).
-  const double demo_len = PathLength(demo, close, open), len = PathLength(r, close, open);
-  const double ratio = CentreDistance(moved) / CentreDistance(scene);
-  o.path_ratio = len / demo_len;
-  o.bound_ratio = 1.25 * std::max(1.0, ratio);
-  o.path_ok = len <= demo_len * o.bound_ratio;
-  // Peak speeds within the demonstration's, segment by segment.
   const auto& segs = l.segmentation.segments;
+  // Transport (close to open) within 1.25x the demo's times the ratio of the new to the old
+  // centre distance. The grasp-side and release-side object-frame motions inside the transport
+  // (the lift inside the cube's hull, the lowering inside the bin's) keep their length exactly,
+  // so when the objects come much closer only the rest can shrink: the bound is 1.25 x (fixed +
+  // rest x d'/d) with `fixed` those object-frame lengths, which is the bound whenever d'
+  // >= d and the tightest one a reproduction that keeps grasp and release exact can meet.
+  const double demo_len = PathLength(demo, close, open), len = PathLength(r, close, open);
+  o.distance_ratio = CentreDistance(moved) / CentreDistance(scene);
+  o.path_ratio = len / demo_len;
+  o.demo_len_m = demo_len;
+  o.len_m = len;
+  for (const auto& s : segs) {
+    if (s.kind != Segment::Kind::kObject) continue;
+    const std::size_t a = std::max(s.begin, close), b = std::min(s.end, open);
+    if (a < b) o.fixed_m += PathLength(demo, a, b);
+  }
+  const double bound = o.distance_ratio >= 1.0
+                           ? 1.25 * demo_len * o.distance_ratio
+                           : 1.25 * (o.fixed_m + (demo_len - o.fixed_m) * o.distance_ratio);
+  o.path_ok = len <= bound;
+  // Peak linear speed within the demonstration's, peak angular speed within its limit, and no
+  // sample farther from the hull of its segment's end points than the demonstration's + margin,
+  // segment by segment.
   for (const auto& s : segs) {
     const std::size_t last = std::min(s.end, demo.size() - 1);
     const Peak d = PeakSpeed(demo, s.begin, last), p = PeakSpeed(r, s.begin, last);
-    if (p.linear > d.linear * (1.0 + 1e-9) || p.angular > d.angular * (1.0 + 1e-9)) {
-      o.speed_ok = false;
-    }
-    if (s.kind == Segment::Kind::kTransfer &&
-        Deviation(r, s.begin, last) > Deviation(demo, s.begin, last) + kHullMarginM) {
-      o.hull_ok = false;
-    }
+    const double w_lim = AngularLimit(demo, r, s.begin, last, d.linear);
+    o.speed_ratio = std::max(o.speed_ratio, d.linear > 0.0 ? p.linear / d.linear : 0.0);
+    o.angular_ratio = std::max(o.angular_ratio, w_lim > 0.0 ? p.angular / w_lim : 0.0);
+    o.peak_angular = std::max(o.peak_angular, p.angular);
+    o.hull_excess_m =
+        std::max(o.hull_excess_m, Deviation(r, s.begin, last) - Deviation(demo, s.begin, last));
   }
+  o.speed_ok = o.speed_ratio <= 1.0 + 1e-6 && o.angular_ratio <= 1.0 + 1e-6;
+  o.hull_ok = o.hull_excess_m <= kHullMarginM;
   // Grasp exact relative to the moved cube, release exact relative to the bin.
   const Pose cube0 = scene.objects[0].resource.pose, cube1 = moved.objects[0].resource.pose;
   const Pose bin0 = scene.objects[1].resource.pose, bin1 = moved.objects[1].resource.pose;
@@ -168,18 +210,22 @@ Outcome Check(const Trajectory& demo, const Scene& scene, const Scene& moved,
 }
 
 // Seeded random scenes: demonstration hull gaps 0-50 cm, straight, arched or spiral transfers,
-// the cube moved up to 40 cm in any direction and turned by any yaw (scenes where the moved
-// hulls would overlap are redrawn).
+// with or without orientation tremor (a demonstration that never rotates is the hard case for
+// the angular limit), the cube moved up to 40 cm in any direction and turned by any yaw (scenes
+// where the moved hulls would overlap are redrawn).
 TEST(LearningTransfer, ProgressTransferHoldsOnRandomScenes) {
   robosched::testing::Rng rng(17);
-  int paper_failures = 0, checked = 0;
+  int paper_failures = 0, checked = 0, literal_misses = 0;
+  double worst_path = 0.0;
   for (int i = 0; i < 60; ++i) {
     SCOPED_TRACE(i);
     const double gap = rng.Uniform(0.0, 0.5);
     const Scene scene = PickPlaceScene(gap, rng.Uniform(-std::numbers::pi, std::numbers::pi),
                                        rng.Uniform(-std::numbers::pi, std::numbers::pi));
     DemoTask task{"pick", scene, "cube", "bin", static_cast<TransferShape>(rng.Int(0, 2))};
-    const Trajectory demo = GenerateDemo(task, DemoParams{}, 1000 + static_cast<std::uint64_t>(i));
+    DemoParams params;
+    if (i % 3 == 0) params.tremor_rotation_rad = 0.0;
+    const Trajectory demo = GenerateDemo(task, params, 1000 + static_cast<std::uint64_t>(i));
     Scene moved;
     do {
       const double r = 0.4 * std::sqrt(rng.Unit()),
@@ -188,11 +234,14 @@ TEST(LearningTransfer, ProgressTransferHoldsOnRandomScenes) {
                           rng.Uniform(-std::numbers::pi, std::numbers::pi));
     } while (HullGap(moved) < 0.0);
     const Outcome p = Check(demo, scene, moved, TransferRepresentation::kProgress);
-    EXPECT_TRUE(p.path_ok) << "gap " << gap << " path ratio " << p.path_ratio << " bound "
-                           << p.bound_ratio;
-    EXPECT_TRUE(p.speed_ok) << "gap " << gap;
-    EXPECT_TRUE(p.hull_ok) << "gap " << gap;
+    EXPECT_TRUE(p.path_ok) << "gap " << gap << " path " << p.len_m << " m, demo " << p.demo_len_m
+                           << " m, d'/d " << p.distance_ratio << " fixed " << p.fixed_m;
+    EXPECT_TRUE(p.speed_ok) << "gap " << gap << " linear " << p.speed_ratio << " angular "
+                            << p.angular_ratio;
+    EXPECT_TRUE(p.hull_ok) << "gap " << gap << " excess " << p.hull_excess_m;
     EXPECT_TRUE(p.exact_ok) << "gap " << gap;
+    if (p.path_ratio > 1.25 * p.distance_ratio) ++literal_misses;
+    worst_path = std::max(worst_path, p.path_ratio / (1.25 * p.distance_ratio));
     const Outcome q = Check(demo, scene, moved, TransferRepresentation::kPaper);
     EXPECT_TRUE(q.exact_ok);  // the paper's frame also keeps grasp and release exact
     if (!q.path_ok || !q.speed_ok || !q.hull_ok) ++paper_failures;
@@ -201,6 +250,8 @@ TEST(LearningTransfer, ProgressTransferHoldsOnRandomScenes) {
   EXPECT_EQ(checked, 60);
   // The same checks do fail for the paper's frame on some of these scenes.
   EXPECT_GT(paper_failures, 0);
+  std::printf("literal bound 1.25 d'/d missed on %d of 60 scenes (worst ratio %.3f)\n",
+              literal_misses, worst_path);
 }
 
 // The hard case: hulls 8 cm apart in the demonstration, the cube then moved 18 cm further away
@@ -227,6 +278,56 @@ TEST(LearningTransfer, HardCaseProgressStaysFaithfulWherePaperOvershoots) {
   const Outcome paper = Check(h.demo, h.scene, h.moved, TransferRepresentation::kPaper);
   EXPECT_FALSE(paper.hull_ok);  // thrown behind the cut points
   EXPECT_GT(paper.path_ratio, progress.path_ratio);
+}
+
+// The hard case as a user imports it: keyframes (minimum jerk) whose orientation never changes,
+// so the demonstration's peak angular speed is 0 and the limit is the floor alone. Turning the
+// cube by 90 degrees used to rotate the TCP within the 0.5 s blend windows at up to 13.8 rad/s.
+TEST(LearningTransfer, NonRotatingDemonstrationTurnsWithinTheAngularFloor) {
+  const std::string keys =
+      "t,x,y,z,q1,q2,q3,q4,gripper\n"
+      "0,0.4,0,0.4,0,1,0,0,0\n"
+      "3,0.42,0.15,0.145,0,1,0,0,0\n"
+      "4.5,0.42,0.15,0.025,0,1,0,0,0\n"
+      "5.1,0.42,0.15,0.025,0,1,0,0,1\n"
+      "6.6,0.42,0.15,0.145,0,1,0,0,1\n"
+      "9,0.42,0.52,0.22,0,1,0,0,1\n"
+      "10.5,0.42,0.52,0.115,0,1,0,0,1\n"
+      "11,0.42,0.52,0.115,0,1,0,0,0\n"
+      "12.5,0.42,0.52,0.26,0,1,0,0,0\n";
+  const Trajectory demo = ParseKeyframeCsv(keys, "keys.csv", QuaternionOrder::kWxyz,
+                                           KeyframeInterpolation::kMinimumJerk, 100.0);
+  Scene scene;
+  scene.tcp_start = DefaultHomePose();
+  scene.objects.push_back(Object("cube", "cube", {0.05, 0.05, 0.05}, {0.42, 0.15, 0.025}, 0.0));
+  scene.objects.push_back(Object("bin", "bin", {0.2, 0.2, 0.08}, {0.42, 0.52, 0.04}, 0.0));
+  scene.objects[0].hull_radius_m = 0.09;
+  scene.objects[1].hull_radius_m = 0.2;
+  EXPECT_EQ(PeakSpeed(demo, 0, demo.size() - 1).angular, 0.0);
+  const Scene moved = ShiftObject(scene, "cube", {0.0, -0.18, 0.0}, 90.0 * kDeg);
+  const Outcome o = Check(demo, scene, moved, TransferRepresentation::kProgress);
+  EXPECT_TRUE(o.speed_ok) << "linear " << o.speed_ratio << " angular " << o.angular_ratio;
+  EXPECT_TRUE(o.path_ok && o.hull_ok && o.exact_ok);
+  EXPECT_GT(o.peak_angular, 0.0);  // it does turn with the cube
+  // Spread along the transfers, the turn needs no more than its floor: 90 degrees over each
+  // transfer (0.25 and 0.44 m) at the demonstrated peak linear speed (0.19 and 0.30 m/s).
+  EXPECT_LT(o.peak_angular, 1.3);
+  LearnOptions opt;
+  opt.name = "pick";
+  const LearnedDemonstration l = Learn(demo, scene, opt);
+  const Trajectory r = Generalize(l.behavior, moved, {}, &scene);
+  // It costs little time: the longer cube -> bin transfer is retimed to the demonstrated peak
+  // linear speed, and the turns add at most a few tenths of a second.
+  EXPECT_LT(r.Duration(), demo.Duration() + 1.0);
+  // The paper's frame keeps its blend windows and is retimed only against an explicit limit.
+  opt.transfer = TransferRepresentation::kPaper;
+  const Behavior paper = Learn(demo, scene, opt).behavior;
+  const Trajectory fast = Generalize(paper, moved, {}, &scene);
+  EXPECT_GT(PeakSpeed(fast, 0, fast.size() - 1).angular, 5.0);
+  GeneralizeOptions limited;
+  limited.max_speed.angular_rps = 1.0;
+  const Trajectory slow = Generalize(paper, moved, limited, &scene);
+  EXPECT_LE(PeakSpeed(slow, 0, slow.size() - 1).angular, 1.0 * (1.0 + 1e-9));
 }
 
 TEST(LearningTransfer, QualityReportWarnsForThePaperFrameOnTheHardCase) {

@@ -127,33 +127,98 @@ struct Part {
   Trajectory world;
   bool exact = false;      ///< Object-frame segment: reproduced exactly, never corrected.
   bool corrected = false;  ///< Blending moved some of its samples.
+  /// Progress transfer: orientation corrections are spread over the whole segment by arc-length
+  /// progress instead of the blend window.
+  bool spread = false;
   const Action* action = nullptr;
   std::size_t index = 0;  ///< Position along TransitionPath.
 };
 
-/// Pulls the samples of `part` near one end towards `target`: the end sample gets the full
-/// correction, samples further than `window` seconds none, a sigmoid in between.
-void Correct(Part& part, bool at_end, const Pose& target, double window, double k) {
-  auto& s = part.world.samples;
-  const TrajectorySample& end_sample = at_end ? s.back() : s.front();
-  const Eigen::Vector3d dp = target.position - end_sample.pose.position;
-  Eigen::Quaterniond dq = target.orientation * end_sample.pose.orientation.conjugate();
-  dq.normalize();
+/// A rotation (unit quaternion taken the short way round, w >= 0) with its unit axis and half
+/// angle, so that fractions of it cost one sine and cosine.
+struct Turn {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
+  double half_angle = 0.0;  ///< 0: the identity.
+
+  explicit Turn(const Eigen::Quaterniond& rotation = Eigen::Quaterniond::Identity())
+      : q(rotation.normalized()) {
+    if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+    const double half_sin = q.vec().norm();
+    if (half_sin > 0.0) {
+      axis = q.vec() / half_sin;
+      half_angle = std::atan2(half_sin, q.w());
+    }
+  }
+  /// slerp(identity, q, w) for w in [0, 1].
+  Eigen::Quaterniond Part(double w) const {
+    if (w >= 1.0) return q;
+    const double a = w * half_angle;
+    Eigen::Quaterniond r;
+    r.w() = std::cos(a);
+    r.vec() = std::sin(a) * axis;
+    return r;
+  }
+};
+
+/// The correction that moves one end sample of a part onto its target pose: a translation and a
+/// rotation left-multiplied.
+struct EndFix {
+  bool on = false;
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();
+  Turn turn;
+};
+
+EndFix FixOnto(const Pose& from, const Pose& target) {
+  EndFix f;
+  f.on = true;
+  f.dp = target.position - from.position;
+  f.turn = Turn(target.orientation * from.orientation.conjugate());
+  return f;
+}
+
+/// Pulls the samples of `part` near its ends onto the targets of `start` and `end` (where on):
+/// the end sample gets the full correction, samples further than `window` seconds from it none,
+/// a sigmoid in between (the window is at most half the part, so the two do not overlap). For a
+/// spread part the orientation correction is instead slerp(start, end, u) over the whole part,
+/// u the arc-length progress of its path: the extra rotation is spread along the path at the
+/// rate of the progress, and a rotation both ends share (a turned travel direction) is undone
+/// uniformly instead of turning there and back.
+void Correct(Part& part, const EndFix& start, const EndFix& end, double window, double k) {
+  if (!start.on && !end.on) return;
   part.corrected = true;
-  const double t_end = end_sample.t_s;
-  for (std::size_t idx = 0; idx < s.size(); ++idx) {
-    auto& smp = s[at_end ? s.size() - 1 - idx : idx];
-    const double dist = std::abs(smp.t_s - t_end);
-    const double w = window > 0.0 ? BlendWeight(dist / window, k) : (dist == 0.0 ? 1.0 : 0.0);
-    if (w <= 0.0) break;
-    if (w >= 1.0) {
-      smp.pose.position += dp;
-      smp.pose.orientation = (dq * smp.pose.orientation).normalized();
+  auto& s = part.world.samples;
+  const std::size_t n = s.size();
+  const bool spread = part.spread && (start.turn.half_angle > 0.0 || end.turn.half_angle > 0.0);
+  std::vector<double> u;
+  Turn between;  // start^-1 end: slerp(start, end, u) = start between^u
+  if (spread) {
+    u = ArcLengthProgress(part.world);
+    between = Turn(start.turn.q.conjugate() * end.turn.q);
+  }
+  const double t_first = s.front().t_s, t_last = s.back().t_s;
+  auto weight = [&](double dist) {
+    return window > 0.0 ? BlendWeight(dist / window, k) : (dist == 0.0 ? 1.0 : 0.0);
+  };
+  for (std::size_t j = 0; j < n; ++j) {
+    auto& smp = s[j];
+    const double ws = start.on ? weight(smp.t_s - t_first) : 0.0;
+    const double we = end.on ? weight(t_last - smp.t_s) : 0.0;
+    if (ws > 0.0) smp.pose.position += ws >= 1.0 ? start.dp : Eigen::Vector3d(ws * start.dp);
+    if (we > 0.0) smp.pose.position += we >= 1.0 ? end.dp : Eigen::Vector3d(we * end.dp);
+    if (spread) {
+      const Eigen::Quaterniond d =
+          between.half_angle > 0.0 ? start.turn.q * between.Part(u[j]) : start.turn.q;
+      smp.pose.orientation = (d * smp.pose.orientation).normalized();
       continue;
     }
-    smp.pose.position += w * dp;
-    const Eigen::Quaterniond part_q = Eigen::Quaterniond::Identity().slerp(w, dq);
-    smp.pose.orientation = (part_q * smp.pose.orientation).normalized();
+    const bool qs = start.turn.half_angle > 0.0 && ws > 0.0;
+    const bool qe = end.turn.half_angle > 0.0 && we > 0.0;
+    if (!qs && !qe) continue;
+    Eigen::Quaterniond q = smp.pose.orientation;
+    if (qs) q = start.turn.Part(ws) * q;
+    if (qe) q = end.turn.Part(we) * q;
+    smp.pose.orientation = q.normalized();
   }
 }
 
@@ -198,6 +263,64 @@ bool RigidStored(const Action& a) {
          a.frame.transfer == TransferRepresentation::kProgress;
 }
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Rotation from the first to the last orientation of samples (identity for fewer than two).
+Eigen::Quaterniond NetRotation(const std::vector<TrajectorySample>& s) {
+  if (s.size() < 2) return Eigen::Quaterniond::Identity();
+  return s.front().pose.orientation.conjugate() * s.back().pose.orientation;
+}
+
+/// Path length of samples, m.
+double PathLengthOf(const std::vector<TrajectorySample>& s) {
+  double len = 0.0;
+  for (std::size_t j = 1; j < s.size(); ++j) {
+    len += (s[j].pose.position - s[j - 1].pose.position).norm();
+  }
+  return len;
+}
+
+struct Limits {
+  double linear = 0.0, angular = 0.0;  ///< m/s, rad/s; infinity: no limit.
+};
+
+/// The speed limits of one reproduced segment (docs/learning.md, "Timing"): the explicit limits
+/// where set; else linear: the demonstrated segment's peak (rigidly stored segments only);
+/// angular: the demonstrated peak, but at least the rate that the extra rotation of the
+/// reproduction (the angle between its net rotation and the demonstration's) needs when spread
+/// along the reproduced path at the linear limit.
+Limits SegmentLimits(const Action& action, const std::vector<TrajectorySample>& world,
+                     std::optional<double> linear_mps, std::optional<double> angular_rps) {
+  Limits lim;
+  const auto& demo = action.segment.samples;
+  const bool rigid = RigidStored(action);
+  Speeds peak;
+  if (rigid && (!linear_mps || !angular_rps)) peak = PeakSpeeds(demo);
+  lim.linear = linear_mps ? *linear_mps : (rigid && peak.linear > 0.0 ? peak.linear : kInf);
+  if (angular_rps || !rigid) {
+    lim.angular = angular_rps ? *angular_rps : kInf;
+    return lim;
+  }
+  // The rotation the reproduction adds to the demonstrated one, spread along the path at the
+  // linear limit (or over the demonstrated duration where that is not defined).
+  const double extra = StepAngle(NetRotation(demo), NetRotation(world));
+  double floor = 0.0;
+  if (extra > 0.0) {
+    const double length = PathLengthOf(world);
+    const double duration = demo.size() > 1 ? demo.back().t_s - demo.front().t_s : 0.0;
+    if (lim.linear < kInf && length > kStraightEpsM) {
+      floor = extra * lim.linear / length;
+    } else if (duration > 0.0) {
+      floor = extra / duration;
+    } else {
+      floor = kInf;
+    }
+  }
+  lim.angular = std::max(peak.angular, floor);
+  if (!(lim.angular > 0.0)) lim.angular = kInf;
+  return lim;
+}
+
 /// Slows the intervals of `s` that exceed the limits: interval j takes c_j times as long, c_j
 /// >= its speed over the limit, smoothed (sliding maximum then moving average over +-h
 /// intervals, which keeps c_j >= the ratio of every interval). Returns the added duration.
@@ -223,17 +346,25 @@ double Retime(std::vector<TrajectorySample>& s, double v_max, double w_max) {
   const std::size_t h =
       static_cast<std::size_t>(std::clamp(std::round(0.1 / std::max(mean_dt, 1e-6)), 1.0, 50.0));
   const std::size_t m = n - 1;
-  std::vector<double> peak(m), factor(m);
+  // Sliding maximum over [j - h, j + h] (monotone queue of indices, values decreasing), then its
+  // moving average over the same window (prefix sums); O(m) for any h.
+  std::vector<double> peak(m), factor(m), prefix(m + 1, 0.0);
+  std::vector<std::size_t> queue(m);
+  std::size_t head = 0, tail = 0, next = 0;
   for (std::size_t j = 0; j < m; ++j) {
     const std::size_t lo = j >= h ? j - h : 0, hi = std::min(m - 1, j + h);
-    peak[j] = *std::max_element(ratio.begin() + static_cast<std::ptrdiff_t>(lo),
-                                ratio.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+    for (; next <= hi; ++next) {
+      while (tail > head && ratio[queue[tail - 1]] <= ratio[next]) --tail;
+      queue[tail++] = next;
+    }
+    while (queue[head] < lo) ++head;
+    peak[j] = ratio[queue[head]];
+    prefix[j + 1] = prefix[j] + peak[j];
   }
   for (std::size_t j = 0; j < m; ++j) {
     const std::size_t lo = j >= h ? j - h : 0, hi = std::min(m - 1, j + h);
-    double sum = 0.0;
-    for (std::size_t i = lo; i <= hi; ++i) sum += peak[i];
-    factor[j] = std::max(ratio[j], sum / static_cast<double>(hi - lo + 1));
+    const double mean = (prefix[hi + 1] - prefix[lo]) / static_cast<double>(hi - lo + 1);
+    factor[j] = std::max(ratio[j], mean);
   }
   const double old_end = s.back().t_s;
   double t = s.front().t_s, prev = s.front().t_s;
@@ -257,6 +388,8 @@ std::vector<Part> ReproduceParts(const Behavior& b, const FramePoses& poses,
     Part p;
     p.world = ActionToWorld(a, poses, t0);
     p.exact = a.frame.kind == FrameSpec::Kind::kObject;
+    p.spread = a.frame.kind == FrameSpec::Kind::kTransfer &&
+               a.frame.transfer == TransferRepresentation::kProgress;
     p.action = &a;
     p.index = pi;
     t0 = p.world.samples.back().t_s;
@@ -283,15 +416,20 @@ std::vector<Part> ReproduceParts(const Behavior& b, const FramePoses& poses,
         target[k] = Interpolate(a, c, 0.5);
       }
     }
+    // The corrections of each part's two ends, from the unblended poses, then one pass per part.
+    std::vector<EndFix> at_start(np), at_end(np);
     for (std::size_t k = 0; k < shared.size(); ++k) {
       if (!shared[k]) continue;
-      for (int side = 0; side < 2; ++side) {
-        Part& p = parts[k + static_cast<std::size_t>(side)];
-        const bool other_exact = parts[k + 1 - static_cast<std::size_t>(side)].exact;
-        if (p.exact && !other_exact) continue;
-        const double window = std::min(opt.blend_window_s, 0.5 * p.world.Duration());
-        Correct(p, side == 0, target[k], window, opt.sigmoid_steepness);
+      if (!parts[k].exact || parts[k + 1].exact) {
+        at_end[k] = FixOnto(parts[k].world.samples.back().pose, target[k]);
       }
+      if (!parts[k + 1].exact || parts[k].exact) {
+        at_start[k + 1] = FixOnto(parts[k + 1].world.samples.front().pose, target[k]);
+      }
+    }
+    for (std::size_t k = 0; k < np; ++k) {
+      const double window = std::min(opt.blend_window_s, 0.5 * parts[k].world.Duration());
+      Correct(parts[k], at_start[k], at_end[k], window, opt.sigmoid_steepness);
     }
   }
   if (opt.retime) {
@@ -305,17 +443,11 @@ std::vector<Part> ReproduceParts(const Behavior& b, const FramePoses& poses,
       if (shift != 0.0) {
         for (auto& smp : p.world.samples) smp.t_s += shift;
       }
-      const bool rigid = RigidStored(*p.action);
       // A rigid, uncorrected object segment moves exactly as demonstrated.
-      const bool as_demo = p.exact && !p.corrected;
-      if (!v_lim && !w_lim && (!rigid || as_demo)) continue;
-      Speeds demo;
-      if ((!v_lim || !w_lim) && rigid) demo = PeakSpeeds(p.action->segment.samples);
-      const double inf = std::numeric_limits<double>::infinity();
-      const double v = v_lim ? *v_lim : (rigid && demo.linear > 0.0 ? demo.linear : inf);
-      const double w = w_lim ? *w_lim : (rigid && demo.angular > 0.0 ? demo.angular : inf);
-      if (v == inf && w == inf) continue;
-      shift += Retime(p.world.samples, v, w);
+      if (!v_lim && !w_lim && p.exact && !p.corrected) continue;
+      const Limits lim = SegmentLimits(*p.action, p.world.samples, v_lim, w_lim);
+      if (lim.linear == kInf && lim.angular == kInf) continue;
+      shift += Retime(p.world.samples, lim.linear, lim.angular);
     }
   }
   return parts;
