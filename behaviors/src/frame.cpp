@@ -147,26 +147,52 @@ std::vector<double> ArcLengthProgress(const Trajectory& segment) {
   return u;
 }
 
-std::vector<Pose> SegmentToWorld(const FrameSpec& spec, const Trajectory& segment,
-                                 const std::function<Pose(const std::string&)>& pose_of) {
-  std::vector<Pose> out;
-  out.reserve(segment.size());
+namespace {
+
+/// Calls emit(j, world pose of sample j) for every sample of the segment (SegmentToWorld).
+template <class Emit>
+void MapSegment(const FrameSpec& spec, const Trajectory& segment,
+                const std::function<Pose(const std::string&)>& pose_of, Emit&& emit) {
   if (spec.kind != FrameSpec::Kind::kTransfer ||
       spec.transfer != TransferRepresentation::kProgress) {
     const Frame frame = BuildFrame(spec, pose_of);
-    for (const auto& smp : segment.samples) out.push_back(frame.ToWorld(smp.pose));
-    return out;
+    for (std::size_t j = 0; j < segment.size(); ++j) {
+      emit(j, frame.ToWorld(segment.samples[j].pose));
+    }
+    return;
   }
   const ProgressEnds e = ProgressEndsOf(spec, pose_of);
   const Frame frame = ProgressFrame(e.exit, e.entry, e.fallback);
   const double new_length = (e.entry - e.exit).norm();
   const double extra = new_length - spec.length_m;
-  const std::vector<double> u = ArcLengthProgress(segment);
+  std::vector<double> u;
+  if (extra != 0.0) u = ArcLengthProgress(segment);
   for (std::size_t j = 0; j < segment.size(); ++j) {
     Pose local = segment.samples[j].pose;
     if (extra != 0.0) local.position.x() += u[j] * extra;
-    out.push_back(frame.ToWorld(local));
+    emit(j, frame.ToWorld(local));
   }
+}
+
+}  // namespace
+
+std::vector<Pose> SegmentToWorld(const FrameSpec& spec, const Trajectory& segment,
+                                 const std::function<Pose(const std::string&)>& pose_of) {
+  std::vector<Pose> out;
+  out.reserve(segment.size());
+  MapSegment(spec, segment, pose_of, [&](std::size_t, const Pose& p) { out.push_back(p); });
+  return out;
+}
+
+Trajectory SegmentTrajectoryToWorld(const FrameSpec& spec, const Trajectory& segment,
+                                    const std::function<Pose(const std::string&)>& pose_of,
+                                    double t0_s) {
+  Trajectory out;
+  out.samples.reserve(segment.size());
+  MapSegment(spec, segment, pose_of, [&](std::size_t j, const Pose& p) {
+    const TrajectorySample& s = segment.samples[j];
+    out.samples.push_back({t0_s + s.t_s, p, s.gripper});
+  });
   return out;
 }
 

@@ -99,18 +99,7 @@ Trajectory ActionToWorld(const Action& action, const FramePoses& poses, double t
     }
     return it->second;
   };
-  const std::vector<Pose> world = SegmentToWorld(action.frame, action.segment, pose_of);
-  Trajectory out;
-  out.samples.reserve(action.segment.size());
-  for (std::size_t j = 0; j < world.size(); ++j) {
-    const auto& s = action.segment.samples[j];
-    TrajectorySample w;
-    w.t_s = t0_s + s.t_s;
-    w.pose = world[j];
-    w.gripper = s.gripper;
-    out.samples.push_back(w);
-  }
-  return out;
+  return SegmentTrajectoryToWorld(action.frame, action.segment, pose_of, t0_s);
 }
 
 double BlendWeight(double tau, double k) {
@@ -232,8 +221,16 @@ struct Speeds {
   double linear = 0.0, angular = 0.0;
 };
 
+/// Cheap upper bound of the rotation angle theta of a unit quaternion with |vec| = half_sin and
+/// |w| = half_cos: theta / 2 <= tan(theta / 2) and theta <= pi sin(theta / 2); within a relative
+/// 1e-5 of theta for the small steps between samples (theta < 0.01 rad).
+double AngleBound(double half_sin, double half_cos) {
+  const double pi_bound = std::numbers::pi * half_sin;
+  return half_cos > 0.0 ? std::min(pi_bound, 2.0 * half_sin / half_cos) : pi_bound;
+}
+
 /// Peak linear and angular speed over the intervals of a trajectory (intervals of zero duration
-/// skipped). The angle is computed exactly only where its cheap bound pi |sin(theta/2)| could
+/// skipped). The angle is computed exactly only where its cheap upper bound (AngleBound) could
 /// beat the peak found so far.
 Speeds PeakSpeeds(const std::vector<TrajectorySample>& s) {
   Speeds p;
@@ -242,11 +239,12 @@ Speeds PeakSpeeds(const std::vector<TrajectorySample>& s) {
   for (std::size_t j = 0; j + 1 < s.size(); ++j) {
     const double dt = s[j + 1].t_s - s[j].t_s;
     if (!(dt > 0.0)) continue;
-    p.linear = std::max(p.linear, (s[j + 1].pose.position - s[j].pose.position).norm() / dt);
-    const double half_sin =
-        (s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation).vec().norm();
-    bound[j] = std::numbers::pi * half_sin / dt;   // theta <= pi sin(theta / 2)
-    lower = std::max(lower, 2.0 * half_sin / dt);  // theta >= 2 sin(theta / 2)
+    const double inv_dt = 1.0 / dt;
+    p.linear = std::max(p.linear, (s[j + 1].pose.position - s[j].pose.position).norm() * inv_dt);
+    const Eigen::Quaterniond d = s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation;
+    const double half_sin = d.vec().norm();
+    bound[j] = AngleBound(half_sin, std::abs(d.w())) * inv_dt;
+    lower = std::max(lower, 2.0 * half_sin * inv_dt);  // theta >= 2 sin(theta / 2)
   }
   for (std::size_t j = 0; j + 1 < s.size(); ++j) {
     if (bound[j] < lower || bound[j] <= p.angular) continue;
@@ -333,10 +331,12 @@ double Retime(std::vector<TrajectorySample>& s, double v_max, double w_max) {
     const double dt = s[j + 1].t_s - s[j].t_s;
     if (!(dt > 0.0)) continue;
     double r = (s[j + 1].pose.position - s[j].pose.position).norm() / dt / v_max;
-    const double half_sin =
-        (s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation).vec().norm();
-    if (std::numbers::pi * half_sin / dt > w_max) {
-      r = std::max(r, StepAngle(s[j].pose.orientation, s[j + 1].pose.orientation) / dt / w_max);
+    if (w_max < kInf) {
+      const Eigen::Quaterniond d = s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation;
+      const double half_sin = d.vec().norm(), half_cos = std::abs(d.w());
+      if (AngleBound(half_sin, half_cos) / dt > w_max) {
+        r = std::max(r, 2.0 * std::atan2(half_sin, half_cos) / dt / w_max);
+      }
     }
     ratio[j] = std::max(1.0, r);
     worst = std::max(worst, ratio[j]);
