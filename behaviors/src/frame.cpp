@@ -3,6 +3,8 @@
 #include <cmath>
 #include <utility>
 
+#include "robosched/behaviors/learning/generalization.hpp"
+
 namespace robosched {
 
 Frame Frame::FromPose(const Pose& pose) {

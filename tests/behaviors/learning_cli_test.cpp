@@ -119,16 +119,7 @@ TEST_F(LearningCli, DemoGenerateReproducesTheShippedDemos) {
 TEST_F(LearningCli, ImportKeyframesLearnReportAndRefuse) {
   {
     std::ofstream k(P("keys.csv"));
-    k << "t,x,y,z,q1,q2,q3,q4,gripper\n"
-         "0,0.4,0,0.4,0,1,0,0,0\n"
-         "3,0.42,0.15,0.145,0,1,0,0,0\n"
-         "4.5,0.42,0.15,0.025,0,1,0,0,0\n"
-         "5.1,0.42,0.15,0.025,0,1,0,0,1\n"
-         "6.6,0.42,0.15,0.145,0,1,0,0,1\n"
-         "9,0.42,0.52,0.22,0,1,0,0,1\n"
-         "10.5,0.42,0.52,0.115,0,1,0,0,1\n"
-         "11,0.42,0.52,0.115,0,1,0,0,0\n"
-         "12.5,0.42,0.52,0.26,0,1,0,0,0\n";
+    k << testing::kHardCaseKeyframes;
     std::ofstream s(P("scene.yaml"));
     s << "tcp_start: {position: [0.4, 0, 0.4], orientation: [0, 1, 0, 0]}\n"
          "objects:\n"

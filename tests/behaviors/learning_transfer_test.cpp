@@ -284,19 +284,9 @@ TEST(LearningTransfer, HardCaseProgressStaysFaithfulWherePaperOvershoots) {
 // so the demonstration's peak angular speed is 0 and the limit is the floor alone. Turning the
 // cube by 90 degrees used to rotate the TCP within the 0.5 s blend windows at up to 13.8 rad/s.
 TEST(LearningTransfer, NonRotatingDemonstrationTurnsWithinTheAngularFloor) {
-  const std::string keys =
-      "t,x,y,z,q1,q2,q3,q4,gripper\n"
-      "0,0.4,0,0.4,0,1,0,0,0\n"
-      "3,0.42,0.15,0.145,0,1,0,0,0\n"
-      "4.5,0.42,0.15,0.025,0,1,0,0,0\n"
-      "5.1,0.42,0.15,0.025,0,1,0,0,1\n"
-      "6.6,0.42,0.15,0.145,0,1,0,0,1\n"
-      "9,0.42,0.52,0.22,0,1,0,0,1\n"
-      "10.5,0.42,0.52,0.115,0,1,0,0,1\n"
-      "11,0.42,0.52,0.115,0,1,0,0,0\n"
-      "12.5,0.42,0.52,0.26,0,1,0,0,0\n";
-  const Trajectory demo = ParseKeyframeCsv(keys, "keys.csv", QuaternionOrder::kWxyz,
-                                           KeyframeInterpolation::kMinimumJerk, 100.0);
+  const Trajectory demo =
+      ParseKeyframeCsv(testing::kHardCaseKeyframes, "keys.csv", QuaternionOrder::kWxyz,
+                       KeyframeInterpolation::kMinimumJerk, 100.0);
   Scene scene;
   scene.tcp_start = DefaultHomePose();
   scene.objects.push_back(Object("cube", "cube", {0.05, 0.05, 0.05}, {0.42, 0.15, 0.025}, 0.0));

@@ -98,10 +98,4 @@ std::vector<double> ArcLengthProgress(const Trajectory& segment);
 std::vector<Pose> SegmentToWorld(const FrameSpec& spec, const Trajectory& segment,
                                  const std::function<Pose(const std::string&)>& pose_of);
 
-/// SegmentToWorld as a trajectory: each sample's world pose with its time offset by t0_s and its
-/// gripper value.
-Trajectory SegmentTrajectoryToWorld(const FrameSpec& spec, const Trajectory& segment,
-                                    const std::function<Pose(const std::string&)>& pose_of,
-                                    double t0_s = 0.0);
-
 }  // namespace robosched

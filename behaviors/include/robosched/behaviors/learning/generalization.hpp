@@ -4,6 +4,7 @@
 /// conditions to scene objects, build object and transfer frames from them, map each action's
 /// segment back to world and blend consecutive segments with a sigmoid weight.
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -11,6 +12,16 @@
 #include "robosched/behaviors/behavior.hpp"
 #include "robosched/behaviors/frame.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
+
+namespace robosched {
+
+/// SegmentToWorld (frame.hpp) as a trajectory: each sample's world pose with its time offset by
+/// t0_s and its gripper value, written straight into the result (defined in frame.cpp).
+Trajectory SegmentTrajectoryToWorld(const FrameSpec& spec, const Trajectory& segment,
+                                    const std::function<Pose(const std::string&)>& pose_of,
+                                    double t0_s = 0.0);
+
+}  // namespace robosched
 
 namespace robosched::learning {
 
