@@ -3,7 +3,13 @@ robosched_add_test(behaviors_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/behaviors/condition_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/behaviors/behavior_io_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/behaviors/frame_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/behaviors/random_test.cpp
   LIBS robosched::sim)
+# The one JSON and CSV writers (robosched/common/), lowest layer.
+robosched_add_test(writers_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/behaviors/json_writer_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/behaviors/csv_writer_test.cpp
+  LIBS robosched::behaviors)
 robosched_add_test(scheduler_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/scheduler/status_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/scheduler/policy_test.cpp
@@ -14,6 +20,7 @@ robosched_add_test(sim_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/event_queue_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/simulator_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/behaviors/flat_list_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/textbook_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/tie_rules_test.cpp
   LIBS robosched::sim)
@@ -42,9 +49,8 @@ robosched_add_test(golden_trace_test
 # command line for `run` and `validate`).
 robosched_add_test(reference_outputs_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/reference_outputs_test.cpp
-  LIBS robosched::experiments)
-target_compile_definitions(reference_outputs_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
-add_dependencies(reference_outputs_test robosched)
+  LIBS robosched::experiments
+  CLI ROBOSCHED_CLI)
 # Input limits: quoting, bounded files, duplicate YAML keys, times and lengths (lowest layer),
 # and scenario files against the clock and the model (also through the robosched executable).
 robosched_add_test(input_limits_test
@@ -52,6 +58,11 @@ robosched_add_test(input_limits_test
   LIBS robosched::sim)
 robosched_add_test(scenario_limits_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/scenario_limits_test.cpp
-  LIBS robosched::sweep)
-target_compile_definitions(scenario_limits_test PRIVATE ROBOSCHED_CLI="$<TARGET_FILE:robosched>")
-add_dependencies(scenario_limits_test robosched)
+  LIBS robosched::sweep
+  CLI ROBOSCHED_CLI)
+# Every report kind with names that need quoting: JSON parses back, CSV rows read back (also
+# sweep results through merge, read and summarize; `run` through the robosched executable).
+robosched_add_test(report_roundtrip_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/report_roundtrip_test.cpp
+  LIBS robosched::sweep robosched::sim_validation
+  CLI ROBOSCHED_CLI)

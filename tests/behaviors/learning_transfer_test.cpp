@@ -15,7 +15,7 @@
 #include "robosched/behaviors/learning/demo_import.hpp"
 #include "robosched/behaviors/learning/generalization.hpp"
 #include "robosched/behaviors/learning/learner.hpp"
-#include "support/rng.hpp"
+#include "robosched/common/random.hpp"
 
 namespace robosched::learning {
 namespace {
@@ -214,7 +214,7 @@ Outcome Check(const Trajectory& demo, const Scene& scene, const Scene& moved,
 // the angular limit), the cube moved up to 40 cm in any direction and turned by any yaw (scenes
 // where the moved hulls would overlap are redrawn).
 TEST(LearningTransfer, ProgressTransferHoldsOnRandomScenes) {
-  robosched::testing::Rng rng(17);
+  robosched::Random rng(17);
   int paper_failures = 0, checked = 0, literal_misses = 0;
   double worst_path = 0.0;
   for (int i = 0; i < 60; ++i) {
@@ -222,13 +222,13 @@ TEST(LearningTransfer, ProgressTransferHoldsOnRandomScenes) {
     const double gap = rng.Uniform(0.0, 0.5);
     const Scene scene = PickPlaceScene(gap, rng.Uniform(-std::numbers::pi, std::numbers::pi),
                                        rng.Uniform(-std::numbers::pi, std::numbers::pi));
-    DemoTask task{"pick", scene, "cube", "bin", static_cast<TransferShape>(rng.Int(0, 2))};
+    DemoTask task{"pick", scene, "cube", "bin", static_cast<TransferShape>(rng.UniformInt(0, 2))};
     DemoParams params;
     if (i % 3 == 0) params.tremor_rotation_rad = 0.0;
     const Trajectory demo = GenerateDemo(task, params, 1000 + static_cast<std::uint64_t>(i));
     Scene moved;
     do {
-      const double r = 0.4 * std::sqrt(rng.Unit()),
+      const double r = 0.4 * std::sqrt(rng.Uniform01()),
                    a = rng.Uniform(-std::numbers::pi, std::numbers::pi);
       moved = ShiftObject(scene, "cube", {r * std::cos(a), r * std::sin(a), 0.0},
                           rng.Uniform(-std::numbers::pi, std::numbers::pi));

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "planning_fixture.hpp"
+#include "robosched/common/random.hpp"
 #include "robosched/planning/collision_scene.hpp"
-#include "support/rng.hpp"
 
 namespace robosched::planning {
 namespace {
@@ -188,9 +188,11 @@ TEST(CollisionWorldTest, ThirdPartyRobotsLoadWithMeshes) {
 }
 
 /// A cluttered cell: the table, a post, a ball, a crate and a plate near the arm's reach.
-CollisionScene Cluttered(Broadphase broadphase) {
+CollisionScene Cluttered(Broadphase broadphase,
+                         Broadphase self_broadphase = CollisionSceneOptions{}.self_broadphase) {
   CollisionSceneOptions options;
   options.broadphase = broadphase;
+  options.self_broadphase = self_broadphase;
   CollisionScene scene(DefaultRobot(), Eigen::Isometry3d::Identity(), options);
   scene.AddTable("table", 0.0, Eigen::Vector3d(1.6, 1.6, 0.05));
   scene.AddObstacle("post", CylinderShape(0.03, 0.5, At(0.45, 0.0, 0.25)));
@@ -208,12 +210,15 @@ std::string Describe(const CollisionReport& r) {
 
 TEST(CollisionWorldTest, EveryBroadphaseManagerReportsTheSameContacts) {
   // The broadphase only decides which shape pairs reach the narrowphase: every FCL manager
-  // must give the brute-force manager's answers, contacts in the same (check) order.
-  const std::vector<Broadphase> kinds = {Broadphase::kDynamicAabbTree,
-                                         Broadphase::kDynamicAabbTreeArray,
-                                         Broadphase::kSweepAndPrune, Broadphase::kIntervalTree};
-  const CollisionScene reference = Cluttered(Broadphase::kBruteForce);
-  robosched::testing::Rng rng(5);
+  // and the pair list must give the brute-force manager's answers, contacts in the same
+  // (check) order. The reference runs the self pairs through FCL's manager as well; the
+  // others through the pair list (the default).
+  const std::vector<Broadphase> kinds = {
+      Broadphase::kDynamicAabbTree, Broadphase::kDynamicAabbTreeArray,
+      Broadphase::kSweepAndPrune,   Broadphase::kIntervalTree,
+      Broadphase::kPairList,        Broadphase::kAuto};
+  const CollisionScene reference = Cluttered(Broadphase::kBruteForce, Broadphase::kBruteForce);
+  robosched::Random rng(5);
   std::vector<Eigen::VectorXd> qs;
   for (int i = 0; i < 300; ++i) {
     Eigen::VectorXd q = AboveTable(rng.Uniform(-2.5, 2.5));
@@ -242,6 +247,29 @@ TEST(CollisionWorldTest, EveryBroadphaseManagerReportsTheSameContacts) {
   }
   EXPECT_GT(colliding, 30);
   EXPECT_GT(several, 10);
+}
+
+TEST(CollisionWorldTest, TheNarrowphasePretestNeverHidesAContact) {
+  // The yes/no check skips FCL's query where analytic bounds prove a shape pair apart; the
+  // clearance takes FCL's exact distance of every checked pair. Penetrating: colliding; clear
+  // by more than the pretest's margin: free.
+  const CollisionScene scene = Cluttered(Broadphase::kAuto);
+  robosched::Random rng(11);
+  int penetrating = 0, clear = 0;
+  for (int i = 0; i < 400; ++i) {
+    Eigen::VectorXd q = AboveTable(rng.Uniform(-2.5, 2.5));
+    for (int j = 1; j < 7; ++j) q[j] += rng.Uniform(-1.2, 1.2);
+    const ClearanceReport c = scene.Clearance(q);
+    if (c.distance_m < -1e-6) {
+      ++penetrating;
+      EXPECT_TRUE(scene.InCollision(q)) << c.body_a << " / " << c.body_b << " " << c.distance_m;
+    } else if (c.distance_m > 1e-5) {
+      ++clear;
+      EXPECT_FALSE(scene.InCollision(q)) << c.body_a << " / " << c.body_b << " " << c.distance_m;
+    }
+  }
+  EXPECT_GT(penetrating, 30);
+  EXPECT_GT(clear, 30);
 }
 
 TEST(CollisionWorldTest, ContactsComeInCheckOrderWhateverTheBroadphaseFindsFirst) {

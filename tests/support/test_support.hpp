@@ -1,8 +1,7 @@
 #pragma once
 /// @file test_support.hpp
-/// Helpers shared by the core tests: temporary files, small scenario builders and a portable
-/// seeded random source (std::mt19937_64 plus our own transforms, so every platform draws the
-/// same numbers; std::uniform_*_distribution is implementation-defined and not used).
+/// Helpers shared by the core tests: temporary files and small scenario builders. Random
+/// numbers come from robosched::Random (robosched/common/random.hpp).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,14 +9,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "robosched/behaviors/yaml_error.hpp"
 #include "robosched/sim/scenario.hpp"
 #include "robosched/sim/simulator.hpp"
-#include "support/rng.hpp"
 
 namespace robosched::testing {
 
@@ -90,6 +88,21 @@ inline const ProcessMetrics& ProcessNamed(const RunResult& r, const std::string&
   ADD_FAILURE() << "no process named " << name;
   static const ProcessMetrics kNone;
   return kNone;
+}
+
+/// Expects `r` completed with one finished process per entry of `jobs` (each with a member
+/// `job`, the job id: process "<job>#1") and calls check(metrics, entry) for each, under a
+/// trace naming the job.
+template <typename Job, typename Check>
+void ForEachFinishedJob(const RunResult& r, const std::vector<Job>& jobs, Check check) {
+  ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
+  ASSERT_EQ(r.processes.size(), jobs.size());
+  for (const Job& e : jobs) {
+    SCOPED_TRACE(e.job);
+    const ProcessMetrics& m = ProcessNamed(r, std::string(e.job) + "#1");
+    EXPECT_TRUE(m.finished);
+    check(m, e);
+  }
 }
 
 /// Seconds as a SimTime, for exact comparisons of integer-second textbook schedules.

@@ -11,29 +11,14 @@
 #include <sstream>
 
 #include "robosched/behaviors/yaml_fields.hpp"
+#include "robosched/common/csv_writer.hpp"
+#include "robosched/common/random.hpp"
 
 namespace robosched::sweep {
 
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 std::uint64_t PointRngSeed(std::uint64_t base_seed, std::uint64_t seed) {
-  return SplitMix64(SplitMix64(base_seed) ^ seed);
+  return DeriveSeed(base_seed, seed);
 }
-
-std::uint64_t Rng::Next() {
-  const std::uint64_t out = SplitMix64(state_);
-  state_ += 0x9e3779b97f4a7c15ULL;
-  return out;
-}
-
-double Rng::Uniform01() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-
-double Rng::Exponential(double rate_per_s) { return -std::log1p(-Uniform01()) / rate_per_s; }
 
 std::string ArrivalPattern::Label() const {
   switch (kind) {
@@ -78,12 +63,9 @@ const std::vector<Column>& Columns() {
 }
 
 std::string CsvHeader() {
-  std::string h;
-  for (const auto& c : Columns()) {
-    if (!h.empty()) h += ',';
-    h += c.name;
-  }
-  return h + "\n";
+  CsvWriter h;
+  for (const auto& c : Columns()) h.Field(c.name);
+  return h.EndRow().Take();
 }
 
 namespace {
@@ -540,7 +522,7 @@ void Sweep::Build(const PointParams& p, Episode& out) const {
     }
   }
   // Arrival pattern and jitter, in arrival order (copy-major), drawing from the point's seed.
-  Rng rng(p.rng_seed);
+  SplitMixRandom rng(p.rng_seed);
   const std::size_t nt = task_objects_.size();
   double t = 0.0;
   for (std::size_t k = 0; k < nt * static_cast<std::size_t>(p.instances); ++k) {
@@ -601,16 +583,31 @@ std::string Sweep::Row(const PointParams& p, const RunResult& r) {
     max_flow = std::max(max_flow, m.flow());
   }
   const double n = r.processes.empty() ? 1.0 : static_cast<double>(r.processes.size());
-  std::string row = fmt::format("{},{},{},{},{},{},{},{},{},", p.index, p.scheduler,
-                                p.quantum_s > 0.0 ? fmt::format("{}", p.quantum_s) : "",
-                                fmt::join(p.priorities, " "), p.arrival.Label(), p.speed_factor,
-                                p.switch_cost_factor, p.instances, p.seed);
-  row += fmt::format("{},{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{}\n", outcome,
-                     r.processes.size(), FormatSeconds(r.total), r.context_switches(),
-                     FormatSeconds(r.task_motion), FormatSeconds(r.switch_motion), r.events,
-                     r.mean_flow_s(), r.mean_wait_s(), r.mean_ready_total_s(), active / n, pre / n,
-                     FormatSeconds(max_flow));
-  return row;
+  CsvWriter row;
+  row.Field(p.index)
+      .Field(p.scheduler)
+      .Field(p.quantum_s > 0.0 ? fmt::format("{}", p.quantum_s) : "")
+      .Field(fmt::format("{}", fmt::join(p.priorities, " ")))
+      .Field(p.arrival.Label())
+      .Field(p.speed_factor)
+      .Field(p.switch_cost_factor)
+      .Field(p.instances)
+      .Field(p.seed);
+  row.Field(outcome)
+      .Field(r.processes.size())
+      .Field(FormatSeconds(r.total))
+      .Field(r.context_switches())
+      .Field(FormatSeconds(r.task_motion))
+      .Field(FormatSeconds(r.switch_motion))
+      .Field(r.events)
+      .Fixed(r.mean_flow_s(), 6)
+      .Fixed(r.mean_wait_s(), 6)
+      .Fixed(r.mean_ready_total_s(), 6)
+      .Fixed(active / n, 6)
+      .Fixed(pre / n, 6)
+      .Field(FormatSeconds(max_flow))
+      .EndRow();
+  return row.Take();
 }
 
 std::string Sweep::RunRow(std::uint64_t index) const {
