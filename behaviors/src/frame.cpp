@@ -3,6 +3,8 @@
 #include <cmath>
 #include <utility>
 
+#include "robosched/behaviors/learning/generalization.hpp"
+
 namespace robosched {
 
 Frame Frame::FromPose(const Pose& pose) {
@@ -46,6 +48,24 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> CompleteAxes(const Eigen::Vector3d& 
   return {z.cross(x_unit), z};
 }
 
+/// The frame with origin `origin` and axes (x, y, z), y and z completing x / |x| (CompleteAxes);
+/// its rotation part is that of the unit axes.
+Frame AxisFrame(const Eigen::Vector3d& origin, const Eigen::Vector3d& x,
+                const Eigen::Vector3d& up) {
+  const Eigen::Vector3d x_unit = x.normalized();
+  const auto [y, z] = CompleteAxes(x_unit, up);
+  Eigen::Matrix3d r;
+  r.col(0) = x_unit;
+  r.col(1) = y;
+  r.col(2) = z;
+  Frame f;
+  f.origin = origin;
+  f.rotation = Eigen::Quaterniond(r).normalized();
+  f.axes = r;
+  f.axes.col(0) = x;
+  return f;
+}
+
 }  // namespace
 
 Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3d& o_s, double d_s,
@@ -58,19 +78,7 @@ Frame TransferFrame(const Eigen::Vector3d& o_p, double d_p, const Eigen::Vector3
   const Eigen::Vector3d p_cut_s = o_s - d_s * dir;
   Eigen::Vector3d x = p_cut_s - p_cut_p;
   if (x.dot(dir) < kMinLength) x = kMinLength * dir;  // overlapping hulls
-  const Eigen::Vector3d x_unit = x.normalized();
-  const auto [y, z] = CompleteAxes(x_unit, up);
-  Frame f;
-  f.origin = p_cut_p;
-  f.axes.col(0) = x;
-  f.axes.col(1) = y;
-  f.axes.col(2) = z;
-  Eigen::Matrix3d r;
-  r.col(0) = x_unit;
-  r.col(1) = y;
-  r.col(2) = z;
-  f.rotation = Eigen::Quaterniond(r).normalized();
-  return f;
+  return AxisFrame(p_cut_p, x, up);
 }
 
 Frame ProgressFrame(const Eigen::Vector3d& exit, const Eigen::Vector3d& entry,
@@ -81,14 +89,7 @@ Frame ProgressFrame(const Eigen::Vector3d& exit, const Eigen::Vector3d& entry,
     if (std::abs(x.x()) + std::abs(x.y()) > 1e-9) x.z() = 0.0;
     if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
   }
-  const Eigen::Vector3d x_unit = x.normalized();
-  const auto [y, z] = CompleteAxes(x_unit, up);
-  Frame f;
-  f.origin = exit;
-  f.axes.col(0) = x_unit;
-  f.axes.col(1) = y;
-  f.axes.col(2) = z;
-  f.rotation = Eigen::Quaterniond(f.axes).normalized();
+  Frame f = AxisFrame(exit, x, up);
   // The axes are the rotation's own matrix, so ToFrame/ToWorld are exact inverses of each other
   // up to rounding and the frame is rigid.
   f.axes = f.rotation.toRotationMatrix();
@@ -148,26 +149,52 @@ std::vector<double> ArcLengthProgress(const Trajectory& segment) {
   return u;
 }
 
-std::vector<Pose> SegmentToWorld(const FrameSpec& spec, const Trajectory& segment,
-                                 const std::function<Pose(const std::string&)>& pose_of) {
-  std::vector<Pose> out;
-  out.reserve(segment.size());
+namespace {
+
+/// Calls emit(j, world pose of sample j) for every sample of the segment (SegmentToWorld).
+template <class Emit>
+void MapSegment(const FrameSpec& spec, const Trajectory& segment,
+                const std::function<Pose(const std::string&)>& pose_of, Emit&& emit) {
   if (spec.kind != FrameSpec::Kind::kTransfer ||
       spec.transfer != TransferRepresentation::kProgress) {
     const Frame frame = BuildFrame(spec, pose_of);
-    for (const auto& smp : segment.samples) out.push_back(frame.ToWorld(smp.pose));
-    return out;
+    for (std::size_t j = 0; j < segment.size(); ++j) {
+      emit(j, frame.ToWorld(segment.samples[j].pose));
+    }
+    return;
   }
   const ProgressEnds e = ProgressEndsOf(spec, pose_of);
   const Frame frame = ProgressFrame(e.exit, e.entry, e.fallback);
   const double new_length = (e.entry - e.exit).norm();
   const double extra = new_length - spec.length_m;
-  const std::vector<double> u = ArcLengthProgress(segment);
+  std::vector<double> u;
+  if (extra != 0.0) u = ArcLengthProgress(segment);
   for (std::size_t j = 0; j < segment.size(); ++j) {
     Pose local = segment.samples[j].pose;
     if (extra != 0.0) local.position.x() += u[j] * extra;
-    out.push_back(frame.ToWorld(local));
+    emit(j, frame.ToWorld(local));
   }
+}
+
+}  // namespace
+
+std::vector<Pose> SegmentToWorld(const FrameSpec& spec, const Trajectory& segment,
+                                 const std::function<Pose(const std::string&)>& pose_of) {
+  std::vector<Pose> out;
+  out.reserve(segment.size());
+  MapSegment(spec, segment, pose_of, [&](std::size_t, const Pose& p) { out.push_back(p); });
+  return out;
+}
+
+Trajectory SegmentTrajectoryToWorld(const FrameSpec& spec, const Trajectory& segment,
+                                    const std::function<Pose(const std::string&)>& pose_of,
+                                    double t0_s) {
+  Trajectory out;
+  out.samples.reserve(segment.size());
+  MapSegment(spec, segment, pose_of, [&](std::size_t j, const Pose& p) {
+    const TrajectorySample& s = segment.samples[j];
+    out.samples.push_back({t0_s + s.t_s, p, s.gripper});
+  });
   return out;
 }
 

@@ -100,18 +100,7 @@ Trajectory ActionToWorld(const Action& action, const FramePoses& poses, double t
     }
     return it->second;
   };
-  const std::vector<Pose> world = SegmentToWorld(action.frame, action.segment, pose_of);
-  Trajectory out;
-  out.samples.reserve(action.segment.size());
-  for (std::size_t j = 0; j < world.size(); ++j) {
-    const auto& s = action.segment.samples[j];
-    TrajectorySample w;
-    w.t_s = t0_s + s.t_s;
-    w.pose = world[j];
-    w.gripper = s.gripper;
-    out.samples.push_back(w);
-  }
-  return out;
+  return SegmentTrajectoryToWorld(action.frame, action.segment, pose_of, t0_s);
 }
 
 double BlendWeight(double tau, double k) {
@@ -128,33 +117,98 @@ struct Part {
   Trajectory world;
   bool exact = false;      ///< Object-frame segment: reproduced exactly, never corrected.
   bool corrected = false;  ///< Blending moved some of its samples.
+  /// Progress transfer: orientation corrections are spread over the whole segment by arc-length
+  /// progress instead of the blend window.
+  bool spread = false;
   const Action* action = nullptr;
   std::size_t index = 0;  ///< Position along TransitionPath.
 };
 
-/// Pulls the samples of `part` near one end towards `target`: the end sample gets the full
-/// correction, samples further than `window` seconds none, a sigmoid in between.
-void Correct(Part& part, bool at_end, const Pose& target, double window, double k) {
-  auto& s = part.world.samples;
-  const TrajectorySample& end_sample = at_end ? s.back() : s.front();
-  const Eigen::Vector3d dp = target.position - end_sample.pose.position;
-  Eigen::Quaterniond dq = target.orientation * end_sample.pose.orientation.conjugate();
-  dq.normalize();
+/// A rotation (unit quaternion taken the short way round, w >= 0) with its unit axis and half
+/// angle, so that fractions of it cost one sine and cosine.
+struct Turn {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
+  double half_angle = 0.0;  ///< 0: the identity.
+
+  explicit Turn(const Eigen::Quaterniond& rotation = Eigen::Quaterniond::Identity())
+      : q(rotation.normalized()) {
+    if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+    const double half_sin = q.vec().norm();
+    if (half_sin > 0.0) {
+      axis = q.vec() / half_sin;
+      half_angle = std::atan2(half_sin, q.w());
+    }
+  }
+  /// slerp(identity, q, w) for w in [0, 1].
+  Eigen::Quaterniond Part(double w) const {
+    if (w >= 1.0) return q;
+    const double a = w * half_angle;
+    Eigen::Quaterniond r;
+    r.w() = std::cos(a);
+    r.vec() = std::sin(a) * axis;
+    return r;
+  }
+};
+
+/// The correction that moves one end sample of a part onto its target pose: a translation and a
+/// rotation left-multiplied.
+struct EndFix {
+  bool on = false;
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();
+  Turn turn;
+};
+
+EndFix FixOnto(const Pose& from, const Pose& target) {
+  EndFix f;
+  f.on = true;
+  f.dp = target.position - from.position;
+  f.turn = Turn(target.orientation * from.orientation.conjugate());
+  return f;
+}
+
+/// Pulls the samples of `part` near its ends onto the targets of `start` and `end` (where on):
+/// the end sample gets the full correction, samples further than `window` seconds from it none,
+/// a sigmoid in between (the window is at most half the part, so the two do not overlap). For a
+/// spread part the orientation correction is instead slerp(start, end, u) over the whole part,
+/// u the arc-length progress of its path: the extra rotation is spread along the path at the
+/// rate of the progress, and a rotation both ends share (a turned travel direction) is undone
+/// uniformly instead of turning there and back.
+void Correct(Part& part, const EndFix& start, const EndFix& end, double window, double k) {
+  if (!start.on && !end.on) return;
   part.corrected = true;
-  const double t_end = end_sample.t_s;
-  for (std::size_t idx = 0; idx < s.size(); ++idx) {
-    auto& smp = s[at_end ? s.size() - 1 - idx : idx];
-    const double dist = std::abs(smp.t_s - t_end);
-    const double w = window > 0.0 ? BlendWeight(dist / window, k) : (dist == 0.0 ? 1.0 : 0.0);
-    if (w <= 0.0) break;
-    if (w >= 1.0) {
-      smp.pose.position += dp;
-      smp.pose.orientation = (dq * smp.pose.orientation).normalized();
+  auto& s = part.world.samples;
+  const std::size_t n = s.size();
+  const bool spread = part.spread && (start.turn.half_angle > 0.0 || end.turn.half_angle > 0.0);
+  std::vector<double> u;
+  Turn between;  // start^-1 end: slerp(start, end, u) = start between^u
+  if (spread) {
+    u = ArcLengthProgress(part.world);
+    between = Turn(start.turn.q.conjugate() * end.turn.q);
+  }
+  const double t_first = s.front().t_s, t_last = s.back().t_s;
+  auto weight = [&](double dist) {
+    return window > 0.0 ? BlendWeight(dist / window, k) : (dist == 0.0 ? 1.0 : 0.0);
+  };
+  for (std::size_t j = 0; j < n; ++j) {
+    auto& smp = s[j];
+    const double ws = start.on ? weight(smp.t_s - t_first) : 0.0;
+    const double we = end.on ? weight(t_last - smp.t_s) : 0.0;
+    if (ws > 0.0) smp.pose.position += ws >= 1.0 ? start.dp : Eigen::Vector3d(ws * start.dp);
+    if (we > 0.0) smp.pose.position += we >= 1.0 ? end.dp : Eigen::Vector3d(we * end.dp);
+    if (spread) {
+      const Eigen::Quaterniond d =
+          between.half_angle > 0.0 ? start.turn.q * between.Part(u[j]) : start.turn.q;
+      smp.pose.orientation = (d * smp.pose.orientation).normalized();
       continue;
     }
-    smp.pose.position += w * dp;
-    const Eigen::Quaterniond part_q = Eigen::Quaterniond::Identity().slerp(w, dq);
-    smp.pose.orientation = (part_q * smp.pose.orientation).normalized();
+    const bool qs = start.turn.half_angle > 0.0 && ws > 0.0;
+    const bool qe = end.turn.half_angle > 0.0 && we > 0.0;
+    if (!qs && !qe) continue;
+    Eigen::Quaterniond q = smp.pose.orientation;
+    if (qs) q = start.turn.Part(ws) * q;
+    if (qe) q = end.turn.Part(we) * q;
+    smp.pose.orientation = q.normalized();
   }
 }
 
@@ -168,8 +222,16 @@ struct Speeds {
   double linear = 0.0, angular = 0.0;
 };
 
+/// Cheap upper bound of the rotation angle theta of a unit quaternion with |vec| = half_sin and
+/// |w| = half_cos: theta / 2 <= tan(theta / 2) and theta <= pi sin(theta / 2); within a relative
+/// 1e-5 of theta for the small steps between samples (theta < 0.01 rad).
+double AngleBound(double half_sin, double half_cos) {
+  const double pi_bound = std::numbers::pi * half_sin;
+  return half_cos > 0.0 ? std::min(pi_bound, 2.0 * half_sin / half_cos) : pi_bound;
+}
+
 /// Peak linear and angular speed over the intervals of a trajectory (intervals of zero duration
-/// skipped). The angle is computed exactly only where its cheap bound pi |sin(theta/2)| could
+/// skipped). The angle is computed exactly only where its cheap upper bound (AngleBound) could
 /// beat the peak found so far.
 Speeds PeakSpeeds(const std::vector<TrajectorySample>& s) {
   Speeds p;
@@ -178,11 +240,12 @@ Speeds PeakSpeeds(const std::vector<TrajectorySample>& s) {
   for (std::size_t j = 0; j + 1 < s.size(); ++j) {
     const double dt = s[j + 1].t_s - s[j].t_s;
     if (!(dt > 0.0)) continue;
-    p.linear = std::max(p.linear, (s[j + 1].pose.position - s[j].pose.position).norm() / dt);
-    const double half_sin =
-        (s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation).vec().norm();
-    bound[j] = std::numbers::pi * half_sin / dt;   // theta <= pi sin(theta / 2)
-    lower = std::max(lower, 2.0 * half_sin / dt);  // theta >= 2 sin(theta / 2)
+    const double inv_dt = 1.0 / dt;
+    p.linear = std::max(p.linear, (s[j + 1].pose.position - s[j].pose.position).norm() * inv_dt);
+    const Eigen::Quaterniond d = s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation;
+    const double half_sin = d.vec().norm();
+    bound[j] = AngleBound(half_sin, std::abs(d.w())) * inv_dt;
+    lower = std::max(lower, 2.0 * half_sin * inv_dt);  // theta >= 2 sin(theta / 2)
   }
   for (std::size_t j = 0; j + 1 < s.size(); ++j) {
     if (bound[j] < lower || bound[j] <= p.angular) continue;
@@ -199,6 +262,64 @@ bool RigidStored(const Action& a) {
          a.frame.transfer == TransferRepresentation::kProgress;
 }
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Rotation from the first to the last orientation of samples (identity for fewer than two).
+Eigen::Quaterniond NetRotation(const std::vector<TrajectorySample>& s) {
+  if (s.size() < 2) return Eigen::Quaterniond::Identity();
+  return s.front().pose.orientation.conjugate() * s.back().pose.orientation;
+}
+
+/// Path length of samples, m.
+double PathLengthOf(const std::vector<TrajectorySample>& s) {
+  double len = 0.0;
+  for (std::size_t j = 1; j < s.size(); ++j) {
+    len += (s[j].pose.position - s[j - 1].pose.position).norm();
+  }
+  return len;
+}
+
+struct Limits {
+  double linear = 0.0, angular = 0.0;  ///< m/s, rad/s; infinity: no limit.
+};
+
+/// The speed limits of one reproduced segment (docs/learning.md, "Timing"): the explicit limits
+/// where set; else linear: the demonstrated segment's peak (rigidly stored segments only);
+/// angular: the demonstrated peak, but at least the rate that the extra rotation of the
+/// reproduction (the angle between its net rotation and the demonstration's) needs when spread
+/// along the reproduced path at the linear limit.
+Limits SegmentLimits(const Action& action, const std::vector<TrajectorySample>& world,
+                     std::optional<double> linear_mps, std::optional<double> angular_rps) {
+  Limits lim;
+  const auto& demo = action.segment.samples;
+  const bool rigid = RigidStored(action);
+  Speeds peak;
+  if (rigid && (!linear_mps || !angular_rps)) peak = PeakSpeeds(demo);
+  lim.linear = linear_mps ? *linear_mps : (rigid && peak.linear > 0.0 ? peak.linear : kInf);
+  if (angular_rps || !rigid) {
+    lim.angular = angular_rps ? *angular_rps : kInf;
+    return lim;
+  }
+  // The rotation the reproduction adds to the demonstrated one, spread along the path at the
+  // linear limit (or over the demonstrated duration where that is not defined).
+  const double extra = StepAngle(NetRotation(demo), NetRotation(world));
+  double floor = 0.0;
+  if (extra > 0.0) {
+    const double length = PathLengthOf(world);
+    const double duration = demo.size() > 1 ? demo.back().t_s - demo.front().t_s : 0.0;
+    if (lim.linear < kInf && length > kStraightEpsM) {
+      floor = extra * lim.linear / length;
+    } else if (duration > 0.0) {
+      floor = extra / duration;
+    } else {
+      floor = kInf;
+    }
+  }
+  lim.angular = std::max(peak.angular, floor);
+  if (!(lim.angular > 0.0)) lim.angular = kInf;
+  return lim;
+}
+
 /// Slows the intervals of `s` that exceed the limits: interval j takes c_j times as long, c_j
 /// >= its speed over the limit, smoothed (sliding maximum then moving average over +-h
 /// intervals, which keeps c_j >= the ratio of every interval). Returns the added duration.
@@ -211,10 +332,12 @@ double Retime(std::vector<TrajectorySample>& s, double v_max, double w_max) {
     const double dt = s[j + 1].t_s - s[j].t_s;
     if (!(dt > 0.0)) continue;
     double r = (s[j + 1].pose.position - s[j].pose.position).norm() / dt / v_max;
-    const double half_sin =
-        (s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation).vec().norm();
-    if (std::numbers::pi * half_sin / dt > w_max) {
-      r = std::max(r, StepAngle(s[j].pose.orientation, s[j + 1].pose.orientation) / dt / w_max);
+    if (w_max < kInf) {
+      const Eigen::Quaterniond d = s[j].pose.orientation.conjugate() * s[j + 1].pose.orientation;
+      const double half_sin = d.vec().norm(), half_cos = std::abs(d.w());
+      if (AngleBound(half_sin, half_cos) / dt > w_max) {
+        r = std::max(r, 2.0 * std::atan2(half_sin, half_cos) / dt / w_max);
+      }
     }
     ratio[j] = std::max(1.0, r);
     worst = std::max(worst, ratio[j]);
@@ -224,17 +347,25 @@ double Retime(std::vector<TrajectorySample>& s, double v_max, double w_max) {
   const std::size_t h =
       static_cast<std::size_t>(std::clamp(std::round(0.1 / std::max(mean_dt, 1e-6)), 1.0, 50.0));
   const std::size_t m = n - 1;
-  std::vector<double> peak(m), factor(m);
+  // Sliding maximum over [j - h, j + h] (monotone queue of indices, values decreasing), then its
+  // moving average over the same window (prefix sums); O(m) for any h.
+  std::vector<double> peak(m), factor(m), prefix(m + 1, 0.0);
+  std::vector<std::size_t> queue(m);
+  std::size_t head = 0, tail = 0, next = 0;
   for (std::size_t j = 0; j < m; ++j) {
     const std::size_t lo = j >= h ? j - h : 0, hi = std::min(m - 1, j + h);
-    peak[j] = *std::max_element(ratio.begin() + static_cast<std::ptrdiff_t>(lo),
-                                ratio.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+    for (; next <= hi; ++next) {
+      while (tail > head && ratio[queue[tail - 1]] <= ratio[next]) --tail;
+      queue[tail++] = next;
+    }
+    while (queue[head] < lo) ++head;
+    peak[j] = ratio[queue[head]];
+    prefix[j + 1] = prefix[j] + peak[j];
   }
   for (std::size_t j = 0; j < m; ++j) {
     const std::size_t lo = j >= h ? j - h : 0, hi = std::min(m - 1, j + h);
-    double sum = 0.0;
-    for (std::size_t i = lo; i <= hi; ++i) sum += peak[i];
-    factor[j] = std::max(ratio[j], sum / static_cast<double>(hi - lo + 1));
+    const double mean = (prefix[hi + 1] - prefix[lo]) / static_cast<double>(hi - lo + 1);
+    factor[j] = std::max(ratio[j], mean);
   }
   const double old_end = s.back().t_s;
   double t = s.front().t_s, prev = s.front().t_s;
@@ -258,6 +389,8 @@ std::vector<Part> ReproduceParts(const Behavior& b, const FramePoses& poses,
     Part p;
     p.world = ActionToWorld(a, poses, t0);
     p.exact = a.frame.kind == FrameSpec::Kind::kObject;
+    p.spread = a.frame.kind == FrameSpec::Kind::kTransfer &&
+               a.frame.transfer == TransferRepresentation::kProgress;
     p.action = &a;
     p.index = pi;
     t0 = p.world.samples.back().t_s;
@@ -284,15 +417,20 @@ std::vector<Part> ReproduceParts(const Behavior& b, const FramePoses& poses,
         target[k] = Interpolate(a, c, 0.5);
       }
     }
+    // The corrections of each part's two ends, from the unblended poses, then one pass per part.
+    std::vector<EndFix> at_start(np), at_end(np);
     for (std::size_t k = 0; k < shared.size(); ++k) {
       if (!shared[k]) continue;
-      for (int side = 0; side < 2; ++side) {
-        Part& p = parts[k + static_cast<std::size_t>(side)];
-        const bool other_exact = parts[k + 1 - static_cast<std::size_t>(side)].exact;
-        if (p.exact && !other_exact) continue;
-        const double window = std::min(opt.blend_window_s, 0.5 * p.world.Duration());
-        Correct(p, side == 0, target[k], window, opt.sigmoid_steepness);
+      if (!parts[k].exact || parts[k + 1].exact) {
+        at_end[k] = FixOnto(parts[k].world.samples.back().pose, target[k]);
       }
+      if (!parts[k + 1].exact || parts[k].exact) {
+        at_start[k + 1] = FixOnto(parts[k + 1].world.samples.front().pose, target[k]);
+      }
+    }
+    for (std::size_t k = 0; k < np; ++k) {
+      const double window = std::min(opt.blend_window_s, 0.5 * parts[k].world.Duration());
+      Correct(parts[k], at_start[k], at_end[k], window, opt.sigmoid_steepness);
     }
   }
   if (opt.retime) {
@@ -306,17 +444,11 @@ std::vector<Part> ReproduceParts(const Behavior& b, const FramePoses& poses,
       if (shift != 0.0) {
         for (auto& smp : p.world.samples) smp.t_s += shift;
       }
-      const bool rigid = RigidStored(*p.action);
       // A rigid, uncorrected object segment moves exactly as demonstrated.
-      const bool as_demo = p.exact && !p.corrected;
-      if (!v_lim && !w_lim && (!rigid || as_demo)) continue;
-      Speeds demo;
-      if ((!v_lim || !w_lim) && rigid) demo = PeakSpeeds(p.action->segment.samples);
-      const double inf = std::numeric_limits<double>::infinity();
-      const double v = v_lim ? *v_lim : (rigid && demo.linear > 0.0 ? demo.linear : inf);
-      const double w = w_lim ? *w_lim : (rigid && demo.angular > 0.0 ? demo.angular : inf);
-      if (v == inf && w == inf) continue;
-      shift += Retime(p.world.samples, v, w);
+      if (!v_lim && !w_lim && p.exact && !p.corrected) continue;
+      const Limits lim = SegmentLimits(*p.action, p.world.samples, v_lim, w_lim);
+      if (lim.linear == kInf && lim.angular == kInf) continue;
+      shift += Retime(p.world.samples, lim.linear, lim.angular);
     }
   }
   return parts;
