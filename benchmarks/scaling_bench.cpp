@@ -133,10 +133,11 @@ std::string PickPlaceYaml(int n, std::uint64_t seed) {
       "  - {id: bin_blue, type: bin, size: [0.2, 0.2, 0.08], pose: {position: [0.32, -0.52, "
       "0.04]}, features: {color: blue}}\n";
   std::int64_t t_ms = 0;
+  SplitMixRandom rng(seed);
   for (int i = 0; i < n; ++i) {
-    const double u = static_cast<double>(SplitMix(seed) >> 11) * 0x1.0p-53;
-    const std::int64_t x_mm = 380 + static_cast<std::int64_t>(SplitMix(seed) % 161);
-    const std::int64_t y_mm = -200 + static_cast<std::int64_t>(SplitMix(seed) % 401);
+    const double u = rng.Uniform01();
+    const std::int64_t x_mm = 380 + static_cast<std::int64_t>(rng.BelowByModulo(161));
+    const std::int64_t y_mm = -200 + static_cast<std::int64_t>(rng.BelowByModulo(401));
     const bool red = i % 2 == 0;
     y += fmt::format(
         "  - {{id: {}_{}, type: {}, size: [0.05, 0.05, 0.05], pose: {{position: [{}.{:03}, "

@@ -127,23 +127,6 @@ std::string PrintRun(const RunResult& r, const std::string& format) {
   return out;
 }
 
-namespace {
-
-/// The whole of `text` as a finite number (std::stod), or nothing.
-std::optional<double> FiniteValue(const std::string& text) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
-}  // namespace
-
 CLI::Validator FiniteNumber(const std::string& what) {
   return CLI::Validator(
       [what](std::string& text) -> std::string {

@@ -352,7 +352,10 @@ void RegisterReachCommand(CLI::App& app) {
           {"scenario", s.scenario.name}, {"robot", s.urdf}, {"at", PlacementJson(poses, at)}};
       if (suggested) doc["suggested"] = PlacementJson(poses, *suggested);
       // One member a line; numbers with 6 decimals (m, rad), NaN/inf as null.
-      fmt::print("{}", WriteJson(doc, JsonLayout{.decimals = 6, .break_top_level = true}));
+      JsonLayout layout;
+      layout.decimals = 6;
+      layout.break_top_level = true;
+      fmt::print("{}", WriteJson(doc, layout));
     } else {
       PrintText(s, poses, at, suggested.get());
     }

@@ -14,25 +14,26 @@
 #include <sstream>
 #include <string>
 
+#include "robosched/common/random.hpp"
 #include "support/test_support.hpp"
 
 namespace robosched {
 namespace {
 
-using testing::Rng;
+using robosched::Random;
 using testing::TempDir;
 
 constexpr const char* kPython = "/usr/bin/python3";  // Debian's, where python3-simpy lives
 
-std::string JobsYaml(Rng& rng, int n) {
+std::string JobsYaml(Random& rng, int n) {
   std::string y = "name: peer\nscheduler: rr\nquantum_s: 0.5\njobs:\n";
   std::int64_t t = 0;
   for (int i = 0; i < n; ++i) {
-    std::int64_t burst = 250 * rng.Int(1, 24);
-    if (rng.Chance(0.2)) burst += rng.Int(1, 249);
+    std::int64_t burst = 250 * rng.UniformInt(1, 24);
+    if (rng.Chance(0.2)) burst += rng.UniformInt(1, 249);
     y += fmt::format("  - {{id: j{}, arrival_s: {}.{:03}, burst_s: {}.{:03}}}\n", i, t / 1000,
                      t % 1000, burst / 1000, burst % 1000);
-    t += 250 * rng.Int(0, 14) + (rng.Chance(0.1) ? rng.Int(1, 249) : 0);
+    t += 250 * rng.UniformInt(0, 14) + (rng.Chance(0.1) ? rng.UniformInt(1, 249) : 0);
   }
   return y;
 }
@@ -57,7 +58,7 @@ TEST(SimpyPeer, SameTurnaroundsAsTheSimPyModel) {
   TempDir dir;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     SCOPED_TRACE(seed);
-    Rng rng(seed);
+    Random rng(seed);
     const std::string file = dir.Write("jobs.yaml", JobsYaml(rng, 500));
     const Scenario sc = ParseScenario(testing::ReadText(file), file, dir.path().string());
     const auto policy = MakePolicy("rr", 0.5);
