@@ -6,9 +6,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "support/test_support.hpp"
@@ -157,9 +159,17 @@ TEST(OwnRobotCliTest, ReachReportsEveryNeededPose) {
 
   r = Cli("reach " + paper + " --format json");
   EXPECT_EQ(r.code, 0) << r.out << r.err;
-  EXPECT_EQ(r.out.rfind("{\"scenario\": \"paper_setting1\"", 0), 0u) << r.out;
-  EXPECT_NE(r.out.find("\"reachable\": 17, \"unreachable\": 0"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("{\"label\": \"grasp box_blue_2\""), std::string::npos) << r.out;
+  {
+    const nlohmann::json doc = nlohmann::json::parse(r.out);  // one valid JSON document
+    EXPECT_EQ(doc.at("scenario"), "paper_setting1");
+    EXPECT_EQ(doc.at("at").at("reachable"), 17);
+    EXPECT_EQ(doc.at("at").at("unreachable"), 0);
+    const auto& poses = doc.at("at").at("poses");
+    ASSERT_EQ(poses.size(), 17u);
+    EXPECT_TRUE(std::any_of(poses.begin(), poses.end(),
+                            [](const auto& p) { return p.at("label") == "grasp box_blue_2"; }));
+    EXPECT_FALSE(doc.contains("suggested"));
+  }
 
   // A base 0.6 m away leaves the far bins out of reach: exit 1, with the reason.
   const ScenarioVariant v(std::string(kHomeLine) + "  srdf: overlap_arm.srdf\n" +
@@ -215,7 +225,9 @@ TEST(OwnRobotCliTest, PandaExampleValidatesWhereReachPlacedItsBase) {
   EXPECT_NE(r.out.find("\"base\": {\"position\": [-0.100000, 0.000000, 0.000000]"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("\"reachable\": 17, \"unreachable\": 0"), std::string::npos) << r.out;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc.at("at").at("reachable"), 17);
+  EXPECT_EQ(doc.at("at").at("unreachable"), 0);
 }
 
 }  // namespace
