@@ -212,11 +212,30 @@ TEST(OwnRobotCliTest, RobotCommandReadsTheSrdf) {
 }
 
 TEST(OwnRobotCliTest, PandaExampleValidatesWhereReachPlacedItsBase) {
-  const fs::path scenario =
-      testing::SourceDir() / "experiments/scenarios/examples/panda/panda_setting1.yaml";
-  if (!fs::exists(testing::SourceDir() / "../shared/robots/franka_panda_pybullet/panda.urdf")) {
-    GTEST_SKIP() << "no ../shared/robots beside the checkout";
-  }
+  // The shipped example with its relative paths made absolute, so that it runs wherever the
+  // checkout is (the Panda's URDF comes from the configured shared directory).
+  const fs::path example = testing::SourceDir() / "experiments/scenarios/examples/panda";
+  const fs::path urdf = ROBOSCHED_SHARED_DIR "/robots/franka_panda_pybullet/panda.urdf";
+  if (!fs::exists(urdf)) GTEST_SKIP() << "no " << urdf.string();
+  std::string text = testing::ReadText(example / "panda_setting1.yaml");
+  const auto replace = [&text](const std::string& from, const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
+      text.replace(at, from.size(), to);
+      at += to.size();
+    }
+  };
+  replace("urdf: ../../../../../shared/robots/franka_panda_pybullet/panda.urdf",
+          "urdf: " + urdf.string());
+  replace("srdf: panda.srdf", "srdf: " + (example / "panda.srdf").string());
+  replace("../../../demos/", (testing::SourceDir() / "experiments/demos/").string());
+  std::string name = "robosched_panda.";
+  name.append(std::to_string(::getpid())).append(".yaml");
+  const fs::path scenario = fs::temp_directory_path() / name;
+  std::ofstream(scenario) << text;
+  struct Remove {
+    fs::path p;
+    ~Remove() { fs::remove(p); }
+  } remove{scenario};
   CliRun r = Cli("validate " + scenario.string() + " --quiet");
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("60 ok, 0 replanned, 0 failed"), std::string::npos) << r.out;
