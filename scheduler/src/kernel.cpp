@@ -55,47 +55,63 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
       instances_created_(behaviors_.size(), 0),
       live_(behaviors_.size(), 0),
       failed_on_(behaviors_.size()),
-      outgoing_(behaviors_.size()),
       start_transition_(behaviors_.size()),
       dirty_(behaviors_.size(), 1) {
   const std::size_t nb = behaviors_.size();
+  // Most workloads create about one process per behavior (an abstract job is one behavior):
+  // the per-process tables then grow without moving.
+  processes_.reserve(nb);
+  held_.reserve(nb);
+  generation_.reserve(nb);
+  changed_.reserve(nb);
+  state_base_.reserve(nb + 1);
+  transition_base_.reserve(nb + 1);
   // Intern every condition's key first: pools_ must not move once pointers into it exist.
-  std::vector<std::vector<std::vector<PoolKey>>> keys(nb);
+  outgoing_at_.push_back(0);
+  condition_at_.push_back(0);
   for (std::size_t b = 0; b < nb; ++b) {
     const Behavior& beh = *behaviors_[b].behavior;
-    outgoing_[b].resize(beh.states().size());
-    for (std::size_t st = 0; st < beh.states().size(); ++st) outgoing_[b][st] = beh.Outgoing(st);
+    state_base_.push_back(outgoing_at_.size() - 1);
+    transition_base_.push_back(condition_at_.size() - 1);
     const auto& ts = beh.transitions();
-    keys[b].resize(ts.size());
+    for (std::size_t st = 0; st < beh.states().size(); ++st) {
+      for (std::size_t t = 0; t < ts.size(); ++t) {
+        if (ts[t].from == st) outgoing_.push_back(t);
+      }
+      outgoing_at_.push_back(outgoing_.size());
+    }
     for (std::size_t t = 0; t < ts.size(); ++t) {
-      for (const Condition& c : ts[t].conditions) keys[b][t].push_back(KeyOf(c));
+      for (const Condition& c : ts[t].conditions) condition_keys_.push_back(KeyOf(c));
+      condition_at_.push_back(condition_keys_.size());
       if (!start_transition_[b] && ts[t].from == beh.initial_state()) start_transition_[b] = t;
     }
   }
+  state_base_.push_back(outgoing_at_.size() - 1);
+  transition_base_.push_back(condition_at_.size() - 1);
   pools_.resize(key_ids_.size());
   spawners_of_key_.resize(key_ids_.size());
   key_watchers_.resize(key_ids_.size());
   conditions_of_key_.resize(key_ids_.size());
-  transition_pools_.resize(nb);
+  condition_pools_.reserve(condition_keys_.size());
   for (std::size_t b = 0; b < nb; ++b) {
-    transition_pools_[b].resize(keys[b].size());
     const auto& ts = behaviors_[b].behavior->transitions();
-    for (std::size_t t = 0; t < keys[b].size(); ++t) {
-      for (std::size_t c = 0; c < keys[b][t].size(); ++c) {
-        const PoolKey k = keys[b][t][c];
-        transition_pools_[b][t].push_back(&pools_[k]);
+    for (std::size_t t = 0; t < ts.size(); ++t) {
+      const std::size_t first = condition_at_[transition_base_[b] + t];
+      for (std::size_t c = 0; c < ts[t].conditions.size(); ++c) {
+        const PoolKey k = condition_keys_[first + c];
+        condition_pools_.push_back(&pools_[k]);
         conditions_of_key_[k].push_back(&ts[t].conditions[c]);
       }
     }
     if (start_transition_[b]) {
-      for (PoolKey k : keys[b][*start_transition_[b]]) {
-        auto& list = spawners_of_key_[k];
+      const std::size_t row = transition_base_[b] + *start_transition_[b];
+      for (std::size_t i = condition_at_[row]; i < condition_at_[row + 1]; ++i) {
+        auto& list = spawners_of_key_[condition_keys_[i]];
         if (list.empty() || list.back() != b) list.push_back(b);
       }
     }
     dirty_list_.push_back(b);
   }
-  transition_keys_ = std::move(keys);
   for (Resource& r : resources) AddResource(std::move(r));
 }
 
@@ -186,7 +202,7 @@ void Kernel::Rewatch(ProcessId id) {
   MarkChanged(id);
   const Process& p = processes_[i];
   if (p.status == ProcessStatus::kTerminated) return;
-  for (std::size_t t : outgoing_[p.behavior][p.state]) {
+  for (std::size_t t : Outgoing(p.behavior, p.state)) {
     const auto& conds = behaviors_[p.behavior].behavior->transitions()[t].conditions;
     for (std::size_t c = 0; c < conds.size(); ++c) {
       auto bound = conds[c].ref.empty() || p.bindings.empty() ? p.bindings.end()
@@ -195,7 +211,9 @@ void Kernel::Rewatch(ProcessId id) {
           !resources_[bound->second].preemptive) {
         AddWatch(resource_watchers_[bound->second], id);
       } else {
-        AddWatch(key_watchers_[transition_keys_[p.behavior][t][c]], id);
+        AddWatch(
+            key_watchers_[condition_keys_[condition_at_[transition_base_[p.behavior] + t] + c]],
+            id);
       }
     }
   }
@@ -261,13 +279,13 @@ int Kernel::LiveInstances(std::size_t behavior) const { return live_.at(behavior
 ConditionCheck Kernel::Check(const Process& p, std::size_t transition) const {
   const Behavior& beh = *behaviors_[p.behavior].behavior;
   return CheckConditions(beh.transitions()[transition].conditions, p.bindings, p.id, View(), ws_,
-                         transition_pools_[p.behavior][transition]);
+                         Pools(p.behavior, transition));
 }
 
 bool Kernel::Holds(const Process& p, std::size_t transition, bool counting_withdrawable) const {
   const Behavior& beh = *behaviors_[p.behavior].behavior;
   return ConditionsHold(beh.transitions()[transition].conditions, p.bindings, p.id, View(), ws_,
-                        transition_pools_[p.behavior][transition], counting_withdrawable);
+                        Pools(p.behavior, transition), counting_withdrawable);
 }
 
 std::vector<ProcessId> Kernel::SpawnProcesses() {
@@ -283,12 +301,11 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
   for (std::size_t b : todo) dirty_[b] = 0;
   static const std::map<std::string, ResourceIndex> kNoBindings;
   static const std::vector<Condition> kNoConditions;
-  static const std::vector<const CandidatePool*> kNoPools;
   for (std::size_t b : todo) {
     const Behavior& beh = *behaviors_[b].behavior;
     const std::optional<std::size_t> st = start_transition_[b];
     const auto& start = st ? beh.transitions()[*st].conditions : kNoConditions;
-    const auto& pools = st ? transition_pools_[b][*st] : kNoPools;
+    const auto pools = st ? Pools(b, *st) : std::span<const CandidatePool* const>{};
     // Objects a process of this behavior failed on look taken to it (a process id no live
     // process has), so it is not started on them again.
     constexpr ProcessId kMask = std::numeric_limits<ProcessId>::max();
@@ -347,7 +364,7 @@ Kernel::NextTransition Kernel::Next(ProcessId id) const {
     out.check = Check(p, out.transition);
     return out;
   }
-  const auto& outgoing = outgoing_[p.behavior][p.state];
+  const auto& outgoing = Outgoing(p.behavior, p.state);
   Demand(!outgoing.empty());
   std::optional<NextTransition> first_ready;
   std::optional<NextTransition> first;
@@ -368,7 +385,7 @@ ProcessStatus Kernel::EvaluateStatus(ProcessId id) const {
   if (p.current_transition) {
     return Holds(p, *p.current_transition, true) ? ProcessStatus::kReady : ProcessStatus::kBlocked;
   }
-  const auto& outgoing = outgoing_[p.behavior][p.state];
+  const auto& outgoing = Outgoing(p.behavior, p.state);
   Demand(!outgoing.empty());
   for (std::size_t t : outgoing) {
     if (Holds(p, t, true)) return ProcessStatus::kReady;
@@ -379,7 +396,7 @@ ProcessStatus Kernel::EvaluateStatus(ProcessId id) const {
 bool Kernel::CanRun(ProcessId id) const {
   const Process& p = process(id);
   if (p.current_transition) return Holds(p, *p.current_transition, false);
-  const auto& outgoing = outgoing_[p.behavior][p.state];
+  const auto& outgoing = Outgoing(p.behavior, p.state);
   Demand(!outgoing.empty());
   for (std::size_t t : outgoing) {
     if (Holds(p, t, false)) return true;
@@ -405,13 +422,13 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
   // The transition Next chooses: the interrupted one, else the first that can run.
   auto can_run = [&](std::size_t t) {
     return AssignConditions(beh.transitions()[t].conditions, p.bindings, p.id, View(), ws_,
-                            transition_pools_[p.behavior][t]) == Verdict::kCanRun;
+                            Pools(p.behavior, t)) == Verdict::kCanRun;
   };
   std::optional<std::size_t> chosen;
   if (p.current_transition) {
     if (can_run(*p.current_transition)) chosen = p.current_transition;
   } else {
-    for (std::size_t t : outgoing_[p.behavior][p.state]) {
+    for (std::size_t t : Outgoing(p.behavior, p.state)) {
       if (can_run(t)) {
         chosen = t;
         break;

@@ -21,7 +21,9 @@ Coordinator::Coordinator(const CoordinatorParts& parts)
     : CoordinatorParts(parts),
       trajectories_(parts.robot.wants_trajectories()),
       tracing_(parts.observer.wants_trace()),
-      rank_(parts.policy.rank_key()) {}
+      rank_(parts.policy.rank_key()) {
+  ctx_.reserve(parts.kernel.behaviors().size());  // about one process per behavior
+}
 
 void Coordinator::Run(RunResult& result) {
   for (std::size_t i = 0; i < scenario.objects.size(); ++i) {

@@ -134,13 +134,14 @@ void MetricsRecorder::Finish(SimTime now, RunResult& result) {
   SimTime first_ready = SimTime::Nanoseconds(-1);
   SimTime last = SimTime::Zero();
   bool any = false;
+  result.processes.reserve(result.processes.size() + processes_.size());
   for (auto& m : processes_) {
     if (!any || m.ready < first_ready) first_ready = m.ready;
     any = true;
     if (m.finished || m.failed) last = std::max(last, m.terminated);
     if (m.first_active < SimTime::Zero()) m.first_active = m.finished ? m.ready : now;
     if (!m.finished && !m.failed) m.terminated = now;
-    result.processes.push_back(m);
+    result.processes.push_back(std::move(m));
   }
   result.total = any ? last - first_ready : SimTime::Zero();
   result.switches = std::move(switches_);

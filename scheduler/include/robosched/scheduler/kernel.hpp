@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -93,8 +94,9 @@ class Kernel {
   /// it), and each of those changes reports the processes that watch it.
   void TakeStatusChanges(std::vector<ProcessId>& out);
   /// The outgoing transitions of `state` of behavior `behavior`, in declared order.
-  const std::vector<std::size_t>& Outgoing(std::size_t behavior, std::size_t state) const {
-    return outgoing_[behavior][state];
+  std::span<const std::size_t> Outgoing(std::size_t behavior, std::size_t state) const {
+    const std::size_t s = state_base_[behavior] + state;
+    return {outgoing_.data() + outgoing_at_[s], outgoing_at_[s + 1] - outgoing_at_[s]};
   }
   /// Sets a live process's list (ready/blocked) or makes it the active process.
   void SetStatus(ProcessId id, ProcessStatus status);
@@ -185,10 +187,24 @@ class Kernel {
   std::unordered_map<std::string, PoolKey> key_ids_;
   std::vector<CandidatePool> pools_;
   std::vector<std::vector<PoolKey>> keys_of_resource_;
-  /// Per behavior and transition, the pool of each condition (parallel to its conditions).
-  std::vector<std::vector<std::vector<const CandidatePool*>>> transition_pools_;
-  /// Per behavior and state, the outgoing transitions in declared order.
-  std::vector<std::vector<std::vector<std::size_t>>> outgoing_;
+  // The behaviors' tables, flat (a workload of many one-transition behaviors would otherwise
+  // be mostly small allocations): behavior b's state s is row state_base_[b] + s, its
+  // transition t row transition_base_[b] + t.
+  std::vector<std::size_t> state_base_;       ///< Per behavior, its first state row.
+  std::vector<std::size_t> transition_base_;  ///< Per behavior, its first transition row.
+  /// Per state row, its outgoing transitions in declared order: outgoing_[outgoing_at_[row]]
+  /// up to outgoing_[outgoing_at_[row + 1]].
+  std::vector<std::size_t> outgoing_;
+  std::vector<std::size_t> outgoing_at_;
+  /// Per transition row, its conditions' entries in condition_pools_ and condition_keys_
+  /// (parallel to its conditions): from condition_at_[row] up to condition_at_[row + 1].
+  std::vector<std::size_t> condition_at_;
+  std::vector<const CandidatePool*> condition_pools_;  ///< The pool of each condition.
+  std::vector<PoolKey> condition_keys_;                ///< The pool key of each condition.
+  std::span<const CandidatePool* const> Pools(std::size_t behavior, std::size_t transition) const {
+    const std::size_t t = transition_base_[behavior] + transition;
+    return {condition_pools_.data() + condition_at_[t], condition_at_[t + 1] - condition_at_[t]};
+  }
   /// Per behavior, the transition its processes start with (its conditions are the start
   /// conditions), or none.
   std::vector<std::optional<std::size_t>> start_transition_;
@@ -199,10 +215,8 @@ class Kernel {
   /// Behaviors to check at the next SpawnProcesses.
   std::vector<char> dirty_;
   std::vector<std::size_t> dirty_list_;
-  std::vector<std::size_t> todo_;      ///< SpawnProcesses' scratch.
-  std::vector<ResourceIndex> assign_;  ///< The assignment being applied (scratch).
-  /// Per behavior, transition and condition, the pool key (parallel to transition_pools_).
-  std::vector<std::vector<std::vector<PoolKey>>> transition_keys_;
+  std::vector<std::size_t> todo_;                      ///< SpawnProcesses' scratch.
+  std::vector<ResourceIndex> assign_;                  ///< The assignment being applied (scratch).
   std::vector<std::vector<Watch>> key_watchers_;       ///< Per pool key.
   std::vector<std::vector<Watch>> resource_watchers_;  ///< Per resource.
   std::vector<std::uint32_t> generation_;              ///< Per process.
