@@ -6,6 +6,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstdlib>
+#include <iterator>
 #include <limits>
 #include <variant>
 
@@ -21,17 +22,33 @@ namespace {
 
 constexpr char kSep = '\x1f';
 
-std::string TypeKey(const std::string& type) { return std::string("t") + kSep + type; }
+std::string TypeKey(const std::string& type) {
+  std::string key;
+  key.reserve(2 + type.size());
+  key += 't';
+  key += kSep;
+  key += type;
+  return key;
+}
 
 std::string FeatureKey(const std::string& type, const std::string& name, const FeatureValue& v) {
-  std::string key = std::string("f") + kSep + type + kSep + name + kSep;
-  if (const double* d = std::get_if<double>(&v)) {
+  const std::string* text = std::get_if<std::string>(&v);
+  std::string key;
+  key.reserve(5 + type.size() + name.size() + (text ? text->size() : 17));
+  key += 'f';
+  key += kSep;
+  key += type;
+  key += kSep;
+  key += name;
+  key += kSep;
+  if (text == nullptr) {
     // Exact: the bits of the number (-0 as +0, since they compare equal).
-    const double x = *d == 0.0 ? 0.0 : *d;
-    key += fmt::format("d{:016x}", std::bit_cast<std::uint64_t>(x));
+    const double d = std::get<double>(v);
+    const double x = d == 0.0 ? 0.0 : d;
+    fmt::format_to(std::back_inserter(key), "d{:016x}", std::bit_cast<std::uint64_t>(x));
   } else {
     key += 's';
-    key += std::get<std::string>(v);
+    key += *text;
   }
   return key;
 }
@@ -88,28 +105,46 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
   }
   state_base_.push_back(outgoing_at_.size() - 1);
   transition_base_.push_back(condition_at_.size() - 1);
-  pools_.resize(key_ids_.size());
-  spawners_of_key_.resize(key_ids_.size());
-  key_watchers_.resize(key_ids_.size());
-  conditions_of_key_.resize(key_ids_.size());
+  const std::size_t nk = key_ids_.size();
+  pools_.resize(nk);
+  key_watchers_.resize(nk);
   condition_pools_.reserve(condition_keys_.size());
+  for (PoolKey k : condition_keys_) condition_pools_.push_back(&pools_[k]);
+  // Per key, the conditions that use it and the behaviors whose start conditions do: counted
+  // first, then filled in (behavior, transition, condition) order.
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> conditions_at(nk + 1, 0), spawners_at(nk + 1, 0), last(nk, kNone);
+  auto each_start_key = [&](std::size_t b, auto&& f) {
+    if (!start_transition_[b]) return;
+    const std::size_t row = transition_base_[b] + *start_transition_[b];
+    for (std::size_t i = condition_at_[row]; i < condition_at_[row + 1]; ++i) {
+      const PoolKey k = condition_keys_[i];
+      if (last[k] == b) continue;  // once per behavior
+      last[k] = b;
+      f(k);
+    }
+  };
+  for (PoolKey k : condition_keys_) ++conditions_at[k + 1];
+  for (std::size_t b = 0; b < nb; ++b) each_start_key(b, [&](PoolKey k) { ++spawners_at[k + 1]; });
+  for (std::size_t k = 0; k < nk; ++k) {
+    conditions_at[k + 1] += conditions_at[k];
+    spawners_at[k + 1] += spawners_at[k];
+  }
+  conditions_of_key_.items.resize(conditions_at[nk]);
+  spawners_of_key_.items.resize(spawners_at[nk]);
+  conditions_of_key_.at = conditions_at;
+  spawners_of_key_.at = spawners_at;
+  std::fill(last.begin(), last.end(), kNone);
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& ts = behaviors_[b].behavior->transitions();
     for (std::size_t t = 0; t < ts.size(); ++t) {
       const std::size_t first = condition_at_[transition_base_[b] + t];
       for (std::size_t c = 0; c < ts[t].conditions.size(); ++c) {
-        const PoolKey k = condition_keys_[first + c];
-        condition_pools_.push_back(&pools_[k]);
-        conditions_of_key_[k].push_back(&ts[t].conditions[c]);
+        conditions_of_key_.items[conditions_at[condition_keys_[first + c]]++] =
+            &ts[t].conditions[c];
       }
     }
-    if (start_transition_[b]) {
-      const std::size_t row = transition_base_[b] + *start_transition_[b];
-      for (std::size_t i = condition_at_[row]; i < condition_at_[row + 1]; ++i) {
-        auto& list = spawners_of_key_[condition_keys_[i]];
-        if (list.empty() || list.back() != b) list.push_back(b);
-      }
-    }
+    each_start_key(b, [&](PoolKey k) { spawners_of_key_.items[spawners_at[k]++] = b; });
     dirty_list_.push_back(b);
   }
   for (Resource& r : resources) AddResource(std::move(r));
@@ -117,15 +152,15 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
 
 void Kernel::IndexResource(ResourceIndex r) {
   const Resource& res = resources_[r];
-  std::vector<PoolKey>& mine = keys_of_resource_.emplace_back();
   auto enter = [&](const std::string& key) {
     auto it = key_ids_.find(key);
     if (it == key_ids_.end()) return;  // no condition asks for it
     pools_[it->second].push_back(r);
-    mine.push_back(it->second);
+    keys_of_resource_.items.push_back(it->second);
   };
   enter(TypeKey(res.type));
   for (const auto& [name, value] : res.features) enter(FeatureKey(res.type, name, value));
+  keys_of_resource_.at.push_back(keys_of_resource_.items.size());
 }
 
 void Kernel::PruneDead(ResourceIndex r) {
@@ -136,7 +171,8 @@ void Kernel::PruneDead(ResourceIndex r) {
     });
   };
   for (PoolKey k : keys_of_resource_[r]) {
-    if (!std::all_of(conditions_of_key_[k].begin(), conditions_of_key_[k].end(), never)) continue;
+    const auto conditions = conditions_of_key_[k];
+    if (!std::all_of(conditions.begin(), conditions.end(), never)) continue;
     auto& pool = pools_[k];
     const auto it = std::lower_bound(pool.begin(), pool.end(), r);
     if (it != pool.end() && *it == r) pool.erase(it);

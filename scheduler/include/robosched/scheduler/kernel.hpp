@@ -186,7 +186,17 @@ class Kernel {
   // conditions; a resource is entered in the pools of every key it can satisfy.
   std::unordered_map<std::string, PoolKey> key_ids_;
   std::vector<CandidatePool> pools_;
-  std::vector<std::vector<PoolKey>> keys_of_resource_;
+  /// Rows of values in one array: row i is items[at[i]] up to items[at[i + 1]]; rows are
+  /// appended (a new row is closed by pushing items.size() onto at).
+  template <class T>
+  struct Rows {
+    std::vector<std::size_t> at{0};
+    std::vector<T> items;
+    std::span<const T> operator[](std::size_t i) const {
+      return {items.data() + at[i], at[i + 1] - at[i]};
+    }
+  };
+  Rows<PoolKey> keys_of_resource_;  ///< Per resource, the pools it was entered in.
   // The behaviors' tables, flat (a workload of many one-transition behaviors would otherwise
   // be mostly small allocations): behavior b's state s is row state_base_[b] + s, its
   // transition t row transition_base_[b] + t.
@@ -209,9 +219,9 @@ class Kernel {
   /// conditions), or none.
   std::vector<std::optional<std::size_t>> start_transition_;
   /// Per pool key, the behaviors whose start conditions use it, increasing.
-  std::vector<std::vector<std::size_t>> spawners_of_key_;
+  Rows<std::size_t> spawners_of_key_;
   /// Per pool key, the conditions that use it.
-  std::vector<std::vector<const Condition*>> conditions_of_key_;
+  Rows<const Condition*> conditions_of_key_;
   /// Behaviors to check at the next SpawnProcesses.
   std::vector<char> dirty_;
   std::vector<std::size_t> dirty_list_;
