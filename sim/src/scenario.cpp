@@ -228,14 +228,41 @@ Behavior WithPlacementPolicy(const Behavior& b, PlacementPolicy policy) {
 
 }  // namespace
 
+std::optional<PreemptAt> PreemptAtNamed(std::string_view name) {
+  for (const PreemptAt v : {PreemptAt::kInstant, PreemptAt::kSegmentEnd, PreemptAt::kGripperEmpty})
+    if (name == ToString(v)) return v;
+  return std::nullopt;
+}
+
+std::optional<RrNewProcess> RrNewProcessNamed(std::string_view name) {
+  for (const RrNewProcess v : {RrNewProcess::kTail, RrNewProcess::kHead})
+    if (name == ToString(v)) return v;
+  return std::nullopt;
+}
+
+const char* ToString(PreemptAt v) {
+  switch (v) {
+    case PreemptAt::kSegmentEnd:
+      return "segment_end";
+    case PreemptAt::kGripperEmpty:
+      return "gripper_empty";
+    case PreemptAt::kInstant:
+      break;
+  }
+  return "instant";
+}
+
+const char* ToString(RrNewProcess v) { return v == RrNewProcess::kHead ? "head" : "tail"; }
+
 Scenario ParseScenario(const std::string& text, const std::string& src,
                        const std::string& base_dir) {
   // The jobs list is read without a node per value (100,000 jobs in a fraction of a second).
   const yaml::ListDocument doc = yaml::LoadTextWithList(text, src, "jobs");
   const YAML::Node& root = doc.root;
-  yaml::ExpectMap(src, root, "",
-                  {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors",
-                   "jobs", "scheduler", "quantum_s", "rr_arrival_order", "max_time_s"});
+  yaml::ExpectMap(
+      src, root, "",
+      {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors", "jobs",
+       "scheduler", "quantum_s", "rr_arrival_order", "preempt_at", "rr_new_process", "max_time_s"});
   Scenario s;
   s.source = src;
   s.name = root["name"] ? yaml::String(src, root["name"], "name")
@@ -464,6 +491,19 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
           src, root["rr_arrival_order"], "rr_arrival_order",
           fmt::format("expected before_preempted or after_preempted, got {}", input::Quote(o)));
     }
+  }
+  if (const YAML::Node n = root["preempt_at"]) {
+    const std::string v = yaml::String(src, n, "preempt_at");
+    const auto at = PreemptAtNamed(v);
+    if (!at) yaml::Fail(src, n, "preempt_at", std::string(kPreemptAtExpected) + input::Quote(v));
+    s.preempt_at = *at;
+  }
+  if (const YAML::Node n = root["rr_new_process"]) {
+    const std::string v = yaml::String(src, n, "rr_new_process");
+    const auto where = RrNewProcessNamed(v);
+    if (!where)
+      yaml::Fail(src, n, "rr_new_process", std::string(kRrNewProcessExpected) + input::Quote(v));
+    s.rr_new_process = *where;
   }
   if (root["max_time_s"])
     s.max_time_s = yaml::PositiveSeconds(src, root["max_time_s"], "max_time_s");

@@ -21,7 +21,12 @@ Coordinator::Coordinator(const CoordinatorParts& parts)
     : CoordinatorParts(parts),
       trajectories_(parts.robot.wants_trajectories()),
       tracing_(parts.observer.wants_trace()),
-      rank_(parts.policy.rank_key()) {}
+      rank_(parts.policy.rank_key()) {
+  if (scenario.rr_new_process == RrNewProcess::kHead && policy.quantum_ns()) {
+    // Room below the tail's stamps for the newcomers queued at the head.
+    next_stamp_ = head_stamp_ = std::uint64_t{1} << 62;
+  }
+}
 
 void Coordinator::Run(RunResult& result) {
   for (std::size_t i = 0; i < scenario.objects.size(); ++i) {
@@ -152,7 +157,12 @@ bool Coordinator::Decide() {
 
 // ---- dispatch -------------------------------------------------------------------------------
 void Coordinator::Spawn() {
-  for (ProcessId p : kernel.SpawnProcesses()) {
+  const std::vector<ProcessId> created = kernel.SpawnProcesses();
+  // rr_new_process head: this instant's newcomers ahead of every waiting process, in order.
+  const bool head = head_stamp_ != 0;
+  if (head) head_stamp_ -= created.size();
+  std::uint64_t head_next = head_stamp_;
+  for (ProcessId p : created) {
     ctx_.emplace_back();
     ProcessContext& c = Ctx(p);
     c.since = now();
@@ -160,7 +170,11 @@ void Coordinator::Spawn() {
     for (const auto& [ref, r] : kernel.process(p).bindings)
       c.frame_poses[ref] = kernel.resources()[r].pose;
     c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
-    Stamp(p);
+    if (head) {
+      c.stamp = head_next++;
+    } else {
+      Stamp(p);
+    }
     Enqueue(p);  // ready, until its status is evaluated
     if (tracing_) {
       std::vector<std::string> objs;
@@ -175,6 +189,35 @@ void Coordinator::Restamp() {
   Stamp(active_);
   Ctx(active_).restamped = true;
   restamped_ = active_;
+}
+
+bool Coordinator::PreemptibleNow() {
+  if (scenario.preempt_at == PreemptAt::kInstant || mode_ != Mode::kRunning) {
+    return scenario.preempt_at != PreemptAt::kGripperEmpty || !world.Holds(active_);
+  }
+  if (scenario.preempt_at == PreemptAt::kSegmentEnd) return false;  // the action's end wakes
+  // gripper_empty: what the gripper holds now per the running action's tool commands (they
+  // take effect lazily), and when the next release empties it.
+  const ProcessContext& c = Ctx(active_);
+  const std::int64_t at = c.progress + (now() - action_start_).ns();
+  bool holds = world.Holds(active_);
+  for (std::size_t k = c.next_tool; k < c.path->tools.size(); ++k) {
+    const TimedPath::Tool& tool = c.path->tools[k];
+    if (tool.at > at) {
+      if (holds && tool.kind == ToolCommand::Kind::kOpen) {
+        loop.Schedule(action_start_ + SimTime::Nanoseconds(tool.at - run_from_),
+                      Timer{Timer::Kind::kWake, 0, 0});
+        break;
+      }
+      continue;
+    }
+    if (tool.kind == ToolCommand::Kind::kOpen) {
+      holds = false;
+    } else if (tool.object && !world.held()) {
+      holds = true;
+    }
+  }
+  return !holds;
 }
 
 Candidate Coordinator::MakeCandidate(ProcessId p) {
@@ -239,6 +282,20 @@ void Coordinator::Dispatch() {
   ProcessId chosen = policy.Select(in);
   const bool expired = slice_expired_;
   slice_expired_ = false;
+  if (chosen != kNoProcess && chosen != active_ && active_can_continue && !PreemptibleNow()) {
+    // Not a preemption point: the active process runs on and the decision is taken again at
+    // the next instant (an expired slice stays expired until the switch).
+    if (!deferred_ && tracing_)
+      Trace(active_, "runs_on", fmt::format("preempt_at {}", ToString(scenario.preempt_at)));
+    deferred_ = true;
+    slice_expired_ = expired;
+    if (mode_ == Mode::kIdle) {
+      BeginNext(active_);
+      if (mode_ == Mode::kRunning) PreemptibleNow();  // begun at once: the wake at its release
+    }
+    return;
+  }
+  deferred_ = false;
 
   if (chosen != kNoProcess && chosen == active_) {
     if (expired) {  // alone in the queue: a fresh slice, no switch

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -93,6 +94,14 @@ struct Workcell {
 /// Where a newly created process queues when its arrival coincides with an RR slice expiry.
 enum class RrArrivalOrder { kBeforePreempted, kAfterPreempted };
 
+/// Where the active process may be preempted (by a slice expiry or a better ready process):
+/// at once, at the end of its current segment (the running action), or once its gripper is
+/// empty.
+enum class PreemptAt { kInstant, kSegmentEnd, kGripperEmpty };
+
+/// Where round robin queues a newly created process: behind every waiting process, or ahead.
+enum class RrNewProcess { kTail, kHead };
+
 /// Everything the simulator needs to run one episode. Copyable value.
 struct Scenario {
   std::string name;
@@ -106,8 +115,21 @@ struct Scenario {
   std::string scheduler = "fcfs";
   double quantum_s = 0.0;
   RrArrivalOrder rr_arrival_order = RrArrivalOrder::kBeforePreempted;
+  PreemptAt preempt_at = PreemptAt::kInstant;
+  RrNewProcess rr_new_process = RrNewProcess::kTail;
   double max_time_s = 1e7;  ///< Simulated-time limit; reaching it ends the run with a report.
 };
+
+/// The option names of scenario files (`instant`, `segment_end`, `gripper_empty`; `tail`,
+/// `head`) and back; nullopt for an unknown name.
+std::optional<PreemptAt> PreemptAtNamed(std::string_view name);
+std::optional<RrNewProcess> RrNewProcessNamed(std::string_view name);
+const char* ToString(PreemptAt v);
+const char* ToString(RrNewProcess v);
+/// What an error about an unknown name says before the name given.
+inline constexpr const char* kPreemptAtExpected =
+    "expected instant, segment_end or gripper_empty, got ";
+inline constexpr const char* kRrNewProcessExpected = "expected tail or head, got ";
 
 /// Loads a scenario file; behavior files are resolved relative to it. Throws InputError.
 Scenario LoadScenario(const std::string& path);

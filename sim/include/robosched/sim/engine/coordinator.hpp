@@ -101,6 +101,9 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void Dispatch();
   void Spawn();
   void Restamp();
+  /// Whether the scenario's preempt_at lets the active process be preempted now; if not, and
+  /// its gripper empties later in the running action, the loop wakes then.
+  bool PreemptibleNow();
   Candidate MakeCandidate(ProcessId p);
   void Suspend(ProcessId p, bool could_continue);
   void SwitchTo(ProcessId q);
@@ -160,6 +163,8 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   bool stopped_ = false;  ///< A fault stopped the run.
   std::uint64_t slice_gen_ = 0;
   std::uint64_t next_stamp_ = 0;
+  std::uint64_t head_stamp_ = 0;  ///< rr_new_process head: newcomers' stamps count down.
+  bool deferred_ = false;         ///< A preemption waits for the point preempt_at allows.
   bool slice_running_ = false;
   bool slice_expired_ = false;
   std::optional<SimTime> trace_at_;  ///< Time of the trace events being written, if not now.

@@ -19,7 +19,8 @@ namespace robosched::engine {
 
 /// A coordinator timer. Kinds are ordered by phase.
 struct Timer {
-  enum class Kind { kArrival = 0, kSliceExpiry = 2 };
+  /// kWake only ends the instant with a decision (a preemption point inside an action).
+  enum class Kind { kArrival = 0, kSliceExpiry = 2, kWake = 3 };
   Kind kind = Kind::kArrival;
   std::size_t object = 0;        ///< kArrival: index into the scenario's objects.
   std::uint64_t generation = 0;  ///< kSliceExpiry: stale if it differs from the current slice.
