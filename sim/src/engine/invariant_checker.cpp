@@ -102,6 +102,10 @@ void InvariantChecker::CheckProcesses(ProcessId active, bool running) const {
       throw InvariantViolation(p.name + " failed flag differs between kernel and metrics");
     if (p.id != active && p.status != ProcessStatus::kTerminated && !c.unstable.empty())
       throw InvariantViolation(p.name + " has an unstable placement nobody acted on");
+    // preempt_at segment_end: a process is only ever suspended between its actions.
+    if (sc_.preempt_at == PreemptAt::kSegmentEnd && p.id != active &&
+        p.status != ProcessStatus::kTerminated && c.path && c.progress > 0)
+      throw InvariantViolation(p.name + " was suspended inside a segment under segment_end");
   }
   int actives = 0;
   for (const auto& p : kernel_.processes()) actives += p.status == ProcessStatus::kActive ? 1 : 0;
