@@ -520,6 +520,14 @@ TimedRobotEvent RealTimeRobot::Halt(SimTime now) {
   TimedRobotEvent out{now, {}};
   out.event.kind = RobotEvent::Kind::kStopped;
   if (!flight_) {
+    if (pending_ && pending_->event.kind == RobotEvent::Kind::kDone) {
+      // The command completed, but its done came in after the coordinator's deadline: that is
+      // what the halt found (reporting it stopped would have its gripper steps sent again).
+      out = *pending_;
+      pending_.reset();
+      out.time = std::max(out.time, now);
+      last_now_ = std::max(last_now_, out.time);
+    }
     if (fault) {
       JournalFault(*fault);
       pending_ = fault;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <thread>
 
 #include "drivers/driver_test_support.hpp"
 #include "robosched/drivers/open_driver.hpp"
@@ -289,6 +290,74 @@ TEST(HostileRobotRun, UnreachableAtStartIsBoundedByTheAttempts) {
   int attempts = 0;
   for (const auto& n : notes) attempts += n.find("connection attempt") != std::string::npos;
   EXPECT_EQ(attempts, kReconnect + 1);
+}
+
+/// A driver in the same process: the robot completes each command at once, but its done is
+/// delivered only after `delay` of wall time (a loaded machine, or a reconnect in between).
+class LateDoneDriver : public RobotDriver {
+ public:
+  explicit LateDoneDriver(std::chrono::milliseconds delay) : delay_(delay) {}
+  std::string Describe() const override { return "late-done"; }
+  RobotHello Connect(std::chrono::milliseconds) override {
+    RobotHello h;
+    h.protocol = kRobotProtocolVersion;
+    h.robot = "late-done";
+    h.last_done = last_done_;
+    return h;
+  }
+  void Send(const RobotCommand& c) override {
+    if (c.kind == RobotCommand::Kind::kFollow) {
+      last_done_ = c.id;  // it completes (gripper steps and all) right away
+      done_due_ = true;
+    } else {
+      ++stops;
+    }
+  }
+  std::optional<RobotEvent> Poll(std::chrono::milliseconds timeout) override {
+    if (!done_due_) {
+      std::this_thread::sleep_for(timeout);
+      return std::nullopt;
+    }
+    std::this_thread::sleep_for(delay_);
+    done_due_ = false;
+    RobotEvent e;
+    e.kind = RobotEvent::Kind::kDone;
+    e.command = last_done_;
+    return e;
+  }
+  void Close() noexcept override {}
+  int stops = 0;
+
+ private:
+  std::chrono::milliseconds delay_;
+  std::uint64_t last_done_ = 0;
+  bool done_due_ = false;
+};
+
+// The robot's done for a command comes in just after the coordinator's deadline (its timer for
+// the end of a time slice), and the coordinator then halts the command: the halt reports the
+// command done, not stopped at its start (which would have its gripper steps done again).
+TEST(RealTimeRobot, AHaltAfterALateDoneReportsTheCommandDone) {
+  LateDoneDriver driver(30ms);
+  std::vector<std::string> notes;
+  RealTimeOptions o = Options(&notes);
+  o.time_scale = 1000.0;  // the 30 ms delay is 30 s of schedule
+  RealTimeRobot robot(driver, o);
+  RobotCommand c;
+  c.kind = RobotCommand::Kind::kFollow;
+  c.id = 7;
+  c.duration_ns = 500'000'000;
+  c.gripper.push_back({});
+  robot.Begin(c, SimTime::Seconds(0));
+  // The deadline (1 s) comes before the done is delivered (30 s).
+  EXPECT_FALSE(robot.Next(SimTime::Seconds(1)).has_value());
+  const TimedRobotEvent halted = robot.Halt(SimTime::Seconds(1));
+  EXPECT_EQ(halted.event.kind, RobotEvent::Kind::kDone);
+  EXPECT_EQ(halted.event.command, 7u);
+  EXPECT_EQ(halted.event.progress_ns, c.duration_ns);
+  EXPECT_GE(halted.time, SimTime::Seconds(1));
+  // Nothing more to come: the done is not delivered a second time.
+  EXPECT_FALSE(robot.Next(SimTime::Seconds(2)).has_value());
 }
 
 }  // namespace
