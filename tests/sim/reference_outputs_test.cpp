@@ -54,15 +54,7 @@ void CheckReference(const std::string& name, const std::string& text) {
 
 /// Runs the command line with `args`; returns its standard output and exit status.
 std::pair<std::string, int> RunCli(const std::string& args) {
-  const std::string command = std::string("'") + ROBOSCHED_CLI + "' " + args + " 2>/dev/null";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return {"", -1};
-  std::string out;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  const int status = pclose(pipe);
-  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+  return testing::RunCommand(std::string("'") + ROBOSCHED_CLI + "' " + args + " 2>/dev/null");
 }
 
 struct Shipped {

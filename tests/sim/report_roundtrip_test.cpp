@@ -48,15 +48,7 @@ void ExpectRectangular(const std::vector<std::vector<std::string>>& rows, const 
 }
 
 std::pair<std::string, int> RunCli(const std::string& args) {
-  const std::string command = std::string("'") + ROBOSCHED_CLI + "' " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return {"", -1};
-  std::string out;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  const int status = pclose(pipe);
-  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+  return testing::RunCommand(std::string("'") + ROBOSCHED_CLI + "' " + args + " 2>&1");
 }
 
 TEST(ReportRoundTrip, RunJsonCsvAndTraceOfAJobNamedWithACommaAndQuotes) {

@@ -39,14 +39,7 @@ std::string JobsYaml(Random& rng, int n) {
 }
 
 // Runs a command and returns what it printed.
-std::string Output(const std::string& cmd) {
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  if (!pipe) return {};
-  std::string out;
-  char buf[4096];
-  while (std::size_t got = std::fread(buf, 1, sizeof buf, pipe.get())) out.append(buf, got);
-  return out;
-}
+std::string Output(const std::string& cmd) { return testing::RunCommand(cmd).first; }
 
 TEST(SimpyPeer, SameTurnaroundsAsTheSimPyModel) {
   if (std::system((std::string(kPython) + " -c 'import SimPy.Simulation' 2>/dev/null").c_str()) !=

@@ -4,13 +4,16 @@
 /// numbers come from robosched::Random (robosched/common/random.hpp).
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "robosched/behaviors/yaml_error.hpp"
@@ -58,6 +61,19 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// Runs the shell command `command`; returns what it wrote on stdout and its exit status (-1
+/// when it could not be started or did not exit normally).
+inline std::pair<std::string, int> RunCommand(const std::string& command) {
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return {"", -1};
+  std::string out;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  const int status = pclose(pipe);
+  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
 
 inline std::string ReadText(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
