@@ -240,6 +240,16 @@ XmlFacts CheckXml(const std::string& xml, const std::string& source) {
                                "velocity> element",
                                Quote(name), j->Row(), type));
     }
+    if (limit != nullptr && (type == "revolute" || type == "prismatic")) {
+      // URDF would default both to 0, a joint that cannot move: almost always a forgotten range.
+      for (const char* attr : {"lower", "upper"}) {
+        if (limit->Attribute(attr) == nullptr) {
+          Fail(source, fmt::format("joint {} (line {}) is {}: its <limit> needs lower and upper "
+                                   "(the joint's range; missing '{}')",
+                                   Quote(name), limit->Row(), type, attr));
+        }
+      }
+    }
     if (limit != nullptr) {
       for (const char* attr : {"effort", "velocity"}) {
         if (limit->Attribute(attr) == nullptr) {

@@ -408,6 +408,24 @@ TEST(BadUrdf, JointWithoutLimitsNamesTheJoint) {
       std::string::npos);
 }
 
+TEST(BadUrdf, RevoluteAndPrismaticLimitsNeedLowerAndUpper) {
+  // URDF's defaults (0 and 0) would give a joint that cannot move.
+  for (const char* type : {"revolute", "prismatic"}) {
+    const std::string no_lower =
+        ErrorOf(TwoLinks(type, R"(<limit upper="1" effort="1" velocity="2"/>)", ""));
+    EXPECT_NE(no_lower.find("'j'"), std::string::npos) << no_lower;
+    EXPECT_NE(no_lower.find("needs lower and upper"), std::string::npos) << no_lower;
+    EXPECT_NE(no_lower.find("'lower'"), std::string::npos) << no_lower;
+    const std::string no_upper =
+        ErrorOf(TwoLinks(type, R"(<limit lower="-1" effort="1" velocity="2"/>)", ""));
+    EXPECT_NE(no_upper.find("'upper'"), std::string::npos) << no_upper;
+  }
+  // A continuous joint's <limit> carries only effort and velocity.
+  const RobotModel r = RobotModel::ParseUrdf(
+      TwoLinks("continuous", R"(<limit effort="1" velocity="2"/>)", ""), "t", ".");
+  EXPECT_DOUBLE_EQ(r.velocity_limits()[0], 2.0);
+}
+
 TEST(BadUrdf, FloatingAndPlanarJointsAreRejected) {
   for (const char* type : {"floating", "planar"}) {
     const std::string e = ErrorOf(TwoLinks(type, "", ""));
