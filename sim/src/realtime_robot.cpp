@@ -37,6 +37,10 @@ const char* EntryName(JournalEntry::Kind k) {
   return "?";
 }
 
+bool IsPerception(RobotEvent::Kind k) {
+  return k == RobotEvent::Kind::kObjectSeen || k == RobotEvent::Kind::kObjectGone;
+}
+
 }  // namespace
 
 RealTimeRobot::RealTimeRobot(RobotDriver& driver, RealTimeOptions options, JournalWriter* journal,
@@ -374,6 +378,10 @@ std::optional<TimedRobotEvent> RealTimeRobot::Next(std::optional<SimTime> deadli
     if (r || !live_) return r;
   }
   while (true) {
+    if (!pending_ && !seen_.empty()) {
+      pending_ = seen_.front();
+      seen_.pop_front();
+    }
     if (pending_) {
       if (deadline && pending_->time > *deadline) return std::nullopt;
       TimedRobotEvent out = *pending_;
@@ -434,15 +442,9 @@ std::optional<TimedRobotEvent> RealTimeRobot::Next(std::optional<SimTime> deadli
       case K::kProgress:
         continue;
       case K::kObjectSeen:
-      case K::kObjectGone: {
-        JournalEntry j;
-        j.kind = JournalEntry::Kind::kPerception;
-        j.time = Now();
-        j.event = *ev;
-        Journal(j);
-        pending_ = TimedRobotEvent{j.time, *ev};
+      case K::kObjectGone:
+        pending_ = JournalPerception(*ev);
         continue;
-      }
       case K::kDone: {
         if (!flight_ || ev->command != flight_->wire) continue;  // an old command's
         JournalEntry j;
@@ -474,9 +476,19 @@ std::optional<TimedRobotEvent> RealTimeRobot::Next(std::optional<SimTime> deadli
   }
 }
 
+TimedRobotEvent RealTimeRobot::JournalPerception(const RobotEvent& e) {
+  JournalEntry j;
+  j.kind = JournalEntry::Kind::kPerception;
+  j.time = Now();
+  j.event = e;
+  Journal(j);
+  return TimedRobotEvent{j.time, e};
+}
+
 TimedRobotEvent RealTimeRobot::Halt(SimTime now) {
   last_now_ = std::max(last_now_, now);
   if (!live_) {
+    std::vector<JournalEntry> aside;
     while (!replay_.empty()) {
       const JournalEntry& e = replay_.front();
       if (e.kind == JournalEntry::Kind::kSession || e.kind == JournalEntry::Kind::kFault) {
@@ -491,8 +503,18 @@ TimedRobotEvent RealTimeRobot::Halt(SimTime now) {
         replay_.pop_front();
         continue;
       }
+      if (e.kind == JournalEntry::Kind::kPerception) {
+        // Seen while the halt waited (or just before): replayed after the halt's answer.
+        aside.push_back(e);
+        replay_.pop_front();
+        continue;
+      }
       break;
     }
+    // Back to the front, in their order, once the halt's own entry is taken.
+    const auto put_back = [&] {
+      for (auto it = aside.rbegin(); it != aside.rend(); ++it) replay_.push_front(*it);
+    };
     if (!replay_.empty()) {
       const JournalEntry& e = replay_.front();
       if ((e.kind != JournalEntry::Kind::kStopped && e.kind != JournalEntry::Kind::kDone) ||
@@ -512,8 +534,15 @@ TimedRobotEvent RealTimeRobot::Halt(SimTime now) {
       last_now_ = std::max(last_now_, e.time);
       flight_.reset();
       replay_.pop_front();
+      put_back();
       return out;
     }
+    put_back();
+  }
+  // A perception event that came in after the coordinator's deadline is not the halt's answer.
+  if (pending_ && IsPerception(pending_->event.kind)) {
+    seen_.push_front(*pending_);
+    pending_.reset();
   }
   std::optional<TimedRobotEvent> fault;
   if (!live_) fault = GoLive();
@@ -561,6 +590,10 @@ TimedRobotEvent RealTimeRobot::Halt(SimTime now) {
                                    milliseconds(200)));
     } catch (const DriverError& e) {
       fault = Recover(e.fault, e.what());
+      continue;
+    }
+    if (ev && IsPerception(ev->kind)) {
+      seen_.push_back(JournalPerception(*ev));
       continue;
     }
     if (!ev || ev->command != flight_->wire) continue;

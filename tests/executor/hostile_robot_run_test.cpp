@@ -8,7 +8,9 @@
 
 #include "drivers/driver_test_support.hpp"
 #include "robosched/drivers/open_driver.hpp"
+#include "robosched/sim/journal.hpp"
 #include "robosched/sim/realtime_robot.hpp"
+#include "support/test_support.hpp"
 
 namespace robosched {
 namespace {
@@ -358,6 +360,95 @@ TEST(RealTimeRobot, AHaltAfterALateDoneReportsTheCommandDone) {
   EXPECT_GE(halted.time, SimTime::Seconds(1));
   // Nothing more to come: the done is not delivered a second time.
   EXPECT_FALSE(robot.Next(SimTime::Seconds(2)).has_value());
+}
+
+/// A driver in the same process: while a command moves, the camera reports an object after
+/// `delay` of wall time; a stop is answered at once with the command stopped at its start.
+class SeenWhileMovingDriver : public RobotDriver {
+ public:
+  explicit SeenWhileMovingDriver(std::chrono::milliseconds delay) : delay_(delay) {}
+  std::string Describe() const override { return "seen-while-moving"; }
+  RobotHello Connect(std::chrono::milliseconds) override {
+    RobotHello h;
+    h.protocol = kRobotProtocolVersion;
+    h.robot = "seen-while-moving";
+    return h;
+  }
+  void Send(const RobotCommand& c) override {
+    if (c.kind == RobotCommand::Kind::kFollow) {
+      moving_ = c.id;
+      seen_due_ = true;
+    } else {
+      ++stops;
+      stop_due_ = true;
+    }
+  }
+  std::optional<RobotEvent> Poll(std::chrono::milliseconds timeout) override {
+    RobotEvent e;
+    if (stop_due_) {
+      stop_due_ = false;
+      e.kind = RobotEvent::Kind::kStopped;
+      e.command = moving_;
+      return e;
+    }
+    if (!seen_due_) {
+      std::this_thread::sleep_for(timeout);
+      return std::nullopt;
+    }
+    std::this_thread::sleep_for(delay_);
+    seen_due_ = false;
+    e.kind = RobotEvent::Kind::kObjectSeen;
+    e.object = "cube_new";
+    e.pose.position = Eigen::Vector3d(0.5, 0.1, 0.025);
+    return e;
+  }
+  void Close() noexcept override {}
+  int stops = 0;
+
+ private:
+  std::chrono::milliseconds delay_;
+  std::uint64_t moving_ = 0;
+  bool seen_due_ = false, stop_due_ = false;
+};
+
+// A perception event that comes in after the coordinator's deadline, with the command still
+// moving, is not the answer to the halt that follows: the robot is stopped, the halt reports
+// the command stopped, and the perception event is handed out after it, live and on replay.
+TEST(RealTimeRobot, APerceptionEventPendingAtAHaltIsKeptForLater) {
+  testing::TempDir dir;
+  const std::string path = (dir.path() / "run.journal").string();
+  RobotCommand c;
+  c.kind = RobotCommand::Kind::kFollow;
+  c.id = 3;
+  c.duration_ns = 500'000'000'000;  // far longer than the test
+  const auto drive = [&](RealTimeRobot& robot) {
+    robot.Begin(c, SimTime::Seconds(0));
+    EXPECT_FALSE(robot.Next(SimTime::Seconds(1)).has_value());
+    const TimedRobotEvent halted = robot.Halt(SimTime::Seconds(1));
+    EXPECT_EQ(halted.event.kind, RobotEvent::Kind::kStopped);
+    EXPECT_EQ(halted.event.command, 3u);
+    const auto seen = robot.Next(std::nullopt);
+    EXPECT_TRUE(seen.has_value());
+    if (seen) {
+      EXPECT_EQ(seen->event.kind, RobotEvent::Kind::kObjectSeen);
+      EXPECT_EQ(seen->event.object, "cube_new");
+    }
+  };
+  std::vector<std::string> notes;
+  RealTimeOptions o = Options(&notes);
+  o.time_scale = 1000.0;  // the 30 ms delay is 30 s of schedule, after the 1 s deadline
+  {
+    SeenWhileMovingDriver driver(30ms);
+    JournalWriter journal(path, JournalHeader{1, "run", "test"}, false);
+    RealTimeRobot robot(driver, o, &journal);
+    drive(robot);
+    EXPECT_EQ(driver.stops, 1);
+  }
+  SeenWhileMovingDriver unused(30ms);
+  RealTimeRobot replay(unused, o, nullptr, ReadJournal(path).entries);
+  drive(replay);
+  EXPECT_EQ(replay.replay_left(), 0u);
+  EXPECT_EQ(unused.stops, 0);  // all of it came from the journal
 }
 
 }  // namespace

@@ -89,6 +89,7 @@ class RealTimeRobot final : public RobotPort {
   std::optional<TimedRobotEvent> NextReplay(std::optional<SimTime> deadline);
   TimedRobotEvent LostFault(FaultKind why, const std::string& what);
   void JournalFault(const TimedRobotEvent& fault);
+  TimedRobotEvent JournalPerception(const RobotEvent& e);  ///< Journals it, stamped now.
 
   RobotDriver& driver_;
   RealTimeOptions opt_;
@@ -99,6 +100,9 @@ class RealTimeRobot final : public RobotPort {
   bool halting_ = false;
   std::optional<Flight> flight_;
   std::optional<TimedRobotEvent> pending_;  ///< An event to hand out next.
+  /// Perception events that came in while a halt waited for its answer, or that were pending
+  /// when it began: handed out after `pending_`, in the order they came.
+  std::deque<TimedRobotEvent> seen_;
   std::uint64_t next_wire_ = 1;
   SimTime last_now_;
   SimTime origin_sim_;
