@@ -107,7 +107,7 @@ void RegisterSweep(py::module_& m) {
         }
         sink.Release();
         if (sink.error()) std::rethrow_exception(sink.error());
-        return sweep::CsvHeader() + sink.text();
+        return s->csv_header() + sink.text();
       },
       py::arg("sweep_file"), py::arg("jobs") = 1, py::arg("points") = py::none(),
       py::arg("progress") = py::none(),

@@ -66,7 +66,7 @@ void RegisterCoreCommands(CLI::App& app) {
     if (ra->physics) opt.placement = &bullet;
     const RunResult r = SimulateWithProgress(fmt::format("run {}", sc.name), sc, *policy, opt);
     if (point && ra->format == "row") {
-      fmt::print("{}{}", sweep::CsvHeader(), sweep::Sweep::Row(point->params, r));
+      fmt::print("{}{}", point->sweep->csv_header(), sweep::Sweep::Row(point->params, r));
     } else {
       fmt::print("{}", PrintRun(r, ra->format));
     }

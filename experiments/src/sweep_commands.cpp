@@ -168,7 +168,7 @@ void RegisterSweepCommands(CLI::App& app) {
                                      : sa->force ? sweep::OpenMode::kOverwrite
                                                  : sweep::OpenMode::kNew;
         const sweep::Selection& sel = opt.selection;
-        sink = sweep::OpenResults(sa->output, {s->id(), s->name(), s->text()}, mode, &opt.done,
+        sink = sweep::OpenResults(sa->output, sweep::IdentityOf(*s), mode, &opt.done,
                                   [&sel](std::uint64_t p) { return sel.Contains(p); });
       } catch (const std::exception& e) {
         ok = false;

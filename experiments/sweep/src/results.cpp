@@ -50,6 +50,16 @@ std::vector<std::string> Fields(const std::string& record, const std::string& wh
   }
 }
 
+/// The fields of a header line (with or without its newline); empty if it is not CSV.
+std::vector<std::string> HeaderFields(std::string header) {
+  if (!header.empty() && header.back() == '\n') header.pop_back();
+  try {
+    return SplitCsvRecord(header);
+  } catch (const std::invalid_argument&) {
+    return {};
+  }
+}
+
 // ---- CSV -------------------------------------------------------------------------------------
 
 class CsvSink final : public ResultSink {
@@ -85,7 +95,8 @@ class CsvSink final : public ResultSink {
 
 /// Scans an existing CSV results file: checks the header, collects the points and returns the
 /// byte length of its complete lines (a partial last line is not counted).
-std::uint64_t ScanCsv(const std::string& path, std::vector<std::uint64_t>* done, bool* has_header) {
+std::uint64_t ScanCsv(const std::string& path, const std::string& header,
+                      std::vector<std::uint64_t>* done, bool* has_header) {
   std::ifstream in(path, std::ios::binary);
   if (!in) IoFail(path, "cannot open");
   std::string line;
@@ -96,11 +107,11 @@ std::uint64_t ScanCsv(const std::string& path, std::vector<std::uint64_t>* done,
     if (!complete) break;  // no newline after it: a partial line, written when the run died
     ++lineno;
     if (lineno == 1) {
-      if (line + "\n" != CsvHeader()) {
+      if (line + "\n" != header) {
         throw std::runtime_error(fmt::format(
-            "{}:1: the header is not that of sweep results (expected '{}'); refusing to resume "
-            "into it",
-            path, CsvHeader().substr(0, CsvHeader().size() - 1)));
+            "{}:1: the header is not that of this sweep's results (expected '{}'); refusing to "
+            "resume into it",
+            path, header.substr(0, header.size() - 1)));
       }
       *has_header = true;
     } else {
@@ -115,15 +126,15 @@ std::string Refusal(const std::string& what) {
   return what + "; use --resume to continue or --force to overwrite";
 }
 
-std::unique_ptr<ResultSink> OpenCsv(const std::string& path, OpenMode mode,
-                                    std::vector<std::uint64_t>* done) {
+std::unique_ptr<ResultSink> OpenCsv(const std::string& path, const std::string& header,
+                                    OpenMode mode, std::vector<std::uint64_t>* done) {
   bool has_header = false;
   const bool resume = mode == OpenMode::kResume;
   if (mode == OpenMode::kNew && std::filesystem::exists(path)) {
     throw std::runtime_error(Refusal(fmt::format("{} already exists", path)));
   }
   if (resume && std::filesystem::exists(path)) {
-    const std::uint64_t good = ScanCsv(path, done, &has_header);
+    const std::uint64_t good = ScanCsv(path, header, done, &has_header);
     if (::truncate(path.c_str(), static_cast<off_t>(good)) != 0) IoFail(path, "cannot truncate");
   }
   const int flags = O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (resume ? 0 : O_TRUNC);
@@ -131,7 +142,7 @@ std::unique_ptr<ResultSink> OpenCsv(const std::string& path, OpenMode mode,
   if (fd < 0) IoFail(path, "cannot open for writing");
   auto sink = std::make_unique<CsvSink>(path, fd);
   if (!has_header) {
-    sink->Add(CsvHeader());
+    sink->Add(header);
     sink->Commit();
   }
   std::sort(done->begin(), done->end());
@@ -185,38 +196,82 @@ struct Stmt {
   sqlite3_stmt* st;
 };
 
-/// Creates the schema if missing: sweeps(id, name, file) and points(sweep, <Columns()>) keyed
-/// by (sweep, point), with one index per parameter column.
-void EnsureSchema(Db& db) {
-  db.Exec("CREATE TABLE IF NOT EXISTS sweeps(id TEXT PRIMARY KEY, name TEXT, file TEXT)");
-  std::string cols = "sweep TEXT NOT NULL";
-  for (const auto& c : Columns()) cols += fmt::format(", {} {}", c.name, c.sql_type);
-  db.Exec(fmt::format(
-      "CREATE TABLE IF NOT EXISTS points({}, PRIMARY KEY(sweep, point)) WITHOUT ROWID", cols));
-  for (const auto& c : Columns()) {
-    if (!c.parameter || std::string(c.name) == "point") continue;
-    db.Exec(fmt::format("CREATE INDEX IF NOT EXISTS points_{0} ON points(sweep, {0})", c.name));
-  }
-  // The columns of an existing table must be ours.
-  Stmt info(db.Prepare("PRAGMA table_info(points)"));
+/// The column names of table `points` in `schema` ("main" or an attached database); empty
+/// when there is no such table.
+std::vector<std::string> TableColumns(Db& db, const std::string& schema) {
+  Stmt info(db.Prepare("PRAGMA " + schema + ".table_info(points)"));
   std::vector<std::string> have;
   while (sqlite3_step(info.st) == SQLITE_ROW)
     have.push_back(reinterpret_cast<const char*>(sqlite3_column_text(info.st, 1)));
-  std::vector<std::string> want = {"sweep"};
-  for (const auto& c : Columns()) want.push_back(c.name);
-  if (have != want) {
-    throw std::runtime_error(
-        fmt::format("{}: table 'points' has columns ({}), expected ({}); use another database file",
-                    db.path(), fmt::join(have, ", "), fmt::join(want, ", ")));
+  return have;
+}
+
+/// The option axes whose columns a points table has (in OptionAxes() order); throws unless its
+/// other columns are `sweep` and Columns(), in order. `where` names the table in the message.
+std::vector<const OptionAxis*> OptionsOfTable(const std::vector<std::string>& have,
+                                              const std::string& where) {
+  std::vector<const OptionAxis*> options;
+  for (const OptionAxis& a : OptionAxes()) {
+    if (std::find(have.begin(), have.end(), a.name) != have.end()) options.push_back(&a);
   }
+  std::vector<std::string> rest, want = {"sweep"};
+  for (const auto& h : have) {
+    const bool option = std::any_of(options.begin(), options.end(),
+                                    [&h](const OptionAxis* a) { return h == a->name; });
+    if (!option) rest.push_back(h);
+  }
+  for (const auto& c : Columns()) want.push_back(c.name);
+  if (rest != want) {
+    throw std::runtime_error(fmt::format(
+        "{}: table 'points' has columns ({}), expected ({}) and any of the option columns; use "
+        "another database file",
+        where, fmt::join(have, ", "), fmt::join(want, ", ")));
+  }
+  return options;
+}
+
+/// Creates the schema if missing: sweeps(id, name, file) and points(sweep, <columns>) keyed
+/// by (sweep, point), with one index per parameter column. An existing table gains the option
+/// columns of `columns` it lacks (NULL in the rows of the sweeps that do not name them).
+void EnsureSchema(Db& db, const std::vector<Column>& columns) {
+  db.Exec("CREATE TABLE IF NOT EXISTS sweeps(id TEXT PRIMARY KEY, name TEXT, file TEXT)");
+  std::string cols = "sweep TEXT NOT NULL";
+  for (const auto& c : columns) cols += fmt::format(", {} {}", c.name, c.sql_type);
+  db.Exec(fmt::format(
+      "CREATE TABLE IF NOT EXISTS points({}, PRIMARY KEY(sweep, point)) WITHOUT ROWID", cols));
+  // The columns of an existing table must be ours.
+  const std::vector<std::string> have = TableColumns(db, "main");
+  OptionsOfTable(have, db.path());
+  for (const auto& c : columns) {
+    if (std::find(have.begin(), have.end(), c.name) == have.end())
+      db.Exec(fmt::format("ALTER TABLE points ADD COLUMN {} {}", c.name, c.sql_type));
+  }
+  for (const auto& c : columns) {
+    if (!c.parameter || std::string(c.name) == "point") continue;
+    db.Exec(fmt::format("CREATE INDEX IF NOT EXISTS points_{0} ON points(sweep, {0})", c.name));
+  }
+}
+
+/// "sweep, point, ...": the columns of a points table in the order of a CSV header (option
+/// columns after `seed`, whatever order they were added in).
+std::string SelectList(Db& db, const std::string& schema) {
+  const std::vector<Column> columns =
+      ColumnsWith(OptionsOfTable(TableColumns(db, schema), db.path()));
+  std::string list = "sweep";
+  for (const auto& c : columns) list += fmt::format(", {}", c.name);
+  return list;
 }
 
 class SqliteSink final : public ResultSink {
  public:
-  SqliteSink(std::unique_ptr<Db> db, std::string sweep) : db_(std::move(db)), sweep_(sweep) {
-    std::string q = "INSERT INTO points VALUES(?";
-    for (std::size_t i = 0; i < Columns().size(); ++i) q += ",?";
-    insert_ = db_->Prepare(q + ")");
+  SqliteSink(std::unique_ptr<Db> db, std::string sweep, const std::vector<Column>& columns)
+      : db_(std::move(db)), sweep_(sweep) {
+    std::string names = "sweep", values = "?";
+    for (const auto& c : columns) {
+      names += fmt::format(",{}", c.name);
+      values += ",?";
+    }
+    insert_ = db_->Prepare(fmt::format("INSERT INTO points({}) VALUES({})", names, values));
   }
   ~SqliteSink() override {
     try {
@@ -261,12 +316,13 @@ class SqliteSink final : public ResultSink {
 };
 
 std::unique_ptr<ResultSink> OpenSqlite(const std::string& path, const SweepIdentity& sweep,
-                                       OpenMode mode, std::vector<std::uint64_t>* done,
+                                       const std::vector<Column>& columns, OpenMode mode,
+                                       std::vector<std::uint64_t>* done,
                                        const std::function<bool(std::uint64_t)>& selected) {
   auto db = std::make_unique<Db>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   db->Exec("PRAGMA journal_mode=WAL");
   db->Exec("PRAGMA synchronous=NORMAL");
-  EnsureSchema(*db);
+  EnsureSchema(*db, columns);
   {
     Stmt ins(db->Prepare("INSERT OR IGNORE INTO sweeps VALUES(?, ?, ?)"));
     sqlite3_bind_text(ins.st, 1, sweep.id.c_str(), -1, SQLITE_TRANSIENT);
@@ -278,7 +334,8 @@ std::unique_ptr<ResultSink> OpenSqlite(const std::string& path, const SweepIdent
   sqlite3_bind_text(sel.st, 1, sweep.id.c_str(), -1, SQLITE_TRANSIENT);
   while (sqlite3_step(sel.st) == SQLITE_ROW)
     done->push_back(static_cast<std::uint64_t>(sqlite3_column_int64(sel.st, 0)));
-  if (mode == OpenMode::kResume) return std::make_unique<SqliteSink>(std::move(db), sweep.id);
+  if (mode == OpenMode::kResume)
+    return std::make_unique<SqliteSink>(std::move(db), sweep.id, columns);
   const auto is_selected = [&](std::uint64_t p) { return !selected || selected(p); };
   const std::uint64_t clash =
       static_cast<std::uint64_t>(std::count_if(done->begin(), done->end(), is_selected));
@@ -299,7 +356,7 @@ std::unique_ptr<ResultSink> OpenSqlite(const std::string& path, const SweepIdent
     db->Exec("COMMIT");
     done->erase(std::remove_if(done->begin(), done->end(), is_selected), done->end());
   }
-  return std::make_unique<SqliteSink>(std::move(db), sweep.id);
+  return std::make_unique<SqliteSink>(std::move(db), sweep.id, columns);
 }
 
 void ReadSqlite(
@@ -308,9 +365,11 @@ void ReadSqlite(
     const std::function<void(const std::vector<std::string>&, const std::string&)>& on_row) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
   Db db(path, SQLITE_OPEN_READONLY);
-  Stmt st(db.Prepare(sweep_filter.empty()
-                         ? "SELECT * FROM points ORDER BY sweep, point"
-                         : "SELECT * FROM points WHERE sweep = ? ORDER BY sweep, point"));
+  const std::string list = SelectList(db, "main");
+  Stmt st(db.Prepare(
+      sweep_filter.empty()
+          ? fmt::format("SELECT {} FROM points ORDER BY sweep, point", list)
+          : fmt::format("SELECT {} FROM points WHERE sweep = ? ORDER BY sweep, point", list)));
   if (!sweep_filter.empty())
     sqlite3_bind_text(st.st, 1, sweep_filter.c_str(), -1, SQLITE_TRANSIENT);
   const int n = sqlite3_column_count(st.st);
@@ -337,6 +396,10 @@ void ReadSqlite(
 
 }  // namespace
 
+SweepIdentity IdentityOf(const Sweep& sweep) {
+  return {sweep.id(), sweep.name(), sweep.text(), sweep.csv_header()};
+}
+
 ResultFormat FormatOf(const std::string& path) {
   if (EndsWith(path, ".csv")) return ResultFormat::kCsv;
   if (EndsWith(path, ".sqlite")) return ResultFormat::kSqlite;
@@ -348,8 +411,11 @@ std::unique_ptr<ResultSink> OpenResults(const std::string& path, const SweepIden
                                         OpenMode mode, std::vector<std::uint64_t>* done,
                                         const std::function<bool(std::uint64_t)>& selected) {
   done->clear();
-  if (FormatOf(path) == ResultFormat::kCsv) return OpenCsv(path, mode, done);
-  return OpenSqlite(path, sweep, mode, done, selected);
+  const std::string header = sweep.header.empty() ? CsvHeader() : sweep.header;
+  if (FormatOf(path) == ResultFormat::kCsv) return OpenCsv(path, header, mode, done);
+  std::vector<Column> columns = ColumnsOfHeader(HeaderFields(header));
+  if (columns.empty()) throw std::runtime_error(path + ": not the header of sweep results");
+  return OpenSqlite(path, sweep, columns, mode, done, selected);
 }
 
 void ReadResults(
@@ -393,11 +459,16 @@ void ReadResults(const std::string& path, const std::string& sweep_filter,
 }
 
 void CheckRow(const std::vector<std::string>& fields, const std::string& where) {
-  const auto& columns = Columns();
+  CheckRow(fields, where, Columns());
+}
+
+void CheckRow(const std::vector<std::string>& fields, const std::string& where,
+              const std::vector<Column>& columns) {
   if (fields.size() != columns.size()) {
+    const std::string header = CsvHeader(columns);
     throw std::runtime_error(fmt::format("{}: {} fields, sweep results have {} columns ({})", where,
                                          fields.size(), columns.size(),
-                                         CsvHeader().substr(0, CsvHeader().size() - 1)));
+                                         header.substr(0, header.size() - 1)));
   }
   for (std::size_t i = 0; i < fields.size(); ++i) {
     const std::string& f = fields[i];
@@ -437,16 +508,22 @@ std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::st
   if (fmt_out == ResultFormat::kSqlite) {
     std::filesystem::remove(output);
     Db db(output, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-    EnsureSchema(db);
+    EnsureSchema(db, Columns());
     for (const auto& in : inputs) {
       if (!std::filesystem::exists(in)) throw std::runtime_error(in + ": no such file");
       std::string quoted;
       for (char c : in) quoted += c == '\'' ? std::string("''") : std::string(1, c);
       db.Exec("ATTACH DATABASE '" + quoted + "' AS src");
+      // The input's option columns join the output's table (the rows of the others: NULL).
+      EnsureSchema(db, ColumnsWith(OptionsOfTable(TableColumns(db, "src"), in)));
+      const std::string list = SelectList(db, "src");
       db.Exec("BEGIN");
       db.Exec("INSERT OR IGNORE INTO main.sweeps SELECT * FROM src.sweeps");
       try {
-        db.Exec("INSERT INTO main.points SELECT * FROM src.points ORDER BY sweep, point");
+        db.Exec(
+            fmt::format("INSERT INTO main.points({0}) SELECT {0} FROM src.points ORDER BY "
+                        "sweep, point",
+                        list));
       } catch (const std::runtime_error& e) {
         throw std::runtime_error(
             fmt::format("{}: cannot merge (a point present twice?): {}", in, e.what()));
@@ -465,17 +542,25 @@ std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::st
     std::uint64_t point = 0, lineno = 1;
   };
   std::vector<std::unique_ptr<Input>> ins;
+  std::vector<Column> columns;
+  std::string first_header;
   for (const auto& path : inputs) {
     auto in = std::make_unique<Input>();
     in->path = path;
     in->in.open(path, std::ios::binary);
     if (!in->in) IoFail(path, "cannot open");
     std::string header;
-    if (!std::getline(in->in, header) || header + "\n" != CsvHeader())
+    if (!std::getline(in->in, header) ||
+        (columns.empty() && (columns = ColumnsOfHeader(HeaderFields(header))).empty()))
       throw std::runtime_error(fmt::format("{}:1: not a sweep results file (header)", path));
+    if (first_header.empty()) first_header = header;
+    if (header != first_header) {
+      throw std::runtime_error(fmt::format("{}:1: the header differs from that of {} ('{}')", path,
+                                           inputs.front(), first_header));
+    }
     ins.push_back(std::move(in));
   }
-  auto advance = [](Input& in) {
+  auto advance = [&columns](Input& in) {
     bool complete = true;
     if (!ReadCsvRecord(in.in, in.line, &complete)) return false;
     ++in.lineno;
@@ -485,7 +570,7 @@ std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::st
                       in.path, in.lineno));
     }
     const std::string where = fmt::format("{}:{}", in.path, in.lineno);
-    CheckRow(Fields(in.line, where), where);
+    CheckRow(Fields(in.line, where), where, columns);
     const std::uint64_t p = ParsePoint(in.path, in.line, in.lineno);
     if (in.lineno > 2 && p <= in.point) {
       throw std::runtime_error(fmt::format("{}:{}: point {} out of order", in.path, in.lineno, p));
@@ -502,7 +587,7 @@ std::uint64_t MergeResults(const std::vector<std::string>& inputs, const std::st
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) IoFail(tmp, "cannot open for writing");
-    out << CsvHeader();
+    out << first_header << '\n';
     bool any = false;
     std::uint64_t last = 0;
     while (!heap.empty()) {

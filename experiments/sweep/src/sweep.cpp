@@ -62,11 +62,65 @@ const std::vector<Column>& Columns() {
   return kColumns;
 }
 
-std::string CsvHeader() {
+namespace {
+
+/// Where option columns go: after `seed`, before the metrics.
+constexpr std::size_t kOptionColumnsAt = 9;
+
+/// An OptionAxes() entry for an enum field of Scenario with its XNamed(name) parser.
+template <auto Field, auto Named>
+OptionAxis EnumOption(const char* name, std::vector<std::string_view> accepted) {
+  return {name, std::move(accepted), [](Scenario& s, std::string_view v) { s.*Field = *Named(v); },
+          [](const Scenario& s) { return ToString(s.*Field); }};
+}
+
+}  // namespace
+
+const std::vector<OptionAxis>& OptionAxes() {
+  // One entry per enum-valued scenario option: the key, the accepted names, the Scenario field
+  // and its parser (docs/sweeps.md, "Model options"). New options are added at the end, so
+  // that the columns and point indices of existing sweeps stay as they are.
+  static const std::vector<OptionAxis> kAxes = {
+      EnumOption<&Scenario::preempt_at, &PreemptAtNamed>(
+          "preempt_at", {"instant", "segment_end", "gripper_empty"}),
+      EnumOption<&Scenario::rr_new_process, &RrNewProcessNamed>("rr_new_process", {"tail", "head"}),
+  };
+  return kAxes;
+}
+
+std::vector<Column> ColumnsWith(const std::vector<const OptionAxis*>& options) {
+  std::vector<Column> out = Columns();
+  std::vector<Column> extra;
+  for (const OptionAxis* a : options) extra.push_back({a->name, "TEXT", true});
+  out.insert(out.begin() + kOptionColumnsAt, extra.begin(), extra.end());
+  return out;
+}
+
+std::vector<Column> ColumnsOfHeader(const std::vector<std::string>& header) {
+  const auto& base = Columns();
+  std::vector<const OptionAxis*> options;
+  std::size_t i = kOptionColumnsAt;
+  for (const OptionAxis& a : OptionAxes()) {
+    if (i < header.size() && header[i] == a.name) {
+      options.push_back(&a);
+      ++i;
+    }
+  }
+  if (header.size() != base.size() + options.size()) return {};
+  std::vector<Column> columns = ColumnsWith(options);
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (header[c] != columns[c].name) return {};
+  }
+  return columns;
+}
+
+std::string CsvHeader(const std::vector<Column>& columns) {
   CsvWriter h;
-  for (const auto& c : Columns()) h.Field(c.name);
+  for (const auto& c : columns) h.Field(c.name);
   return h.EndRow().Take();
 }
+
+std::string CsvHeader() { return CsvHeader(Columns()); }
 
 namespace {
 
@@ -232,6 +286,49 @@ ArrivalPattern ReadArrival(const std::string& src, const YAML::Node& n, const st
   return a;
 }
 
+/// Refuses keys of `axes` that are neither a built-in axis nor an option of OptionAxes().
+void CheckAxisKeys(const std::string& src, const YAML::Node& axes) {
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> v = {"scheduler",    "quantum_s",          "priorities", "arrival",
+                                  "speed_factor", "switch_cost_factor", "instances",  "seeds"};
+    for (const OptionAxis& a : OptionAxes()) v.push_back(a.name);
+    return v;
+  }();
+  if (!axes.IsMap()) yaml::Fail(src, axes, "axes", "expected a map");
+  for (const auto& kv : axes) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(kNames.begin(), kNames.end(), key) == kNames.end()) {
+      throw InputError(src, yaml::Line(kv.first), "axes." + key,
+                       fmt::format("unknown field; expected one of: {}", fmt::join(kNames, ", ")));
+    }
+  }
+}
+
+/// An option axis: one accepted name or a list of them.
+std::vector<std::string_view> ReadOptionAxis(const std::string& src, const YAML::Node& n,
+                                             const OptionAxis& ax) {
+  const std::string f = std::string("axes.") + ax.name;
+  std::vector<std::string_view> out;
+  auto one = [&](const YAML::Node& v, const std::string& field) {
+    const std::string s = yaml::String(src, v, field);
+    const auto it = std::find(ax.accepted.begin(), ax.accepted.end(), s);
+    if (it == ax.accepted.end()) {
+      yaml::Fail(src, v, field,
+                 fmt::format("unknown {} '{}'; expected one of {}", ax.name, s,
+                             fmt::join(ax.accepted, ", ")));
+    }
+    out.push_back(*it);
+  };
+  if (n.IsScalar()) {
+    one(n, f);
+  } else {
+    yaml::ExpectSequence(src, n, f);
+    if (n.size() == 0) yaml::Fail(src, n, f, "expected at least one value (the list is empty)");
+    for (std::size_t i = 0; i < n.size(); ++i) one(n[i], fmt::format("{}[{}]", f, i));
+  }
+  return out;
+}
+
 /// The k-th (0-based) lexicographic permutation of 1..n.
 std::vector<int> KthPermutation(std::size_t n, std::uint64_t k) {
   std::vector<int> pool(n);
@@ -324,9 +421,7 @@ std::shared_ptr<const Sweep> Sweep::Load(const std::string& path) {
   }
 
   const YAML::Node axes = root["axes"] ? root["axes"] : YAML::Node(YAML::NodeType::Map);
-  yaml::ExpectMap(src, axes, "axes",
-                  {"scheduler", "quantum_s", "priorities", "arrival", "speed_factor",
-                   "switch_cost_factor", "instances", "seeds"});
+  CheckAxisKeys(src, axes);
   // Scheduler x quantum: the quantum axis expands the schedulers with a time slice (rr) only.
   std::vector<std::string> scheds;
   if (const YAML::Node s = axes["scheduler"]) {
@@ -442,6 +537,16 @@ std::shared_ptr<const Sweep> Sweep::Load(const std::string& path) {
   } else {
     sw->seeds_ = {0};
   }
+  // Model options: an axis per option the file names, each value one of the accepted names.
+  std::vector<const OptionAxis*> named;
+  for (const OptionAxis& ax : OptionAxes()) {
+    if (const YAML::Node n = axes[ax.name]) {
+      sw->options_.push_back({&ax, ReadOptionAxis(src, n, ax)});
+      named.push_back(&ax);
+    }
+  }
+  sw->columns_ = ColumnsWith(named);
+  sw->csv_header_ = CsvHeader(sw->columns_);
 
   // Jobs model: a faster robot finishes each job sooner (burst / speed factor).
   if (sw->jobs_model_) {
@@ -462,9 +567,10 @@ std::shared_ptr<const Sweep> Sweep::Load(const std::string& path) {
   }
 
   std::uint64_t n = 1;
-  const std::uint64_t sizes[] = {
+  std::vector<std::uint64_t> sizes = {
       sw->sched_.size(),          sw->priorities_size_,  sw->arrivals_.size(), sw->speeds_.size(),
       sw->switch_factors_.size(), sw->instances_.size(), sw->seeds_.size()};
+  for (const auto& o : sw->options_) sizes.push_back(o.values.size());
   for (std::uint64_t s : sizes) {
     if (__builtin_mul_overflow(n, s, &n) || n > (1ULL << 62))
       yaml::Fail(src, axes, "axes", "the sweep has more than 2^62 points");
@@ -492,6 +598,8 @@ PointParams Sweep::Params(std::uint64_t index) const {
   i /= priorities_size_;
   p.priorities = permutations_ ? KthPermutation(base_.behaviors.size(), pr)
                                : priority_lists_[static_cast<std::size_t>(pr)];
+  // Then the option axes, the first one fastest; the scheduler configuration is slowest.
+  for (const auto& o : options_) p.options.push_back({o.axis, o.values[take(o.values.size())]});
   const SchedConfig& sc = sched_[take(sched_.size())];
   p.scheduler = sc.scheduler;
   p.quantum_s = sc.quantum_s;
@@ -505,6 +613,7 @@ void Sweep::Build(const PointParams& p, Episode& out) const {
   sc.scheduler = p.scheduler;
   sc.quantum_s = p.quantum_s;
   for (std::size_t b = 0; b < sc.behaviors.size(); ++b) sc.behaviors[b].priority = p.priorities[b];
+  for (const OptionValue& o : p.options) o.axis->set(sc, o.value);
   if (jobs_model_) {
     const auto it = std::find(speeds_.begin(), speeds_.end(), p.speed_factor);
     const auto& bs = job_behaviors_[static_cast<std::size_t>(it - speeds_.begin())];
@@ -574,6 +683,12 @@ RunResult Sweep::Run(std::uint64_t index, const SimOptions& options) const {
 }
 
 std::string Sweep::Row(const PointParams& p, const RunResult& r) {
+  std::string out;
+  AppendRow(p, r, out);
+  return out;
+}
+
+void Sweep::AppendRow(const PointParams& p, const RunResult& r, std::string& out) {
   const char* outcome = ToString(r.outcome);
   double active = 0.0, pre = 0.0;
   SimTime max_flow = SimTime::Zero();
@@ -593,6 +708,7 @@ std::string Sweep::Row(const PointParams& p, const RunResult& r) {
       .Field(p.switch_cost_factor)
       .Field(p.instances)
       .Field(p.seed);
+  for (const OptionValue& o : p.options) row.Field(o.value);
   row.Field(outcome)
       .Field(r.processes.size())
       .Field(FormatSeconds(r.total))
@@ -607,7 +723,7 @@ std::string Sweep::Row(const PointParams& p, const RunResult& r) {
       .Fixed(pre / n, 6)
       .Field(FormatSeconds(max_flow))
       .EndRow();
-  return row.Take();
+  out += row.text();
 }
 
 std::string Sweep::RunRow(std::uint64_t index) const {

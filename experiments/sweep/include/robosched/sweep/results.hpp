@@ -11,6 +11,9 @@
 
 namespace robosched::sweep {
 
+class Sweep;
+struct Column;
+
 /// Results format, chosen by the file name: ".csv" or ".sqlite".
 enum class ResultFormat { kCsv, kSqlite };
 
@@ -40,7 +43,13 @@ struct SweepIdentity {
   std::string id;    ///< Sweep::id().
   std::string name;  ///< Sweep::name().
   std::string text;  ///< The sweep file's text.
+  /// The CSV header of the sweep's rows (Sweep::csv_header()); empty: CsvHeader(), the
+  /// columns of a sweep that names no option axis.
+  std::string header;
 };
+
+/// The identity of `sweep`, its header included.
+SweepIdentity IdentityOf(const Sweep& sweep);
 
 /// How OpenResults treats results already at its path.
 enum class OpenMode {
@@ -78,9 +87,13 @@ void ReadResults(const std::string& path, const std::string& sweep_filter,
 /// an integer and REAL columns a number (or are empty). Throws std::runtime_error starting
 /// with `where` and naming the column and what was expected.
 void CheckRow(const std::vector<std::string>& fields, const std::string& where);
+/// The same against `columns` (e.g. those of a sweep with option axes).
+void CheckRow(const std::vector<std::string>& fields, const std::string& where,
+              const std::vector<Column>& columns);
 
 /// Joins shard outputs into `output`, rows ordered by point: for CSV the same bytes as one run
-/// of the whole sweep. All inputs must have `output`'s format and the same header; a point
+/// of the whole sweep. All inputs must have `output`'s format and the same header (the columns
+/// of sweep results, with the option columns their sweep names); a point
 /// present twice, a partial line, a header mismatch or a row that fails CheckRow is an error
 /// (std::runtime_error). An existing `output` is refused unless `overwrite`. Returns the number
 /// of rows written.

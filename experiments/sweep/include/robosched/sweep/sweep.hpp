@@ -1,13 +1,15 @@
 #pragma once
 /// @file sweep.hpp
 /// Parameter sweeps: a base scenario plus axes (scheduler, quantum, priorities, arrival
-/// pattern, robot speed, switch-cost factor, instances, seeds). Every point's parameters and
+/// pattern, robot speed, switch-cost factor, instances, seeds, and the scenario's model options
+/// such as preempt_at). Every point's parameters and
 /// random seed follow from its index alone, so any point can be rerun by itself. The file
 /// format and the randomization are documented in docs/sweeps.md.
 
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "robosched/scheduler/policy.hpp"
@@ -35,6 +37,26 @@ struct ArrivalPattern {
   std::string Label() const;
 };
 
+/// A scenario option with a fixed set of named values (an enum such as `preempt_at`), swept by
+/// the axis `axes.<name>: [value, ...]`. A sweep that names the axis gets a results column of the
+/// same name (after `seed`); one that does not keeps the base scenario's value and its rows keep
+/// the columns of Columns(). Adding an option to sweeps is one entry of OptionAxes().
+struct OptionAxis {
+  const char* name;                          ///< Axis key, scenario key and column name.
+  std::vector<std::string_view> accepted;    ///< The value names, as scenario files spell them.
+  void (*set)(Scenario&, std::string_view);  ///< Sets the option (the name is accepted).
+  const char* (*get)(const Scenario&);       ///< The option's name in a scenario.
+};
+
+/// Every option a sweep can vary, in column (and point-index) order.
+const std::vector<OptionAxis>& OptionAxes();
+
+/// The value of one option axis at a point.
+struct OptionValue {
+  const OptionAxis* axis = nullptr;
+  std::string_view value;  ///< One of axis->accepted.
+};
+
 /// The parameters of one point, derived from its index.
 struct PointParams {
   std::uint64_t index = 0;
@@ -47,6 +69,9 @@ struct PointParams {
   int instances = 1;
   std::uint64_t seed = 0;      ///< Value on the seeds axis.
   std::uint64_t rng_seed = 0;  ///< PointRngSeed(base_seed, seed).
+  /// The option axes the sweep names (in OptionAxes() order) and their values; empty when it
+  /// names none.
+  std::vector<OptionValue> options;
 };
 
 /// One column of the results.
@@ -56,10 +81,17 @@ struct Column {
   bool parameter;        ///< A sweep parameter (indexed in SQLite) rather than a metric.
 };
 
-/// The columns of a results row, in order: parameters, run metrics, per-process means.
+/// The columns of a results row of a sweep that names no option axis, in order: parameters,
+/// run metrics, per-process means.
 const std::vector<Column>& Columns();
-/// The CSV header line (with its newline).
+/// The columns with those of `options` (OptionAxes() entries, in that order) after `seed`.
+std::vector<Column> ColumnsWith(const std::vector<const OptionAxis*>& options);
+/// The columns a results header names: Columns() with any option columns after `seed`, in
+/// OptionAxes() order; empty if `header` is not the header of sweep results.
+std::vector<Column> ColumnsOfHeader(const std::vector<std::string>& header);
+/// The CSV header line (with its newline) of `columns` (default: Columns()).
 std::string CsvHeader();
+std::string CsvHeader(const std::vector<Column>& columns);
 
 /// A prepared episode: the point's scenario, policy and motion model.
 struct Episode {
@@ -86,6 +118,10 @@ class Sweep {
   bool jobs_model() const { return jobs_model_; }
   /// Number of points (the product of the axis sizes).
   std::uint64_t size() const { return size_; }
+  /// The columns of this sweep's rows: Columns() plus one per option axis it names.
+  const std::vector<Column>& columns() const { return columns_; }
+  /// The CSV header of this sweep's results (with its newline).
+  const std::string& csv_header() const { return csv_header_; }
 
   /// The parameters of point `index` (< size()).
   PointParams Params(std::uint64_t index) const;
@@ -93,8 +129,10 @@ class Sweep {
   void Build(const PointParams& p, Episode& out) const;
   /// Simulates point `index`.
   RunResult Run(std::uint64_t index, const SimOptions& options = {}) const;
-  /// The CSV row of a point (fields in Columns() order, with its newline).
+  /// The CSV row of a point (fields in the order of its sweep's columns(), with its newline).
   static std::string Row(const PointParams& p, const RunResult& r);
+  /// The same, appended to `out`.
+  static void AppendRow(const PointParams& p, const RunResult& r, std::string& out);
   /// Params + Build + Simulate + Row.
   std::string RunRow(std::uint64_t index) const;
 
@@ -123,6 +161,14 @@ class Sweep {
   std::vector<double> switch_factors_;
   std::vector<int> instances_;
   std::vector<std::uint64_t> seeds_;
+  /// The option axes named by the sweep file, in OptionAxes() order.
+  struct OptionValues {
+    const OptionAxis* axis;
+    std::vector<std::string_view> values;
+  };
+  std::vector<OptionValues> options_;
+  std::vector<Column> columns_;
+  std::string csv_header_;
   std::uint64_t size_ = 0;
 };
 
