@@ -442,5 +442,57 @@ TEST_F(SweepCli, MergeAndSummarizeCheckEveryRow) {
             "mean_flow_s_mean,mean_flow_s_sd,mean_flow_s_ci95_lo,mean_flow_s_ci95_hi");
 }
 
+TEST_F(SweepCli, OptionAxesThroughSweepMergeRunAndSummarize) {
+  const std::string sweep =
+      Write("opt.yaml", "name: opt\nbase: " + kSrc + "/experiments/sweeps/base/paper_jobs.yaml\n" +
+                            R"(
+jobs_switch_cost_s: 20
+jitter: {arrival_s: 5}
+axes:
+  scheduler: [sjf, rr]
+  quantum_s: [20, 40]
+  preempt_at: [instant, segment_end, gripper_empty]
+  rr_new_process: [tail, head]
+  seeds: {count: 2}
+)");
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("all.csv") + " -q").code, 0);
+  const std::string all = Read(P("all.csv"));
+  EXPECT_EQ(all.substr(0, all.find('\n')).find(",seed,preempt_at,rr_new_process,outcome,") !=
+                std::string::npos,
+            true)
+      << all.substr(0, 300);
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 1 + 3 * 3 * 2 * 2);
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("a.csv") + " --shard 0/2 -q").code, 0);
+  ASSERT_EQ(Cli("sweep " + sweep + " -o " + P("b.csv") + " --shard 1/2 -q").code, 0);
+  ASSERT_EQ(Cli("merge " + P("a.csv") + " " + P("b.csv") + " -o " + P("m.csv")).code, 0);
+  EXPECT_EQ(Read(P("m.csv")), all);
+  std::istringstream rows(all);
+  std::string header, line;
+  std::getline(rows, header);
+  for (int n = 0; n < 5; ++n) std::getline(rows, line);  // point 4: seed 0, gripper_empty
+  const CliRun r = Cli("run --from-sweep " + sweep + " --point 4 --format row");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out, header + "\n" + line + "\n");
+  EXPECT_NE(line.find(",gripper_empty,tail,"), std::string::npos) << line;
+  const CliRun su = Cli("summarize " + P("all.csv") + " --by preempt_at --format csv");
+  ASSERT_EQ(su.code, 0) << su.out;
+  EXPECT_NE(su.out.find("\ngripper_empty,12,0,"), std::string::npos) << su.out;
+  // A bad value: nothing runs; the message names file, line, field and the accepted names.
+  const std::string bad =
+      Write("bad.yaml", "base: " + kSrc + "/experiments/sweeps/base/paper_jobs.yaml\n" +
+                            "axes:\n  rr_new_process: [tail, middle]\n");
+  const CliRun b = Cli("sweep " + bad + " -o " + P("bad.csv"));
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.out.find(bad + ":3"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("'middle'; expected one of tail, head"), std::string::npos) << b.out;
+  EXPECT_FALSE(fs::exists(P("bad.csv")));
+  // The shipped sweep of the README's plot.
+  const CliRun shipped = Cli("sweep " + kSrc + "/experiments/sweeps/preempt_points.yaml -o " +
+                             P("pp.csv") + " --points 0:3 -q");
+  ASSERT_EQ(shipped.code, 0) << shipped.out;
+  const std::string pp = Read(P("pp.csv"));
+  EXPECT_NE(pp.find(",rr,20,3 2 1,base,1,1,1,0,segment_end,completed,"), std::string::npos) << pp;
+}
+
 }  // namespace
 }  // namespace robosched::sweep

@@ -65,10 +65,10 @@ TEST(SweepLibrary, RunsSweepsIntoAnySinkAndSummarizes) {
   const std::string csv = (dir / "r.csv").string();
   std::vector<std::uint64_t> done;
   {
-    auto out = OpenResults(csv, {sweep->id(), sweep->name(), sweep->text()}, OpenMode::kNew, &done);
+    auto out = OpenResults(csv, IdentityOf(*sweep), OpenMode::kNew, &done);
     out->Add(expected);
   }
-  EXPECT_THROW(OpenResults(csv, {sweep->id(), sweep->name(), ""}, OpenMode::kNew, &done),
+  EXPECT_THROW(OpenResults(csv, {sweep->id(), sweep->name(), "", ""}, OpenMode::kNew, &done),
                std::runtime_error);
   std::uint64_t rows = 0;
   ReadResults(

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "robosched/behaviors/yaml_error.hpp"
+#include "robosched/common/csv_writer.hpp"
 #include "robosched/common/random.hpp"
 #include "robosched/sweep/results.hpp"
 #include "robosched/sweep/runner.hpp"
@@ -208,7 +209,7 @@ TEST(SweepSelection, CountsShardsAndRanges) {
 
 TEST_F(SweepTest, CsvResumeDropsAPartialLastLine) {
   const std::string path = (dir_ / "r.csv").string();
-  const SweepIdentity id{"x-1", "x", ""};
+  const SweepIdentity id{"x-1", "x", "", ""};
   std::vector<std::uint64_t> done;
   {
     auto sink = OpenResults(path, id, OpenMode::kNew, &done);
@@ -233,7 +234,7 @@ axes: {scheduler: [sjf, rr], quantum_s: [20, 40], seeds: {count: 10}}
   for (int j : {1, 2, 3}) {
     const std::string path = (dir_ / fmt::format("r{}.csv", j)).string();
     std::vector<std::uint64_t> done;
-    auto sink = OpenResults(path, {sw->id(), sw->name(), sw->text()}, OpenMode::kNew, &done);
+    auto sink = OpenResults(path, IdentityOf(*sw), OpenMode::kNew, &done);
     RunOptions opt;
     opt.jobs = j;
     opt.selection = {0, sw->size(), 0, 1};
@@ -274,6 +275,208 @@ TEST_F(SweepTest, SummaryGroupsAndIntervals) {
   EXPECT_NE(s.find("rr,20,1,0,130.000000,0.000000,130.000000,130.000000"), std::string::npos) << s;
   o.by = {"colour"};
   EXPECT_THROW(Summarize(path, o), std::runtime_error);
+}
+
+// ---- model-option axes ----------------------------------------------------------------------
+
+TEST(SweepOptions, EveryTableEntrySetsAndReadsBackItsNames) {
+  for (const OptionAxis& a : OptionAxes()) {
+    ASSERT_FALSE(a.accepted.empty()) << a.name;
+    for (std::string_view v : a.accepted) {
+      Scenario sc;
+      a.set(sc, v);
+      EXPECT_EQ(std::string_view(a.get(sc)), v) << a.name;
+    }
+  }
+  // A scenario's defaults are the first names (what unnamed axes leave alone).
+  const Scenario def;
+  EXPECT_STREQ(OptionAxes()[0].get(def), "instant");
+  EXPECT_STREQ(OptionAxes()[1].get(def), "tail");
+}
+
+TEST_F(SweepTest, OptionAxesAreSweptAfterPrioritiesAndAddTheirColumns) {
+  const auto sw = Sweep::Load(Write("s.yaml", "base: " + kJobsBase + R"(
+axes:
+  scheduler: [sjf, rr]
+  quantum_s: [20]
+  rr_new_process: [tail, head]
+  preempt_at: [instant, segment_end, gripper_empty]
+  seeds: {count: 2}
+)"));
+  EXPECT_EQ(sw->size(), 2u * 3 * 2 * 2);
+  // Seeds fastest, then preempt_at, rr_new_process (table order), the scheduler slowest.
+  const PointParams p = sw->Params(2 * 1 + 2 * 3 * 1 + 1);
+  EXPECT_EQ(p.seed, 1u);
+  ASSERT_EQ(p.options.size(), 2u);
+  EXPECT_STREQ(p.options[0].axis->name, "preempt_at");
+  EXPECT_EQ(p.options[0].value, "segment_end");
+  EXPECT_STREQ(p.options[1].axis->name, "rr_new_process");
+  EXPECT_EQ(p.options[1].value, "head");
+  EXPECT_EQ(p.scheduler, "sjf");
+  EXPECT_EQ(sw->Params(12).scheduler, "rr");
+  Episode ep;
+  sw->Build(p, ep);
+  EXPECT_EQ(ep.scenario.preempt_at, PreemptAt::kSegmentEnd);
+  EXPECT_EQ(ep.scenario.rr_new_process, RrNewProcess::kHead);
+  sw->Build(sw->Params(0), ep);  // the storage is reused: the options are set again
+  EXPECT_EQ(ep.scenario.preempt_at, PreemptAt::kInstant);
+  EXPECT_EQ(ep.scenario.rr_new_process, RrNewProcess::kTail);
+  // The columns: after seed, in table order, whatever the order in the file.
+  const std::string header = sw->csv_header();
+  EXPECT_NE(header.find(",seed,preempt_at,rr_new_process,outcome,"), std::string::npos) << header;
+  const std::string row = sw->RunRow(2 * 1 + 2 * 3 * 1 + 1);
+  EXPECT_NE(row.find(",1,segment_end,head,completed,"), std::string::npos) << row;
+  EXPECT_EQ(SplitCsvRecord(row.substr(0, row.size() - 1)).size(), sw->columns().size());
+  EXPECT_EQ(ColumnsOfHeader(SplitCsvRecord(header.substr(0, header.size() - 1))).size(),
+            sw->columns().size());
+}
+
+TEST_F(SweepTest, UnnamedOptionAxesLeaveRowsAndIndicesAsTheyWere) {
+  const std::string axes = R"(
+jitter: {arrival_s: 2}
+axes: {scheduler: [ps, rr], quantum_s: [20, 60], seeds: {count: 3}}
+)";
+  const auto old = Sweep::Load(Write("old.yaml", "base: " + kJobsBase + axes));
+  EXPECT_EQ(old->csv_header(), CsvHeader());
+  ASSERT_EQ(old->columns().size(), Columns().size());
+  // The same sweep naming one value of preempt_at (the default): the same points, one more
+  // column, the same metrics.
+  const auto named =
+      Sweep::Load(Write("named.yaml", "base: " + kJobsBase + axes.substr(0, axes.size() - 2) +
+                                          ", preempt_at: [instant]}\n"));
+  ASSERT_EQ(named->size(), old->size());
+  for (std::uint64_t i = 0; i < old->size(); ++i) {
+    EXPECT_TRUE(old->Params(i).options.empty());
+    auto a = SplitCsvRecord(old->RunRow(i).substr(0, old->RunRow(i).size() - 1));
+    auto b = SplitCsvRecord(named->RunRow(i).substr(0, named->RunRow(i).size() - 1));
+    ASSERT_EQ(b.size(), a.size() + 1);
+    EXPECT_EQ(b[9], "instant");
+    b.erase(b.begin() + 9);
+    EXPECT_EQ(a, b) << "point " << i;
+  }
+}
+
+TEST_F(SweepTest, PreemptionPointsChangeTheGeometricEpisode) {
+  const auto sw = Sweep::Load(Write("s.yaml", "base: " + kGeoBase + R"(
+axes: {scheduler: rr, quantum_s: [20], preempt_at: [instant, gripper_empty]}
+)"));
+  ASSERT_EQ(sw->size(), 2u);
+  const RunResult instant = sw->Run(0), empty = sw->Run(1);
+  EXPECT_EQ(instant.outcome, RunOutcome::kCompleted);
+  EXPECT_EQ(empty.outcome, RunOutcome::kCompleted);
+  // Preempting only with an empty gripper saves the deploy and regrasp moves of a switch.
+  EXPECT_LT(empty.switch_motion, instant.switch_motion);
+}
+
+TEST_F(SweepTest, BadOptionValuesNameFileLineAndTheAcceptedNames) {
+  const std::string b = "base: " + kJobsBase + "\n";
+  const std::string path = Write("o.yaml", b + "axes:\n  preempt_at: [instant, sometimes]\n");
+  try {
+    Sweep::Load(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path + ":3"), std::string::npos) << m;
+    EXPECT_NE(m.find("axes.preempt_at[1]"), std::string::npos) << m;
+    EXPECT_NE(m.find("'sometimes'; expected one of instant, segment_end, gripper_empty"),
+              std::string::npos)
+        << m;
+  }
+  ExpectError(Write("p.yaml", b + "axes: {rr_new_process: [first]}\n"),
+              "expected one of tail, head");
+  ExpectError(Write("q.yaml", b + "axes: {rr_new_process: []}\n"), "expected at least one value");
+  ExpectError(Write("r.yaml", b + "axes: {preempt_at: {at: instant}}\n"), "expected a list");
+  ExpectError(Write("t.yaml", b + "axes: {preempt: [instant]}\n"),
+              "unknown field; expected one of: scheduler, quantum_s, priorities, arrival, "
+              "speed_factor, switch_cost_factor, instances, seeds, preempt_at, rr_new_process");
+}
+
+TEST_F(SweepTest, OptionColumnsThroughResumeMergeSqliteAndSummaries) {
+  const auto sw = Sweep::Load(Write("s.yaml", "name: opt\nbase: " + kJobsBase + R"(
+axes: {scheduler: [rr], quantum_s: [20, 40], preempt_at: [instant, segment_end], seeds: {count: 3}}
+)"));
+  const auto old = Sweep::Load(Write("old.yaml", "name: old\nbase: " + kJobsBase + R"(
+axes: {scheduler: [sjf, rr], quantum_s: [20], seeds: {count: 2}}
+)"));
+  auto run = [&](const Sweep& s, const std::string& path, Selection sel,
+                 OpenMode mode = OpenMode::kNew) {
+    std::vector<std::uint64_t> done;
+    auto sink = OpenResults(path, IdentityOf(s), mode, &done,
+                            [&sel](std::uint64_t p) { return sel.Contains(p); });
+    RunOptions opt;
+    opt.selection = sel;
+    opt.done = done;
+    opt.progress = false;
+    MpiSession mpi;
+    RunSweep(s, opt, sink.get(), mpi);
+  };
+  const std::uint64_t n = sw->size();
+  std::string whole = sw->csv_header();
+  for (std::uint64_t i = 0; i < n; ++i) whole += sw->RunRow(i);
+  // CSV: shards merged are the whole; a resumed file too; another sweep's header is refused.
+  run(*sw, (dir_ / "a.csv").string(), {0, n, 0, 2});
+  run(*sw, (dir_ / "b.csv").string(), {0, n, 1, 2});
+  const std::string merged = (dir_ / "m.csv").string();
+  EXPECT_EQ(MergeResults({(dir_ / "b.csv").string(), (dir_ / "a.csv").string()}, merged), n);
+  EXPECT_EQ(Read("m.csv"), whole);
+  run(*sw, (dir_ / "r.csv").string(), {0, 5, 0, 1});
+  run(*sw, (dir_ / "r.csv").string(), {0, n, 0, 1}, OpenMode::kResume);
+  EXPECT_EQ(Read("r.csv"), whole);
+  std::vector<std::uint64_t> done;
+  EXPECT_THROW(OpenResults((dir_ / "r.csv").string(), IdentityOf(*old), OpenMode::kResume, &done),
+               std::runtime_error);
+  run(*old, (dir_ / "o.csv").string(), {0, old->size(), 0, 1});
+  EXPECT_THROW(MergeResults({(dir_ / "a.csv").string(), (dir_ / "o.csv").string()},
+                            (dir_ / "x.csv").string()),
+               std::runtime_error);
+  // SQLite: an old sweep's database takes the option column; both sweeps read back whole.
+  const std::string db = (dir_ / "r.sqlite").string();
+  run(*old, db, {0, old->size(), 0, 1});
+  run(*sw, db, {0, n, 0, 1});
+  // The same header (after `sweep`) and the same values (SQLite keeps numbers, not their text).
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows, csv_rows;
+  ReadResults(
+      db, sw->id(), [&](const std::vector<std::string>& h) { header = h; },
+      [&](const std::vector<std::string>& f) { rows.emplace_back(f.begin() + 1, f.end()); });
+  ReadResults(
+      merged, "", [](const auto&) {},
+      [&](const std::vector<std::string>& f) { csv_rows.push_back(f); });
+  ASSERT_FALSE(header.empty());
+  EXPECT_EQ(header[0], "sweep");
+  EXPECT_EQ(CsvHeader(ColumnsOfHeader({header.begin() + 1, header.end()})), sw->csv_header());
+  ASSERT_EQ(rows.size(), csv_rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    ASSERT_EQ(rows[r].size(), csv_rows[r].size());
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      char* end = nullptr;
+      const double x = std::strtod(csv_rows[r][c].c_str(), &end);
+      if (c != 3 && !csv_rows[r][c].empty() && *end == '\0') {
+        EXPECT_DOUBLE_EQ(std::stod(rows[r][c]), x) << "row " << r << " column " << c;
+      } else {
+        EXPECT_EQ(rows[r][c], csv_rows[r][c]) << "row " << r << " column " << c;
+      }
+    }
+  }
+  std::size_t old_rows = 0;
+  ReadResults(
+      db, old->id(), [](const auto&) {},
+      [&](const std::vector<std::string>& f) { old_rows += f[10].empty() ? 1 : 0; });
+  EXPECT_EQ(old_rows, old->size());  // no preempt_at in the old sweep's rows
+  // SQLite merge of a database without and one with the option column.
+  const std::string db_old = (dir_ / "old.sqlite").string(),
+                    db_opt = (dir_ / "opt.sqlite").string();
+  run(*old, db_old, {0, old->size(), 0, 1});
+  run(*sw, db_opt, {0, n, 0, 1});
+  EXPECT_EQ(MergeResults({db_old, db_opt}, (dir_ / "both.sqlite").string()), n + old->size());
+  SummaryOptions o;
+  o.by = {"preempt_at", "quantum"};
+  o.metrics = {"total_s"};
+  o.format = "csv";
+  o.sweep = sw->id();
+  const std::string s = Summarize((dir_ / "both.sqlite").string(), o);
+  EXPECT_NE(s.find("\nsegment_end,40,3,0,"), std::string::npos) << s;
+  EXPECT_EQ(s, Summarize(merged, {o.by, o.metrics, "", "csv"}));
 }
 
 }  // namespace
