@@ -12,6 +12,11 @@
       the mean of --y against --x, one line per value of --by, with its 95 % interval band
       (a group without --x values, e.g. sjf against the quantum, is drawn flat and dashed);
       --data writes the plotted points (group,x,mean,half,n)
+  plot_sweep.py tradeoff RESULTS OUT.png [--x mean_wait_s] [--y total_s] [--by preempt_at]
+                [--along quantum_s] [--paper TABLE.csv [--setting 1]] [--where COL=VALUE ...]
+      one metric against another, one line per value of --by through the values of --along
+      (each point the mean of its cell, labelled with its --along value); --paper marks the
+      paper's points from `robosched table --format csv` (its RR rows of --setting)
 
 Means and intervals are over every row of a cell: the seeds and every axis not plotted (use
 --where to fix the others). Only completed runs count. Run with /usr/bin/python3 (Debian's
@@ -196,14 +201,84 @@ def lines(args):
             w.writerows(points)
 
 
+AXIS_LABELS = {"mean_wait_s": "mean wait time [s]", "total_s": "total time [s]",
+               "mean_flow_s": "mean flow time [s]", "quantum_s": "quantum q [s]"}
+PAPER_COLUMNS = {"mean_wait_s": "paper_wait_s", "total_s": "paper_total_s",
+                 "mean_flow_s": "paper_flow_s", "context_switches": "paper_switches"}
+
+
+def paper_points(path, setting, x, y):
+    """(label, x, y) of the RR rows of `robosched table --format csv` for one setting."""
+    if x not in PAPER_COLUMNS or y not in PAPER_COLUMNS:
+        sys.exit(f"plot_sweep.py: the paper's table has no {x if x not in PAPER_COLUMNS else y}")
+    out = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            if r.get("setting") == str(setting) and r.get("scheduler", "").startswith("RR("):
+                out.append((r["scheduler"], float(r[PAPER_COLUMNS[x]]),
+                            float(r[PAPER_COLUMNS[y]])))
+    if not out:
+        sys.exit(f"plot_sweep.py: {path}: no RR rows of setting {setting}")
+    return out
+
+
+def tradeoff(args):
+    groups = {}  # by value -> along value -> (Stats of x, Stats of y)
+    for r in selected(args.results, args.where):
+        for col in (args.x, args.y, args.by, args.along):
+            if col not in r:
+                sys.exit(f"plot_sweep.py: {args.results}: no column '{col}'")
+        cell = groups.setdefault(r[args.by] or "-", {}).setdefault(r[args.along],
+                                                                    (Stats(), Stats()))
+        cell[0].add(float(r[args.x]))
+        cell[1].add(float(r[args.y]))
+    if not groups:
+        sys.exit("plot_sweep.py: no completed rows to plot")
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    points = []
+    markers = "osD^v<>p"
+    for i, (name, g) in enumerate(groups.items()):  # in the order of their first row
+        keys = sorted(g, key=_key)
+        xs = [g[k][0].mean for k in keys]
+        ys = [g[k][1].mean for k in keys]
+        line, = ax.plot(xs, ys, "-", marker=markers[i % len(markers)], markersize=4, label=name)
+        labels = {}  # one label per place: "80, 100" where two cells coincide
+        for k, xv, yv in zip(keys, xs, ys):
+            labels.setdefault((round(xv, 6), round(yv, 6)), []).append(k)
+            points.append((name, k, xv, yv, g[k][1].n))
+        for (xv, yv), ks in labels.items():
+            ax.annotate(", ".join(ks), (xv, yv), textcoords="offset points",
+                        xytext=(4, 3 + 8 * (i % 3) - 8), fontsize=7, color=line.get_color())
+    if args.paper:
+        pts = paper_points(args.paper, args.setting, args.x, args.y)
+        ax.plot([p[1] for p in pts], [p[2] for p in pts], "k*:", markersize=9,
+                label=f"paper, Setting {args.setting}")
+        for label, xv, yv in pts:
+            ax.annotate(label, (xv, yv), textcoords="offset points", xytext=(5, -10),
+                        fontsize=7)
+    ax.set_xlabel(AXIS_LABELS.get(args.x, args.x))
+    ax.set_ylabel(AXIS_LABELS.get(args.y, args.y))
+    ax.set_title(args.title or f"{args.y} against {args.x}, one line per {args.by} "
+                 f"(points labelled with {args.along})", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(title=args.by, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=args.dpi)
+    if args.data:
+        with open(args.data, "w", newline="") as f:
+            w = csv.writer(f, lineterminator="\n")
+            w.writerow(["group", args.along, args.x, args.y, "n"])
+            w.writerows(points)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
-    for name in ("curves", "heatmap", "lines"):
+    for name in ("curves", "heatmap", "lines", "tradeoff"):
         s = sub.add_parser(name)
         s.add_argument("results")
         s.add_argument("out")
-        if name != "lines":
+        if name not in ("lines", "tradeoff"):
             s.add_argument("--metric", default="mean_flow_s" if name == "curves" else "total_s")
         s.add_argument("--where", action="append", default=[], help="COL=VALUE filter")
         s.add_argument("--title")
@@ -215,8 +290,18 @@ def main():
             s.add_argument("--y", default="total_s")
             s.add_argument("--by", default="scheduler")
             s.add_argument("--data", help="write the plotted points as CSV")
+        if name == "tradeoff":
+            s.add_argument("--x", default="mean_wait_s")
+            s.add_argument("--y", default="total_s")
+            s.add_argument("--by", default="preempt_at")
+            s.add_argument("--along", default="quantum_s")
+            s.add_argument("--paper", help="`robosched table --format csv` output: mark the "
+                           "paper's points")
+            s.add_argument("--setting", type=int, default=1, help="the paper's setting (1, 2)")
+            s.add_argument("--dpi", type=int, default=100)
+            s.add_argument("--data", help="write the plotted points as CSV")
     args = p.parse_args()
-    {"curves": curves, "heatmap": heatmap, "lines": lines}[args.kind](args)
+    {"curves": curves, "heatmap": heatmap, "lines": lines, "tradeoff": tradeoff}[args.kind](args)
 
 
 if __name__ == "__main__":

@@ -492,6 +492,21 @@ axes:
   ASSERT_EQ(shipped.code, 0) << shipped.out;
   const std::string pp = Read(P("pp.csv"));
   EXPECT_NE(pp.find(",rr,20,3 2 1,base,1,1,1,0,segment_end,completed,"), std::string::npos) << pp;
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no matplotlib";
+  // The plot of total time against mean wait, one line per preempt_at, the paper's points.
+  Write("table.csv",
+        "setting,scheduler,paper_wait_s,paper_total_s\n1,SJF,109.3,1271.0\n1,RR(20),44.4,2164.2\n"
+        "1,RR(40),82.2,1825.9\n2,RR(20),17.7,1916.0\n");
+  const std::string plot = "/usr/bin/python3 " + kSrc + "/experiments/plot_sweep.py tradeoff " +
+                           P("all.csv") + " " + P("t.png") + " --where scheduler=rr --paper " +
+                           P("table.csv") + " --data " + P("t.csv") + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(plot.c_str()), 0);
+  EXPECT_GT(fs::file_size(P("t.png")), 1000u);
+  const std::string data = Read(P("t.csv"));
+  EXPECT_EQ(data.substr(0, data.find('\n')), "group,quantum_s,mean_wait_s,total_s,n");
+  EXPECT_EQ(std::count(data.begin(), data.end(), '\n'), 1 + 3 * 2);  // 3 lines x 2 quanta
+  EXPECT_NE(data.find("\ngripper_empty,40,"), std::string::npos) << data;
 }
 
 }  // namespace
