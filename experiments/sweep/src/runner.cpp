@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <cstdlib>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -70,6 +71,34 @@ void MpiSession::Abort(int code) const {
 namespace {
 
 constexpr int kRowsTag = 17;
+
+/// Params + Build + Simulate, the row appended to `row`.
+void RunPoint(const Sweep& sweep, std::uint64_t index, Episode& ep, std::string& row) {
+  const PointParams p = sweep.Params(index);
+  sweep.Build(p, ep);
+  SimOptions opt;
+  opt.motion = ep.motion.get();
+  Sweep::AppendRow(p, Simulate(ep.scenario, *ep.policy, opt), row);
+}
+
+/// Commits a sink's batch every `commit_rows` rows and at least every `commit_interval_s`.
+class BatchClock {
+ public:
+  BatchClock(const RunOptions& o, ResultSink* sink) : o_(o), sink_(sink) {}
+  void Added(double t) {
+    if (++rows_ >= o_.commit_rows || t - last_ >= o_.commit_interval_s) {
+      sink_->Commit();
+      rows_ = 0;
+      last_ = t;
+    }
+  }
+
+ private:
+  const RunOptions& o_;
+  ResultSink* sink_;
+  std::size_t rows_ = 0;
+  double last_ = 0.0;
+};
 
 /// The remaining points of a selection, in order, optionally only every `stride`-th of them
 /// starting at the `offset`-th (an MPI rank's share).
@@ -168,11 +197,8 @@ class OrderedPool {
       lock.unlock();
       try {
         for (std::size_t k = 0; k < n; ++k) {
-          const PointParams p = sweep_.Params(points[k]);
-          sweep_.Build(p, ep);
-          SimOptions opt;
-          opt.motion = ep.motion.get();
-          rows[k] = Sweep::Row(p, Simulate(ep.scenario, *ep.policy, opt));
+          rows[k].clear();
+          RunPoint(sweep_, points[k], ep, rows[k]);
         }
       } catch (...) {
         lock.lock();
@@ -234,7 +260,12 @@ RunStats RunSweep(const Sweep& sweep, const RunOptions& options, ResultSink* sin
   const auto ranks = static_cast<std::uint64_t>(mpi.size());
   const auto rank = static_cast<std::uint64_t>(mpi.rank());
   const int jobs = std::max(1, options.jobs);
-  OrderedPool pool(sweep, PointCursor(options.selection, options.done, ranks, rank), jobs);
+  const bool inline_run = jobs == 1 && ranks == 1;
+  std::unique_ptr<OrderedPool> pool;
+  if (!inline_run) {
+    pool = std::make_unique<OrderedPool>(
+        sweep, PointCursor(options.selection, options.done, ranks, rank), jobs);
+  }
   RunStats stats;
   std::string row;
   if (rank != 0) {
@@ -251,7 +282,7 @@ RunStats RunSweep(const Sweep& sweep, const RunOptions& options, ResultSink* sin
       WaitFor(req);
       batch.clear();
     };
-    while (pool.Next(&row)) {
+    while (pool->Next(&row)) {
       batch += row;
       ++stats.points;
       if (batch.size() > (1u << 20) || stats.points % 512 == 0) send();
@@ -263,15 +294,31 @@ RunStats RunSweep(const Sweep& sweep, const RunOptions& options, ResultSink* sin
   const std::uint64_t total = RemainingPoints(options.selection, options.done);
   Progress progress(options.progress, total, options.label);
   PointCursor all(options.selection, options.done, 1, 0);
-  std::vector<RemoteRows> remote(ranks);
+  BatchClock batch(options, sink);
   std::uint64_t p = 0;
-  double last_commit = 0.0;
-  std::size_t batch_rows = 0;
+  if (inline_run) {
+    // One worker and no other rank: the points run on this thread, in order (no hand-over of
+    // rows between threads).
+    Episode ep;
+    while (all.Next(&p)) {
+      row.clear();
+      RunPoint(sweep, p, ep, row);
+      sink->Add(row);
+      ++stats.points;
+      batch.Added(progress.Elapsed());
+      progress.Update(stats.points);
+    }
+    sink->Commit();
+    stats.seconds = progress.Elapsed();
+    progress.Finish(stats.points);
+    return stats;
+  }
+  std::vector<RemoteRows> remote(ranks);
   while (all.Next(&p)) {
     const std::uint64_t owner = all.last_ordinal() % ranks;
     bool got = false;
     if (owner == 0) {
-      got = pool.Next(&row);
+      got = pool->Next(&row);
     } else {
       RemoteRows& r = remote[owner];
       if (!r.Take(&row)) {
@@ -296,13 +343,7 @@ RunStats RunSweep(const Sweep& sweep, const RunOptions& options, ResultSink* sin
     if (!got) throw std::logic_error(fmt::format("sweep: no row for point {}", p));
     sink->Add(row);
     ++stats.points;
-    ++batch_rows;
-    const double t = progress.Elapsed();
-    if (batch_rows >= options.commit_rows || t - last_commit >= options.commit_interval_s) {
-      sink->Commit();
-      batch_rows = 0;
-      last_commit = t;
-    }
+    batch.Added(progress.Elapsed());
     progress.Update(stats.points);
   }
   sink->Commit();

@@ -609,7 +609,19 @@ PointParams Sweep::Params(std::uint64_t index) const {
 
 void Sweep::Build(const PointParams& p, Episode& out) const {
   Scenario& sc = out.scenario;
-  sc = base_;
+  if (out.built_by != this) {
+    sc = base_;
+    out.built_by = this;
+  } else {
+    // Built from this sweep before: undo only what a point changes (the copies of the task
+    // objects, their poses, the limits); the rest is set below for every point.
+    sc.objects.resize(base_.objects.size());
+    if (!jobs_model_ && jitter_position_m_ > 0.0) {
+      for (std::size_t k : task_objects_)
+        sc.objects[k].resource.pose.position = base_.objects[k].resource.pose.position;
+    }
+    sc.limits = base_.limits;
+  }
   sc.scheduler = p.scheduler;
   sc.quantum_s = p.quantum_s;
   for (std::size_t b = 0; b < sc.behaviors.size(); ++b) sc.behaviors[b].priority = p.priorities[b];
@@ -689,7 +701,8 @@ std::string Sweep::Row(const PointParams& p, const RunResult& r) {
 }
 
 void Sweep::AppendRow(const PointParams& p, const RunResult& r, std::string& out) {
-  const char* outcome = ToString(r.outcome);
+  // Written straight into `out` (no row object, no temporary strings): the same text as a
+  // CsvWriter's, numbers as fmt's "{}", means with 6 decimals.
   double active = 0.0, pre = 0.0;
   SimTime max_flow = SimTime::Zero();
   for (const auto& m : r.processes) {
@@ -698,32 +711,52 @@ void Sweep::AppendRow(const PointParams& p, const RunResult& r, std::string& out
     max_flow = std::max(max_flow, m.flow());
   }
   const double n = r.processes.empty() ? 1.0 : static_cast<double>(r.processes.size());
-  CsvWriter row;
-  row.Field(p.index)
-      .Field(p.scheduler)
-      .Field(p.quantum_s > 0.0 ? fmt::format("{}", p.quantum_s) : "")
-      .Field(fmt::format("{}", fmt::join(p.priorities, " ")))
-      .Field(p.arrival.Label())
-      .Field(p.speed_factor)
-      .Field(p.switch_cost_factor)
-      .Field(p.instances)
-      .Field(p.seed);
-  for (const OptionValue& o : p.options) row.Field(o.value);
-  row.Field(outcome)
-      .Field(r.processes.size())
-      .Field(FormatSeconds(r.total))
-      .Field(r.context_switches())
-      .Field(FormatSeconds(r.task_motion))
-      .Field(FormatSeconds(r.switch_motion))
-      .Field(r.events)
-      .Fixed(r.mean_flow_s(), 6)
-      .Fixed(r.mean_wait_s(), 6)
-      .Fixed(r.mean_ready_total_s(), 6)
-      .Fixed(active / n, 6)
-      .Fixed(pre / n, 6)
-      .Field(FormatSeconds(max_flow))
-      .EndRow();
-  out += row.text();
+  auto to = std::back_inserter(out);
+  fmt::format_to(to, "{},", p.index);
+  AppendCsvField(out, p.scheduler);
+  out += ',';
+  if (p.quantum_s > 0.0) fmt::format_to(to, "{}", p.quantum_s);
+  out += ',';
+  for (std::size_t i = 0; i < p.priorities.size(); ++i) {
+    if (i > 0) out += ' ';
+    fmt::format_to(to, "{}", p.priorities[i]);
+  }
+  out += ',';
+  switch (p.arrival.kind) {
+    case ArrivalKind::kBase:
+    case ArrivalKind::kStart:
+      out += p.arrival.Label();
+      break;
+    case ArrivalKind::kEvery:
+      fmt::format_to(to, "every:{}", p.arrival.value);
+      break;
+    case ArrivalKind::kPoisson:
+      fmt::format_to(to, "poisson:{}", p.arrival.value);
+      break;
+  }
+  fmt::format_to(to, ",{},{},{},{}", p.speed_factor, p.switch_cost_factor, p.instances, p.seed);
+  for (const OptionValue& o : p.options) {
+    out += ',';
+    AppendCsvField(out, o.value);
+  }
+  const auto seconds = [&out](SimTime t) {
+    const std::int64_t ns = t.ns();
+    if (ns < 0) {
+      out += FormatSeconds(t);
+    } else {
+      fmt::format_to(std::back_inserter(out), "{}.{:09d}", ns / 1000000000, ns % 1000000000);
+    }
+  };
+  fmt::format_to(to, ",{},{},", ToString(r.outcome), r.processes.size());
+  seconds(r.total);
+  fmt::format_to(to, ",{},", r.context_switches());
+  seconds(r.task_motion);
+  out += ',';
+  seconds(r.switch_motion);
+  fmt::format_to(to, ",{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},", r.events, r.mean_flow_s(),
+                 r.mean_wait_s(), r.mean_ready_total_s(), active / n, pre / n);
+  seconds(max_flow);
+  out += '\n';
 }
 
 std::string Sweep::RunRow(std::uint64_t index) const {

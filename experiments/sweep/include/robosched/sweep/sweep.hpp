@@ -98,6 +98,8 @@ struct Episode {
   Scenario scenario;
   const SchedulingPolicy* policy = nullptr;
   std::unique_ptr<MotionModel> motion;
+  /// The sweep that built `scenario` last (Build then resets only what a point changes).
+  const void* built_by = nullptr;
 };
 
 /// A loaded sweep. Immutable after Load; every method is const and thread-safe.
