@@ -296,28 +296,18 @@ RunStats RunSweep(const Sweep& sweep, const RunOptions& options, ResultSink* sin
   PointCursor all(options.selection, options.done, 1, 0);
   BatchClock batch(options, sink);
   std::uint64_t p = 0;
-  if (inline_run) {
-    // One worker and no other rank: the points run on this thread, in order (no hand-over of
-    // rows between threads).
-    Episode ep;
-    while (all.Next(&p)) {
-      row.clear();
-      RunPoint(sweep, p, ep, row);
-      sink->Add(row);
-      ++stats.points;
-      batch.Added(progress.Elapsed());
-      progress.Update(stats.points);
-    }
-    sink->Commit();
-    stats.seconds = progress.Elapsed();
-    progress.Finish(stats.points);
-    return stats;
-  }
   std::vector<RemoteRows> remote(ranks);
+  Episode ep;
   while (all.Next(&p)) {
     const std::uint64_t owner = all.last_ordinal() % ranks;
     bool got = false;
-    if (owner == 0) {
+    if (inline_run) {
+      // One worker and no other rank: the point runs on this thread (no hand-over of rows
+      // between threads).
+      row.clear();
+      RunPoint(sweep, p, ep, row);
+      got = true;
+    } else if (owner == 0) {
       got = pool->Next(&row);
     } else {
       RemoteRows& r = remote[owner];
