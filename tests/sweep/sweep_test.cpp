@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -278,6 +279,25 @@ TEST_F(SweepTest, SummaryGroupsAndIntervals) {
 }
 
 // ---- model-option axes ----------------------------------------------------------------------
+
+TEST(SweepRows, FixedDecimalsAreFmtsToTheLastDigit) {
+  std::vector<double> xs = {0.0,       -0.0,         1.0 / 128, 3.0 / 128, 5.0 / 256, 0.0000005,
+                            0.0000015, 2.5e-7,       1e-300,    5e-324,    0.1,       0.7,
+                            152.6511,  1e6,          8.99e12,   9e12,      1e15,      -1e-9,
+                            -3.25,     std::nan(""), HUGE_VAL};
+  SplitMixRandom rng(7);
+  for (int k = 0; k < 200000; ++k) {
+    const double scale = std::ldexp(1.0, static_cast<int>(rng.Uniform(-40.0, 44.0)));
+    xs.push_back(rng.Uniform(0.0, 1.0) * scale);
+    // Exact ties at the 7th decimal: odd multiples of 2^-7 10^-6 ... dyadic ones only.
+    xs.push_back(static_cast<double>(2 * (k % 5000) + 1) / 128.0);
+  }
+  for (double x : xs) {
+    std::string got;
+    AppendFixed6(got, x);
+    ASSERT_EQ(got, fmt::format("{:.6f}", x)) << fmt::format("{:.17g}", x);
+  }
+}
 
 TEST(SweepOptions, EveryTableEntrySetsAndReadsBackItsNames) {
   for (const OptionAxis& a : OptionAxes()) {

@@ -694,6 +694,32 @@ RunResult Sweep::Run(std::uint64_t index, const SimOptions& options) const {
   return Simulate(ep.scenario, *ep.policy, opt);
 }
 
+void AppendFixed6(std::string& out, double x) {
+  // x = m 2^sh exactly; x 10^6 = m 10^6 2^sh, rounded to the nearest integer, ties to even
+  // (what fmt and printf do with the exact binary value). 128-bit products keep it exact.
+  if (!(x >= 0.0) || std::signbit(x) || x >= 9e12) {  // negative, NaN, huge: fmt itself
+    fmt::format_to(std::back_inserter(out), "{:.6f}", x);
+    return;
+  }
+  __extension__ typedef unsigned __int128 U128;
+  int e = 0;
+  const double f = std::frexp(x, &e);  // x = f 2^e, f in [0.5, 1) (or 0)
+  const auto m = static_cast<std::uint64_t>(std::ldexp(f, 53));
+  const int sh = e - 53;
+  const U128 v = static_cast<U128>(m) * 1000000U;
+  std::uint64_t q = 0;
+  if (sh >= 0) {
+    q = static_cast<std::uint64_t>(v << sh);  // x < 9e12: x 10^6 < 2^63
+  } else if (-sh < 128) {
+    const int s = -sh;
+    U128 whole = v >> s;
+    const U128 rest = v - (whole << s), half = static_cast<U128>(1) << (s - 1);
+    if (rest > half || (rest == half && (whole & 1U) != 0)) ++whole;
+    q = static_cast<std::uint64_t>(whole);
+  }  // else x 10^6 < 2^-54: 0
+  fmt::format_to(std::back_inserter(out), "{}.{:06d}", q / 1000000U, q % 1000000U);
+}
+
 std::string Sweep::Row(const PointParams& p, const RunResult& r) {
   std::string out;
   AppendRow(p, r, out);
@@ -753,8 +779,13 @@ void Sweep::AppendRow(const PointParams& p, const RunResult& r, std::string& out
   seconds(r.task_motion);
   out += ',';
   seconds(r.switch_motion);
-  fmt::format_to(to, ",{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},", r.events, r.mean_flow_s(),
-                 r.mean_wait_s(), r.mean_ready_total_s(), active / n, pre / n);
+  fmt::format_to(to, ",{}", r.events);
+  for (const double mean :
+       {r.mean_flow_s(), r.mean_wait_s(), r.mean_ready_total_s(), active / n, pre / n}) {
+    out += ',';
+    AppendFixed6(out, mean);
+  }
+  out += ',';
   seconds(max_flow);
   out += '\n';
 }

@@ -93,6 +93,10 @@ std::vector<Column> ColumnsOfHeader(const std::vector<std::string>& header);
 std::string CsvHeader();
 std::string CsvHeader(const std::vector<Column>& columns);
 
+/// Appends `x` with 6 fixed decimals, the same text as fmt's "{:.6f}" (the per-process means
+/// of a row), without fmt's general fixed-precision path for the usual values (0 <= x < 9e12).
+void AppendFixed6(std::string& out, double x);
+
 /// A prepared episode: the point's scenario, policy and motion model.
 struct Episode {
   Scenario scenario;
