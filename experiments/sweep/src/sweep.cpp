@@ -62,11 +62,65 @@ const std::vector<Column>& Columns() {
   return kColumns;
 }
 
-std::string CsvHeader() {
+namespace {
+
+/// Where option columns go: after `seed`, before the metrics.
+constexpr std::size_t kOptionColumnsAt = 9;
+
+/// An OptionAxes() entry for an enum field of Scenario with its XNamed(name) parser.
+template <auto Field, auto Named>
+OptionAxis EnumOption(const char* name, std::vector<std::string_view> accepted) {
+  return {name, std::move(accepted), [](Scenario& s, std::string_view v) { s.*Field = *Named(v); },
+          [](const Scenario& s) { return ToString(s.*Field); }};
+}
+
+}  // namespace
+
+const std::vector<OptionAxis>& OptionAxes() {
+  // One entry per enum-valued scenario option: the key, the accepted names, the Scenario field
+  // and its parser (docs/sweeps.md, "Model options"). New options are added at the end, so
+  // that the columns and point indices of existing sweeps stay as they are.
+  static const std::vector<OptionAxis> kAxes = {
+      EnumOption<&Scenario::preempt_at, &PreemptAtNamed>(
+          "preempt_at", {"instant", "segment_end", "gripper_empty"}),
+      EnumOption<&Scenario::rr_new_process, &RrNewProcessNamed>("rr_new_process", {"tail", "head"}),
+  };
+  return kAxes;
+}
+
+std::vector<Column> ColumnsWith(const std::vector<const OptionAxis*>& options) {
+  std::vector<Column> out = Columns();
+  std::vector<Column> extra;
+  for (const OptionAxis* a : options) extra.push_back({a->name, "TEXT", true});
+  out.insert(out.begin() + kOptionColumnsAt, extra.begin(), extra.end());
+  return out;
+}
+
+std::vector<Column> ColumnsOfHeader(const std::vector<std::string>& header) {
+  const auto& base = Columns();
+  std::vector<const OptionAxis*> options;
+  std::size_t i = kOptionColumnsAt;
+  for (const OptionAxis& a : OptionAxes()) {
+    if (i < header.size() && header[i] == a.name) {
+      options.push_back(&a);
+      ++i;
+    }
+  }
+  if (header.size() != base.size() + options.size()) return {};
+  std::vector<Column> columns = ColumnsWith(options);
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (header[c] != columns[c].name) return {};
+  }
+  return columns;
+}
+
+std::string CsvHeader(const std::vector<Column>& columns) {
   CsvWriter h;
-  for (const auto& c : Columns()) h.Field(c.name);
+  for (const auto& c : columns) h.Field(c.name);
   return h.EndRow().Take();
 }
+
+std::string CsvHeader() { return CsvHeader(Columns()); }
 
 namespace {
 
@@ -232,6 +286,49 @@ ArrivalPattern ReadArrival(const std::string& src, const YAML::Node& n, const st
   return a;
 }
 
+/// Refuses keys of `axes` that are neither a built-in axis nor an option of OptionAxes().
+void CheckAxisKeys(const std::string& src, const YAML::Node& axes) {
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> v = {"scheduler",    "quantum_s",          "priorities", "arrival",
+                                  "speed_factor", "switch_cost_factor", "instances",  "seeds"};
+    for (const OptionAxis& a : OptionAxes()) v.push_back(a.name);
+    return v;
+  }();
+  if (!axes.IsMap()) yaml::Fail(src, axes, "axes", "expected a map");
+  for (const auto& kv : axes) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(kNames.begin(), kNames.end(), key) == kNames.end()) {
+      throw InputError(src, yaml::Line(kv.first), "axes." + key,
+                       fmt::format("unknown field; expected one of: {}", fmt::join(kNames, ", ")));
+    }
+  }
+}
+
+/// An option axis: one accepted name or a list of them.
+std::vector<std::string_view> ReadOptionAxis(const std::string& src, const YAML::Node& n,
+                                             const OptionAxis& ax) {
+  const std::string f = std::string("axes.") + ax.name;
+  std::vector<std::string_view> out;
+  auto one = [&](const YAML::Node& v, const std::string& field) {
+    const std::string s = yaml::String(src, v, field);
+    const auto it = std::find(ax.accepted.begin(), ax.accepted.end(), s);
+    if (it == ax.accepted.end()) {
+      yaml::Fail(src, v, field,
+                 fmt::format("unknown {} '{}'; expected one of {}", ax.name, s,
+                             fmt::join(ax.accepted, ", ")));
+    }
+    out.push_back(*it);
+  };
+  if (n.IsScalar()) {
+    one(n, f);
+  } else {
+    yaml::ExpectSequence(src, n, f);
+    if (n.size() == 0) yaml::Fail(src, n, f, "expected at least one value (the list is empty)");
+    for (std::size_t i = 0; i < n.size(); ++i) one(n[i], fmt::format("{}[{}]", f, i));
+  }
+  return out;
+}
+
 /// The k-th (0-based) lexicographic permutation of 1..n.
 std::vector<int> KthPermutation(std::size_t n, std::uint64_t k) {
   std::vector<int> pool(n);
@@ -324,9 +421,7 @@ std::shared_ptr<const Sweep> Sweep::Load(const std::string& path) {
   }
 
   const YAML::Node axes = root["axes"] ? root["axes"] : YAML::Node(YAML::NodeType::Map);
-  yaml::ExpectMap(src, axes, "axes",
-                  {"scheduler", "quantum_s", "priorities", "arrival", "speed_factor",
-                   "switch_cost_factor", "instances", "seeds"});
+  CheckAxisKeys(src, axes);
   // Scheduler x quantum: the quantum axis expands the schedulers with a time slice (rr) only.
   std::vector<std::string> scheds;
   if (const YAML::Node s = axes["scheduler"]) {
@@ -442,6 +537,16 @@ std::shared_ptr<const Sweep> Sweep::Load(const std::string& path) {
   } else {
     sw->seeds_ = {0};
   }
+  // Model options: an axis per option the file names, each value one of the accepted names.
+  std::vector<const OptionAxis*> named;
+  for (const OptionAxis& ax : OptionAxes()) {
+    if (const YAML::Node n = axes[ax.name]) {
+      sw->options_.push_back({&ax, ReadOptionAxis(src, n, ax)});
+      named.push_back(&ax);
+    }
+  }
+  sw->columns_ = ColumnsWith(named);
+  sw->csv_header_ = CsvHeader(sw->columns_);
 
   // Jobs model: a faster robot finishes each job sooner (burst / speed factor).
   if (sw->jobs_model_) {
@@ -462,9 +567,10 @@ std::shared_ptr<const Sweep> Sweep::Load(const std::string& path) {
   }
 
   std::uint64_t n = 1;
-  const std::uint64_t sizes[] = {
+  std::vector<std::uint64_t> sizes = {
       sw->sched_.size(),          sw->priorities_size_,  sw->arrivals_.size(), sw->speeds_.size(),
       sw->switch_factors_.size(), sw->instances_.size(), sw->seeds_.size()};
+  for (const auto& o : sw->options_) sizes.push_back(o.values.size());
   for (std::uint64_t s : sizes) {
     if (__builtin_mul_overflow(n, s, &n) || n > (1ULL << 62))
       yaml::Fail(src, axes, "axes", "the sweep has more than 2^62 points");
@@ -492,6 +598,8 @@ PointParams Sweep::Params(std::uint64_t index) const {
   i /= priorities_size_;
   p.priorities = permutations_ ? KthPermutation(base_.behaviors.size(), pr)
                                : priority_lists_[static_cast<std::size_t>(pr)];
+  // Then the option axes, the first one fastest; the scheduler configuration is slowest.
+  for (const auto& o : options_) p.options.push_back({o.axis, o.values[take(o.values.size())]});
   const SchedConfig& sc = sched_[take(sched_.size())];
   p.scheduler = sc.scheduler;
   p.quantum_s = sc.quantum_s;
@@ -501,10 +609,23 @@ PointParams Sweep::Params(std::uint64_t index) const {
 
 void Sweep::Build(const PointParams& p, Episode& out) const {
   Scenario& sc = out.scenario;
-  sc = base_;
+  if (out.built_by != this) {
+    sc = base_;
+    out.built_by = this;
+  } else {
+    // Built from this sweep before: undo only what a point changes (the copies of the task
+    // objects, their poses, the limits); the rest is set below for every point.
+    sc.objects.resize(base_.objects.size());
+    if (!jobs_model_ && jitter_position_m_ > 0.0) {
+      for (std::size_t k : task_objects_)
+        sc.objects[k].resource.pose.position = base_.objects[k].resource.pose.position;
+    }
+    sc.limits = base_.limits;
+  }
   sc.scheduler = p.scheduler;
   sc.quantum_s = p.quantum_s;
   for (std::size_t b = 0; b < sc.behaviors.size(); ++b) sc.behaviors[b].priority = p.priorities[b];
+  for (const OptionValue& o : p.options) o.axis->set(sc, o.value);
   if (jobs_model_) {
     const auto it = std::find(speeds_.begin(), speeds_.end(), p.speed_factor);
     const auto& bs = job_behaviors_[static_cast<std::size_t>(it - speeds_.begin())];
@@ -573,8 +694,41 @@ RunResult Sweep::Run(std::uint64_t index, const SimOptions& options) const {
   return Simulate(ep.scenario, *ep.policy, opt);
 }
 
+void AppendFixed6(std::string& out, double x) {
+  // x = m 2^sh exactly; x 10^6 = m 10^6 2^sh, rounded to the nearest integer, ties to even
+  // (what fmt and printf do with the exact binary value). 128-bit products keep it exact.
+  if (!(x >= 0.0) || std::signbit(x) || x >= 9e12) {  // negative, NaN, huge: fmt itself
+    fmt::format_to(std::back_inserter(out), "{:.6f}", x);
+    return;
+  }
+  __extension__ typedef unsigned __int128 U128;
+  int e = 0;
+  const double f = std::frexp(x, &e);  // x = f 2^e, f in [0.5, 1) (or 0)
+  const auto m = static_cast<std::uint64_t>(std::ldexp(f, 53));
+  const int sh = e - 53;
+  const U128 v = static_cast<U128>(m) * 1000000U;
+  std::uint64_t q = 0;
+  if (sh >= 0) {
+    q = static_cast<std::uint64_t>(v << sh);  // x < 9e12: x 10^6 < 2^63
+  } else if (-sh < 128) {
+    const int s = -sh;
+    U128 whole = v >> s;
+    const U128 rest = v - (whole << s), half = static_cast<U128>(1) << (s - 1);
+    if (rest > half || (rest == half && (whole & 1U) != 0)) ++whole;
+    q = static_cast<std::uint64_t>(whole);
+  }  // else x 10^6 < 2^-54: 0
+  fmt::format_to(std::back_inserter(out), "{}.{:06d}", q / 1000000U, q % 1000000U);
+}
+
 std::string Sweep::Row(const PointParams& p, const RunResult& r) {
-  const char* outcome = ToString(r.outcome);
+  std::string out;
+  AppendRow(p, r, out);
+  return out;
+}
+
+void Sweep::AppendRow(const PointParams& p, const RunResult& r, std::string& out) {
+  // Written straight into `out` (no row object, no temporary strings): the same text as a
+  // CsvWriter's, numbers as fmt's "{}", means with 6 decimals.
   double active = 0.0, pre = 0.0;
   SimTime max_flow = SimTime::Zero();
   for (const auto& m : r.processes) {
@@ -583,31 +737,57 @@ std::string Sweep::Row(const PointParams& p, const RunResult& r) {
     max_flow = std::max(max_flow, m.flow());
   }
   const double n = r.processes.empty() ? 1.0 : static_cast<double>(r.processes.size());
-  CsvWriter row;
-  row.Field(p.index)
-      .Field(p.scheduler)
-      .Field(p.quantum_s > 0.0 ? fmt::format("{}", p.quantum_s) : "")
-      .Field(fmt::format("{}", fmt::join(p.priorities, " ")))
-      .Field(p.arrival.Label())
-      .Field(p.speed_factor)
-      .Field(p.switch_cost_factor)
-      .Field(p.instances)
-      .Field(p.seed);
-  row.Field(outcome)
-      .Field(r.processes.size())
-      .Field(FormatSeconds(r.total))
-      .Field(r.context_switches())
-      .Field(FormatSeconds(r.task_motion))
-      .Field(FormatSeconds(r.switch_motion))
-      .Field(r.events)
-      .Fixed(r.mean_flow_s(), 6)
-      .Fixed(r.mean_wait_s(), 6)
-      .Fixed(r.mean_ready_total_s(), 6)
-      .Fixed(active / n, 6)
-      .Fixed(pre / n, 6)
-      .Field(FormatSeconds(max_flow))
-      .EndRow();
-  return row.Take();
+  auto to = std::back_inserter(out);
+  fmt::format_to(to, "{},", p.index);
+  AppendCsvField(out, p.scheduler);
+  out += ',';
+  if (p.quantum_s > 0.0) fmt::format_to(to, "{}", p.quantum_s);
+  out += ',';
+  for (std::size_t i = 0; i < p.priorities.size(); ++i) {
+    if (i > 0) out += ' ';
+    fmt::format_to(to, "{}", p.priorities[i]);
+  }
+  out += ',';
+  switch (p.arrival.kind) {
+    case ArrivalKind::kBase:
+    case ArrivalKind::kStart:
+      out += p.arrival.Label();
+      break;
+    case ArrivalKind::kEvery:
+      fmt::format_to(to, "every:{}", p.arrival.value);
+      break;
+    case ArrivalKind::kPoisson:
+      fmt::format_to(to, "poisson:{}", p.arrival.value);
+      break;
+  }
+  fmt::format_to(to, ",{},{},{},{}", p.speed_factor, p.switch_cost_factor, p.instances, p.seed);
+  for (const OptionValue& o : p.options) {
+    out += ',';
+    AppendCsvField(out, o.value);
+  }
+  const auto seconds = [&out](SimTime t) {
+    const std::int64_t ns = t.ns();
+    if (ns < 0) {
+      out += FormatSeconds(t);
+    } else {
+      fmt::format_to(std::back_inserter(out), "{}.{:09d}", ns / 1000000000, ns % 1000000000);
+    }
+  };
+  fmt::format_to(to, ",{},{},", ToString(r.outcome), r.processes.size());
+  seconds(r.total);
+  fmt::format_to(to, ",{},", r.context_switches());
+  seconds(r.task_motion);
+  out += ',';
+  seconds(r.switch_motion);
+  fmt::format_to(to, ",{}", r.events);
+  for (const double mean :
+       {r.mean_flow_s(), r.mean_wait_s(), r.mean_ready_total_s(), active / n, pre / n}) {
+    out += ',';
+    AppendFixed6(out, mean);
+  }
+  out += ',';
+  seconds(max_flow);
+  out += '\n';
 }
 
 std::string Sweep::RunRow(std::uint64_t index) const {
