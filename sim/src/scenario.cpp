@@ -254,15 +254,23 @@ const char* ToString(PreemptAt v) {
 
 const char* ToString(RrNewProcess v) { return v == RrNewProcess::kHead ? "head" : "tail"; }
 
+std::optional<ConnectFrom> ConnectFromNamed(std::string_view name) {
+  for (const ConnectFrom v : {ConnectFrom::kHome, ConnectFrom::kCurrent})
+    if (name == ToString(v)) return v;
+  return std::nullopt;
+}
+
+const char* ToString(ConnectFrom v) { return v == ConnectFrom::kCurrent ? "current" : "home"; }
+
 Scenario ParseScenario(const std::string& text, const std::string& src,
                        const std::string& base_dir) {
   // The jobs list is read without a node per value (100,000 jobs in a fraction of a second).
   const yaml::ListDocument doc = yaml::LoadTextWithList(text, src, "jobs");
   const YAML::Node& root = doc.root;
-  yaml::ExpectMap(
-      src, root, "",
-      {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors", "jobs",
-       "scheduler", "quantum_s", "rr_arrival_order", "preempt_at", "rr_new_process", "max_time_s"});
+  yaml::ExpectMap(src, root, "",
+                  {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors",
+                   "jobs", "scheduler", "quantum_s", "rr_arrival_order", "preempt_at",
+                   "rr_new_process", "connect_from", "max_time_s"});
   Scenario s;
   s.source = src;
   s.name = root["name"] ? yaml::String(src, root["name"], "name")
@@ -504,6 +512,13 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     if (!where)
       yaml::Fail(src, n, "rr_new_process", std::string(kRrNewProcessExpected) + input::Quote(v));
     s.rr_new_process = *where;
+  }
+  if (const YAML::Node n = root["connect_from"]) {
+    const std::string v = yaml::String(src, n, "connect_from");
+    const auto from = ConnectFromNamed(v);
+    if (!from)
+      yaml::Fail(src, n, "connect_from", std::string(kConnectFromExpected) + input::Quote(v));
+    s.connect_from = *from;
   }
   if (root["max_time_s"])
     s.max_time_s = yaml::PositiveSeconds(src, root["max_time_s"], "max_time_s");

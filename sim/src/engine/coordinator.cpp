@@ -381,7 +381,7 @@ void Coordinator::Suspend(ProcessId p, bool could_continue) {
   SetStatus(p, kernel.EvaluateStatus(p));
 }
 
-void Coordinator::PreparePath(ProcessId p) {
+void Coordinator::PreparePath(ProcessId p, const SwitchRequest& req) {
   ProcessContext& c = Ctx(p);
   if (kernel.process(p).current_transition && c.path) {
     // Interrupted: resume it, re-acquiring the preemptive resources withdrawn at suspension.
@@ -389,6 +389,12 @@ void Coordinator::PreparePath(ProcessId p) {
     return;
   }
   const std::size_t t = kernel.BeginTransition(p);
+  if (scenario.connect_from == ConnectFrom::kCurrent && !c.arm_anchored) {
+    // The first transition: the arm frame is where the TCP is once the robot work before it
+    // (a deposit) is done, not home; the nominal durations follow.
+    AnchorArm(kernel, p, c, planner.Plan(req).end);
+    c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
+  }
   const auto& tr = kernel.behavior_of(p).transitions()[t];
   auto resolve = [&](const std::string& ref) { return RefPose(kernel, p, c, ref); };
   c.path = BuildTimedPath(tr, resolve, &kernel.process(p).bindings, motion, scenario.limits);
@@ -505,7 +511,7 @@ void Coordinator::SwitchTo(ProcessId q) {
     req.regrasp = SwitchRequest::Regrasp{q, Id(regrasp->first),
                                          kernel.resources()[regrasp->first].pose, regrasp->second};
   }
-  PreparePath(q);
+  PreparePath(q, req);
   if (c.saved_pose) {
     req.target = *c.saved_pose;
   } else if (!c.path->abstract) {
@@ -574,7 +580,7 @@ void Coordinator::BeginNext(ProcessId p) {
     NoteGraspBack(obj, kernel.process(p).name, notes);
     req.regrasp = SwitchRequest::Regrasp{p, Id(obj), kernel.resources()[obj].pose, offset};
   }
-  PreparePath(p);
+  PreparePath(p, req);
   if (!c.path->abstract) req.target = c.path->poses.front();
   const SwitchPlan plan = planner.Plan(req);
   if (grasp_back) ApplyGraspBack(p, *grasp_back, plan);

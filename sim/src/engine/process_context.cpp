@@ -108,6 +108,15 @@ Pose RefPose(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const std::
   return Pose::Identity();
 }
 
+void AnchorArm(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const Pose& tcp) {
+  for (const auto& t : kernel.behavior_of(p).transitions()) {
+    for (const auto& c : t.conditions) {
+      if (c.type == "arm" && !c.ref.empty()) ctx.frame_poses[c.ref] = tcp;
+    }
+  }
+  ctx.arm_anchored = true;
+}
+
 std::vector<std::int64_t> NominalDurations(const Kernel& kernel, ProcessId p, ProcessContext& ctx,
                                            const MotionModel& motion, const RobotLimits& limits,
                                            const Pose& home) {

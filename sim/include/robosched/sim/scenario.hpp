@@ -102,6 +102,11 @@ enum class PreemptAt { kInstant, kSegmentEnd, kGripperEmpty };
 /// Where round robin queues a newly created process: behind every waiting process, or ahead.
 enum class RrNewProcess { kTail, kHead };
 
+/// Where a process's first action is generalized from: the arm's home pose (every job as if it
+/// started from home; a connect move first goes back there), or the TCP pose where the arm is
+/// when the process's first transition begins (the job goes straight on from there).
+enum class ConnectFrom { kHome, kCurrent };
+
 /// Everything the simulator needs to run one episode. Copyable value.
 struct Scenario {
   std::string name;
@@ -117,6 +122,7 @@ struct Scenario {
   RrArrivalOrder rr_arrival_order = RrArrivalOrder::kBeforePreempted;
   PreemptAt preempt_at = PreemptAt::kInstant;
   RrNewProcess rr_new_process = RrNewProcess::kTail;
+  ConnectFrom connect_from = ConnectFrom::kHome;
   double max_time_s = 1e7;  ///< Simulated-time limit; reaching it ends the run with a report.
 };
 
@@ -126,10 +132,14 @@ std::optional<PreemptAt> PreemptAtNamed(std::string_view name);
 std::optional<RrNewProcess> RrNewProcessNamed(std::string_view name);
 const char* ToString(PreemptAt v);
 const char* ToString(RrNewProcess v);
+/// `home`, `current`; nullopt for an unknown name.
+std::optional<ConnectFrom> ConnectFromNamed(std::string_view name);
+const char* ToString(ConnectFrom v);
 /// What an error about an unknown name says before the name given.
 inline constexpr const char* kPreemptAtExpected =
     "expected instant, segment_end or gripper_empty, got ";
 inline constexpr const char* kRrNewProcessExpected = "expected tail or head, got ";
+inline constexpr const char* kConnectFromExpected = "expected home or current, got ";
 
 /// Loads a scenario file; behavior files are resolved relative to it. Throws InputError.
 Scenario LoadScenario(const std::string& path);

@@ -108,7 +108,10 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void Suspend(ProcessId p, bool could_continue);
   void SwitchTo(ProcessId q);
   void BeginNext(ProcessId p);
-  void PreparePath(ProcessId p);
+  /// Begins (or resumes) `p`'s transition and realises its path; `req` is the robot work
+  /// before it (connect_from current: the arm refs of a first transition are anchored where
+  /// that work leaves the TCP).
+  void PreparePath(ProcessId p, const SwitchRequest& req);
   /// The deposit of the held object for a switch to `q`: where it goes and the request part.
   DeployTarget ChooseDeposit(ProcessId q) const;
   /// Applies the deposit of a plan: the object settles in its slot for its holder.

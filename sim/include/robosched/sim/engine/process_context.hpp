@@ -61,6 +61,7 @@ struct ProcessContext {
   std::size_t next_tool = 0;       ///< First tool command of the path not yet applied.
   std::optional<Pose> saved_pose;  ///< TCP pose at suspension (restored when resumed).
   bool buried_noted = false;       ///< The "buried" trace event was written for the deposit.
+  bool arm_anchored = false;       ///< connect_from current: the arm refs are in frame_poses.
   /// Releases of the current transition that did not come to rest stably (object, reason).
   std::vector<std::pair<ResourceIndex, std::string>> unstable;
   /// The object this process held when its current transition started, and its grasp offset.
@@ -88,6 +89,10 @@ struct ProcessContext {
 /// The world pose of `ref` for process `p`: the pose when it was first bound (objects), the
 /// resource's current pose (robot components), identity when unbound.
 Pose RefPose(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const std::string& ref);
+
+/// connect_from current: every arm ref of `p`'s behavior resolves to `tcp` (the TCP pose where
+/// its first transition begins) from now on, instead of the arm resource's pose (home).
+void AnchorArm(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const Pose& tcp);
 
 /// Nominal durations of every transition of process `p` (SJF/SRTF job length), with unbound
 /// refs resolved to the first matching resource (the arm: `home`).
