@@ -37,6 +37,10 @@ robosched_add_test(engine_test
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/switch_planner_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/workcell_state_test.cpp
   LIBS robosched::sim)
+# connect_from: where a process's first action is generalized from.
+robosched_add_test(connect_from_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/connect_from_test.cpp
+  LIBS robosched::sim)
 robosched_add_test(invariants_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/invariants_test.cpp
   LIBS robosched::sim)
