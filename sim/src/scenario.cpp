@@ -226,6 +226,19 @@ Behavior WithPlacementPolicy(const Behavior& b, PlacementPolicy policy) {
   return std::move(builder).Build();
 }
 
+/// Reads the top-level option `key`, if given, by the names `named` knows; an unknown name is
+/// refused with `expected` and the name.
+template <typename T>
+void ReadNamed(const std::string& src, const YAML::Node& root, const char* key,
+               std::optional<T> (*named)(std::string_view), const char* expected, T& out) {
+  const YAML::Node n = root[key];
+  if (!n) return;
+  const std::string v = yaml::String(src, n, key);
+  const std::optional<T> value = named(v);
+  if (!value) yaml::Fail(src, n, key, std::string(expected) + input::Quote(v));
+  out = *value;
+}
+
 }  // namespace
 
 std::optional<PreemptAt> PreemptAtNamed(std::string_view name) {
@@ -500,26 +513,10 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
           fmt::format("expected before_preempted or after_preempted, got {}", input::Quote(o)));
     }
   }
-  if (const YAML::Node n = root["preempt_at"]) {
-    const std::string v = yaml::String(src, n, "preempt_at");
-    const auto at = PreemptAtNamed(v);
-    if (!at) yaml::Fail(src, n, "preempt_at", std::string(kPreemptAtExpected) + input::Quote(v));
-    s.preempt_at = *at;
-  }
-  if (const YAML::Node n = root["rr_new_process"]) {
-    const std::string v = yaml::String(src, n, "rr_new_process");
-    const auto where = RrNewProcessNamed(v);
-    if (!where)
-      yaml::Fail(src, n, "rr_new_process", std::string(kRrNewProcessExpected) + input::Quote(v));
-    s.rr_new_process = *where;
-  }
-  if (const YAML::Node n = root["connect_from"]) {
-    const std::string v = yaml::String(src, n, "connect_from");
-    const auto from = ConnectFromNamed(v);
-    if (!from)
-      yaml::Fail(src, n, "connect_from", std::string(kConnectFromExpected) + input::Quote(v));
-    s.connect_from = *from;
-  }
+  ReadNamed(src, root, "preempt_at", PreemptAtNamed, kPreemptAtExpected, s.preempt_at);
+  ReadNamed(src, root, "rr_new_process", RrNewProcessNamed, kRrNewProcessExpected,
+            s.rr_new_process);
+  ReadNamed(src, root, "connect_from", ConnectFromNamed, kConnectFromExpected, s.connect_from);
   if (root["max_time_s"])
     s.max_time_s = yaml::PositiveSeconds(src, root["max_time_s"], "max_time_s");
   return s;

@@ -43,6 +43,15 @@ struct Cube {
   int priority;
 };
 
+/// Runs `sc` under its scheduler, with invariant checks and the motion records.
+RunResult RunWithMotions(const Scenario& sc) {
+  const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
+  SimOptions opt;
+  opt.check_invariants = true;
+  opt.record_motions = true;
+  return Simulate(sc, *policy, opt);
+}
+
 /// Home (0.5, 0, 0.3); one job per cube; `options` end the scenario (PS unless they name a
 /// scheduler: the lower priority number first).
 RunResult RunJobs(const std::vector<Cube>& cubes, const std::string& options) {
@@ -60,13 +69,7 @@ RunResult RunJobs(const std::vector<Cube>& cubes, const std::string& options) {
   }
   text += objects + (options.find("scheduler:") == std::string::npos ? "scheduler: ps\n" : "") +
           options;
-  const Scenario sc = LoadScenario(dir.Write("cell.yaml", text));
-  const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
-  SimOptions opt;
-  opt.record_trace = true;
-  opt.check_invariants = true;
-  opt.record_motions = true;
-  return Simulate(sc, *policy, opt);
+  return RunWithMotions(LoadScenario(dir.Write("cell.yaml", text)));
 }
 
 /// The motions of `process` of `kind`, in order.
@@ -183,8 +186,8 @@ TEST(ConnectFrom, APreemptedProcessResumesItsSavedPath) {
 }
 
 TEST(ConnectFrom, AJobAfterADepositBeginsAtTheDeploySlot) {
-  // long grasps its cube, urgent (priority 1) arrives at 4 s while long holds it: the cube goes
-  // to the deploy slot and urgent's job begins where the arm let go of it.
+  // long grasps its cube; blue's cube (priority 1) arrives at 4 s while long holds it: the cube
+  // goes to the deploy slot and blue's job begins where the arm let go of it.
   TempDir dir;
   std::string samples;
   for (int k = 0; k <= 10; ++k) {
@@ -202,11 +205,7 @@ TEST(ConnectFrom, AJobAfterADepositBeginsAtTheDeploySlot) {
           "  - {id: cube_red, type: cube, pose: {position: [0.5, 0, 0.025]}, features: {color: "
           "red}}\n  - {id: cube_blue, type: cube, pose: {position: [0.5, -0.2, 0.025]}, "
           "features: {color: blue}, arrival_s: 4}\nscheduler: ps\nconnect_from: current\n"));
-  const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
-  SimOptions opt;
-  opt.check_invariants = true;
-  opt.record_motions = true;
-  const RunResult r = Simulate(sc, *policy, opt);
+  const RunResult r = RunWithMotions(sc);
   ASSERT_EQ(r.outcome, RunOutcome::kCompleted);
   const MotionRecord* deploy = nullptr;
   for (const auto& m : r.motions) {
