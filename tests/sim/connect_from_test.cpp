@@ -164,7 +164,7 @@ TEST(ConnectFrom, CurrentMakesTheTotalDependOnTheOrder) {
 
 TEST(ConnectFrom, APreemptedProcessResumesItsSavedPath) {
   // RR(0.5): red rises from home and is preempted 0.5 s into its rise at (0.5, 0, 0.325).
-  // Blue's job begins there (it rises to (0.5, 0, 0.35) and is preempted on the way); red
+  // Blue's job begins there (it rises halfway, to (0.5, 0, 0.35), and is preempted); red
   // resumes: the restore brings the arm back to where red stopped, and red's rise goes on to
   // home + 5 cm, the end of the path it began from home (not 5 cm above where it resumed).
   const RunResult r = RunJobs({{"red", kRed, 1}, {"blue", kBlue, 1}},
