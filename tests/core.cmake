@@ -24,6 +24,7 @@ robosched_add_test(sim_test
           ${CMAKE_CURRENT_LIST_DIR}/sim/textbook_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/tie_rules_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/preemption_points_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/motion_timing_test.cpp
   LIBS robosched::sim)
 # The simulator engine's parts, one test file each (docs/architecture.md).
 robosched_add_test(engine_test

@@ -172,6 +172,48 @@ void ReadAllowedCollisions(const std::string& src, const YAML::Node& n, Workcell
   }
 }
 
+/// An acceleration limit in [kMinAccel, kMaxAccel], or 0 (unlimited) when `zero_unlimited`.
+double Acceleration(const std::string& src, const YAML::Node& n, const std::string& field,
+                    std::string_view unit, bool zero_unlimited = true) {
+  constexpr double kMinAccel = 1e-3, kMaxAccel = 1e5;
+  const double a = yaml::InRange(src, n, field, 0.0, kMaxAccel, unit);
+  if (a < kMinAccel && (a > 0.0 || !zero_unlimited)) {
+    throw InputError(src, n.Mark().line + 1, field,
+                     fmt::format("expected {}at least {} {}, got {}",
+                                 zero_unlimited ? "0 (unlimited) or " : "", kMinAccel, unit, a));
+  }
+  return a;
+}
+
+/// robot.linear_accel_m_per_s2, angular_accel_rad_per_s2, switch_overhead_s and
+/// joint_accel_rad_per_s2 (one number, or a list of one per joint).
+void ReadRobotTiming(const std::string& src, const YAML::Node& r, RobotLimits& l) {
+  if (r["linear_accel_m_per_s2"]) {
+    l.linear_accel_m_per_s2 =
+        Acceleration(src, r["linear_accel_m_per_s2"], "robot.linear_accel_m_per_s2", "m/s^2");
+  }
+  if (r["angular_accel_rad_per_s2"]) {
+    l.angular_accel_rad_per_s2 = Acceleration(src, r["angular_accel_rad_per_s2"],
+                                              "robot.angular_accel_rad_per_s2", "rad/s^2");
+  }
+  if (r["switch_overhead_s"]) {
+    l.switch_overhead_s = yaml::Seconds(src, r["switch_overhead_s"], "robot.switch_overhead_s");
+  }
+  if (const YAML::Node j = r["joint_accel_rad_per_s2"]) {
+    const std::string field = "robot.joint_accel_rad_per_s2";
+    l.joint_accel_rad_per_s2.clear();
+    if (j.IsScalar()) {
+      l.joint_accel_rad_per_s2.push_back(Acceleration(src, j, field, "rad/s^2", false));
+      return;
+    }
+    yaml::ExpectSequence(src, j, field);
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      l.joint_accel_rad_per_s2.push_back(
+          Acceleration(src, j[i], fmt::format("{}[{}]", field, i), "rad/s^2", false));
+    }
+  }
+}
+
 /// robot.tcp: {link: NAME, offset: {position: [x, y, z], orientation: [w, x, y, z]}}.
 void ReadTcp(const std::string& src, const YAML::Node& n, Workcell& w) {
   yaml::ExpectMap(src, n, "robot.tcp", {"link", "offset"});
@@ -269,13 +311,14 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
                         : std::filesystem::path(src).stem().string();
   const bool has_jobs = doc.list.has_value();
   // Abstract jobs default to zero switch cost: a classic CPU-scheduling simulator.
-  s.limits = RobotLimits{0.0, 0.0, 0.0, 0.0};
-  if (!has_jobs) s.limits = RobotLimits{};
+  s.limits = RobotLimits{};
+  if (has_jobs) s.limits.linear_speed_m_per_s = s.limits.angular_speed_rad_per_s = 0.0;
   if (const YAML::Node r = root["robot"]) {
-    yaml::ExpectMap(
-        src, r, "robot",
-        {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s", "release_s", "urdf",
-         "base", "home_joints", "srdf", "allowed_collisions", "tcp", "tool_geometry"});
+    yaml::ExpectMap(src, r, "robot",
+                    {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s",
+                     "release_s", "urdf", "base", "home_joints", "srdf", "allowed_collisions",
+                     "tcp", "tool_geometry", "linear_accel_m_per_s2", "angular_accel_rad_per_s2",
+                     "switch_overhead_s", "joint_accel_rad_per_s2"});
     if (r["home"]) s.home = yaml::ReadPose(src, r["home"], "robot.home");
     if (r["urdf"]) s.workcell.robot_urdf = ExistingFile(src, r["urdf"], "robot.urdf", base_dir);
     if (r["base"]) s.workcell.robot_base = yaml::ReadPose(src, r["base"], "robot.base");
@@ -307,6 +350,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     }
     if (r["grasp_s"]) s.limits.grasp_s = yaml::Seconds(src, r["grasp_s"], "robot.grasp_s");
     if (r["release_s"]) s.limits.release_s = yaml::Seconds(src, r["release_s"], "robot.release_s");
+    ReadRobotTiming(src, r, s.limits);
   }
   if (const YAML::Node t = root["table"]) {
     if (t.IsScalar() && t.as<std::string>() == "none") {

@@ -544,7 +544,11 @@ void Coordinator::SwitchTo(ProcessId q) {
   const SimTime total = plan.total();
   const bool counted = last_dispatched_ != kNoProcess && last_dispatched_ != q;
   if (counted && tracing_)
-    Trace(q, "switch", fmt::format("from {} ({} s)", sw.from, FormatSeconds(total)));
+    Trace(q, "switch",
+          plan.overhead > SimTime::Zero()
+              ? fmt::format("from {} ({} s, overhead {} s)", sw.from, FormatSeconds(total),
+                            FormatSeconds(plan.overhead))
+              : fmt::format("from {} ({} s)", sw.from, FormatSeconds(total)));
   observer.OnSwitch(sw, total, counted);
   last_dispatched_ = q;
   EndSlice();

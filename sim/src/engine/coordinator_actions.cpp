@@ -32,6 +32,7 @@ void Coordinator::StartAction() {
   mode_ = Mode::kRunning;
   action_start_ = now();
   run_from_ = c.progress;
+  if (c.progress > 0) RestartFromRest(*c.path, c.progress);  // resumes from rest
   if (c.progress == 0) {
     c.held_at_start.reset();
     if (world.Holds(active_)) c.held_at_start = std::make_pair(*world.held(), world.grasp_offset());

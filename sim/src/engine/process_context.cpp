@@ -1,10 +1,101 @@
 #include "robosched/sim/engine/process_context.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "robosched/behaviors/frame.hpp"
 
 namespace robosched::engine {
+namespace {
+
+/// A stretch of an action's actual timeline: a dwell at a rest, or a piece of motion (up to its
+/// next rest or to a halt that was resumed from rest).
+struct Interval {
+  std::int64_t from = 0, to = 0;  ///< On the constant-speed timeline, ns.
+  std::int64_t offset = 0;        ///< Actual time at `from`, ns.
+  std::int64_t span = 0;          ///< Actual duration, ns.
+  bool motion = false;
+  double piece_s = 0.0;  ///< Constant-speed length of the whole piece its law covers, s.
+  RestToRestLaw law;
+};
+
+std::vector<Interval> Intervals(const TimedPath::Law& law) {
+  std::vector<Interval> out;
+  const std::size_t n = law.arrive.size();
+  const std::int64_t end_all = n == 0 ? 0 : law.depart.back();
+  std::int64_t tau = 0, actual = 0;
+  while (tau < end_all) {
+    Interval iv;
+    iv.from = tau;
+    iv.offset = actual;
+    std::size_t dwell = n;
+    for (std::size_t k = 0; k < n && dwell == n; ++k) {
+      if (law.rest[k] && law.arrive[k] == tau && law.depart[k] > tau) dwell = k;
+    }
+    if (dwell < n) {
+      iv.to = law.depart[dwell];
+      iv.span = iv.to - tau;
+    } else {
+      // The piece runs to the next rest (or the end) ...
+      std::int64_t end = end_all;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (law.rest[k] && law.arrive[k] > tau) end = std::min(end, law.arrive[k]);
+      }
+      double ramp = 0.0;
+      for (std::size_t k = 1; k < n; ++k) {
+        if (law.depart[k - 1] < end && law.arrive[k] > tau) ramp = std::max(ramp, law.ramp_s[k]);
+      }
+      iv.motion = true;
+      iv.piece_s = static_cast<double>(end - tau) * 1e-9;
+      iv.law =
+          RestToRestLaw::Fastest(1.0 / iv.piece_s, ramp > 0.0 ? 1.0 / (iv.piece_s * ramp) : 0.0);
+      iv.to = end;
+      iv.span = static_cast<std::int64_t>(std::llround(iv.law.duration_s * 1e9));
+      // ... unless the robot was halted on the way and resumed from rest.
+      for (const auto& [at, nominal] : law.restarts) {
+        if (nominal > tau && nominal < iv.to) {
+          iv.to = nominal;
+          iv.span = at - actual;
+          break;
+        }
+      }
+    }
+    out.push_back(iv);
+    tau = iv.to;
+    actual += iv.span;
+  }
+  return out;
+}
+
+/// The actual time of constant-speed time `tau`.
+std::int64_t ActualTime(const std::vector<Interval>& intervals, std::int64_t tau) {
+  if (intervals.empty() || tau <= 0) return 0;
+  auto it = std::lower_bound(intervals.begin(), intervals.end(), tau,
+                             [](const Interval& iv, std::int64_t t) { return iv.to < t; });
+  if (it == intervals.end()) --it;
+  const Interval& iv = *it;
+  if (tau >= iv.to) return iv.offset + iv.span;
+  if (!iv.motion) return iv.offset + (tau - iv.from);
+  const double u = static_cast<double>(tau - iv.from) * 1e-9 / iv.piece_s;
+  return std::min<std::int64_t>(iv.offset + std::llround(iv.law.TimeAt(u) * 1e9),
+                                iv.offset + iv.span);
+}
+
+/// Arrive, depart, tool and end times from the time law.
+void Retime(TimedPath& path) {
+  const TimedPath::Law& law = *path.law;
+  const std::vector<Interval> intervals = Intervals(law);
+  for (std::size_t k = 0; k < law.arrive.size(); ++k) {
+    path.arrive[k] = ActualTime(intervals, law.arrive[k]);
+    path.depart[k] = ActualTime(intervals, law.depart[k]);
+  }
+  for (std::size_t t = 0; t < path.tools.size(); ++t) {
+    path.tools[t].at = ActualTime(intervals, law.tool_at[t]);
+  }
+  path.duration = intervals.empty() ? 0 : intervals.back().offset + intervals.back().span;
+}
+
+}  // namespace
 
 Pose TimedPath::PoseAt(std::int64_t t) const {
   if (poses.empty()) return {};
@@ -54,7 +145,59 @@ TimedPath BuildTimedPath(const Transition& transition,
     path.depart.push_back(t_ns);
   }
   path.duration = t_ns;
+  if (limits.accelerated() && !path.poses.empty()) {
+    TimedPath::Law law;
+    law.arrive = path.arrive;
+    law.depart = path.depart;
+    for (const auto& tool : path.tools) law.tool_at.push_back(tool.at);
+    law.rest.assign(path.poses.size(), false);
+    for (const auto& tool : path.tools) law.rest[tool.sample] = true;
+    law.ramp_s.assign(path.poses.size(), 0.0);
+    for (std::size_t k = 1; k < path.poses.size(); ++k) {
+      law.ramp_s[k] = RampSeconds(limits, path.poses[k - 1], path.poses[k],
+                                  static_cast<double>(law.arrive[k] - law.depart[k - 1]) * 1e-9);
+    }
+    path.law = std::move(law);
+    Retime(path);
+  }
   return path;
+}
+
+void RestartFromRest(TimedPath& path, std::int64_t progress) {
+  if (!path.law || progress <= 0 || progress >= path.duration) return;
+  TimedPath::Law& law = *path.law;
+  const std::vector<Interval> intervals = Intervals(law);
+  const auto it = std::find_if(intervals.begin(), intervals.end(), [&](const Interval& iv) {
+    return iv.motion && iv.offset < progress && progress < iv.offset + iv.span;
+  });
+  if (it == intervals.end()) return;  // at rest there already
+  std::int64_t nominal =
+      it->from +
+      std::llround(it->piece_s * 1e9 *
+                   it->law.FractionAt(static_cast<double>(progress - it->offset) * 1e-9));
+  // The step the robot was halted in: the first sample it had not reached.
+  const std::size_t k = static_cast<std::size_t>(
+      std::upper_bound(path.arrive.begin(), path.arrive.end(), progress) - path.arrive.begin());
+  if (k == 0 || k >= path.poses.size()) return;
+  if (path.arrive[k - 1] == progress) {
+    nominal = law.arrive[k - 1];  // halted at a sample
+  } else {
+    nominal = std::clamp(nominal, law.depart[k - 1] + 1, law.arrive[k] - 1);
+    if (nominal <= law.depart[k - 1] || nominal >= law.arrive[k]) return;
+    // A sample at the halted pose, so the times before it stay as they were.
+    const auto at = static_cast<std::ptrdiff_t>(k);
+    path.poses.insert(path.poses.begin() + at, path.PoseAt(progress));
+    path.arrive.insert(path.arrive.begin() + at, progress);
+    path.depart.insert(path.depart.begin() + at, progress);
+    law.arrive.insert(law.arrive.begin() + at, nominal);
+    law.depart.insert(law.depart.begin() + at, nominal);
+    law.ramp_s.insert(law.ramp_s.begin() + at, law.ramp_s[k]);
+    law.rest.insert(law.rest.begin() + at, false);
+    for (auto& tool : path.tools) tool.sample += tool.sample >= k ? 1 : 0;
+  }
+  law.restarts.emplace_back(progress, nominal);
+  std::sort(law.restarts.begin(), law.restarts.end());
+  Retime(path);
 }
 
 void FillTaskCommand(RobotCommand& cmd, const TimedPath& path, std::int64_t from,

@@ -36,6 +36,24 @@ struct TimedPath {
   std::vector<Tool> tools;
   std::int64_t duration = 0;  ///< ns.
 
+  /// With TCP acceleration limits (RobotLimits::accelerated): the time law the arrive, depart
+  /// and tool times above come from. The constant-speed timeline (each step at the motion
+  /// model's step time, as without the limits) is cut into pieces at the rests: the start, each
+  /// sample with a tool command (the TCP holds still through it) and the end. Each piece is
+  /// played as a rest-to-rest trapezoid in that timeline (RestToRestLaw with rate 1 and ramp
+  /// time R, R the longest RampSeconds of its steps): it takes D + R when its constant-speed
+  /// time D >= R, else 2 sqrt(D R). A halted action resumed mid-piece (RestartFromRest) starts
+  /// a new piece from rest there: it pays the acceleration again.
+  struct Law {
+    std::vector<std::int64_t> arrive, depart;  ///< Constant-speed timeline of each sample, ns.
+    std::vector<std::int64_t> tool_at;         ///< ... and of each tool's effect.
+    std::vector<double> ramp_s;                ///< Ramp time of the step into sample k, s.
+    std::vector<bool> rest;                    ///< A tool command at sample k.
+    /// Resumes from rest: (ns on the actual timeline, ns on the constant-speed one).
+    std::vector<std::pair<std::int64_t, std::int64_t>> restarts;
+  };
+  std::optional<Law> law;
+
   /// The TCP pose `t` ns into the action (linear between samples, still during a dwell).
   Pose PoseAt(std::int64_t t) const;
 };
@@ -46,6 +64,11 @@ TimedPath BuildTimedPath(const Transition& transition,
                          const std::function<Pose(const std::string&)>& resolve,
                          const std::map<std::string, ResourceIndex>* refs,
                          const MotionModel& motion, const RobotLimits& limits);
+
+/// A halted action is resumed at `progress` ns: with a time law, the rest of the path is timed
+/// again from rest there (a sample is inserted at the halted pose); the times before `progress`
+/// are unchanged. Without one (or at a rest), nothing changes.
+void RestartFromRest(TimedPath& path, std::int64_t progress);
 
 /// Fills `cmd` with the rest of a task action from `from` ns as a trajectory: the TCP's
 /// samples (holding still through each tool dwell) and the tool commands from `next_tool` on.

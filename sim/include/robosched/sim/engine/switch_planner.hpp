@@ -60,6 +60,9 @@ struct SwitchRequest {
 
 /// The computed switch. Copyable value.
 struct SwitchPlan {
+  /// The robot's stop/settle/replan time before the moves (robot.switch_overhead_s; only in
+  /// a context switch that deposits or regrasps).
+  SimTime overhead;
   SimTime deploy, regrasp, restore;  ///< Durations of the three parts.
   Pose drop;                         ///< TCP pose when the deposit is released.
   Pose grasp;                        ///< TCP pose when the regrasp closes.
@@ -68,10 +71,12 @@ struct SwitchPlan {
   /// The robot command's trajectory (with trajectories only): samples and gripper steps.
   std::vector<CommandSample> samples;
   std::vector<GripperStep> steps;
-  SimTime total() const { return deploy + regrasp + restore; }
+  SimTime total() const { return overhead + deploy + regrasp + restore; }
 };
 
-/// Immutable after construction.
+/// Immutable after construction. Every free move is timed by the motion model; with TCP
+/// acceleration limits the robot command samples each move's ramps on FreeMoveLaw (stretched
+/// onto the model's duration), so the robot follows the time the simulator assumed.
 class ContextSwitchPlanner {
  public:
   /// `trajectories`: also compute the robot command's samples and gripper steps.
@@ -81,6 +86,10 @@ class ContextSwitchPlanner {
   SwitchPlan Plan(const SwitchRequest& request) const;
 
  private:
+  /// The command samples of a free move `start` into the plan, ending with the one at its end.
+  void AppendMove(SwitchPlan& plan, SimTime start, SimTime move, const Pose& from,
+                  const Pose& to) const;
+
   const MotionModel& motion_;
   RobotLimits limits_;
   bool trajectories_;
