@@ -228,19 +228,12 @@ Eigen::VectorXd JointTrajectory::PositionAt(double time_s) const {
   return q[i - 1] + a * (q[i] - q[i - 1]);
 }
 
-JointTrajectory TimeParameterize(const std::vector<Eigen::VectorXd>& path,
-                                 const Eigen::VectorXd& velocity_limits,
-                                 const TimingOptions& options) {
-  if (!(options.velocity_scale > 0.0 && options.velocity_scale <= 1.0)) {
-    throw PlannerError("velocity_scale must be in (0, 1], got " +
-                       std::to_string(options.velocity_scale));
-  }
-  if (!(options.acceleration_rad_per_s2 >= 0.0) ||
-      !std::isfinite(options.acceleration_rad_per_s2)) {
-    throw PlannerError("acceleration_rad_per_s2 must be >= 0 and finite");
-  }
-  if (options.acceleration_rad_per_s2 > 0.0 && !(options.sample_dt_s > 0.0)) {
-    throw PlannerError("sample_dt_s must be positive");
+namespace {
+
+void CheckTimingInput(const std::vector<Eigen::VectorXd>& path,
+                      const Eigen::VectorXd& velocity_limits, double velocity_scale) {
+  if (!(velocity_scale > 0.0 && velocity_scale <= 1.0)) {
+    throw PlannerError("velocity_scale must be in (0, 1], got " + std::to_string(velocity_scale));
   }
   if (path.empty()) throw PlannerError("TimeParameterize: empty path");
   for (Eigen::Index j = 0; j < velocity_limits.size(); ++j) {
@@ -256,8 +249,25 @@ JointTrajectory TimeParameterize(const std::vector<Eigen::VectorXd>& path,
                          std::to_string(velocity_limits.size()));
     }
   }
-  const Eigen::VectorXd vmax = velocity_limits * options.velocity_scale;
-  const double amax = options.acceleration_rad_per_s2;
+}
+
+void CheckAccelerationLimits(const Eigen::VectorXd& acceleration_limits, Eigen::Index dof) {
+  if (acceleration_limits.size() != dof) {
+    throw PlannerError("acceleration limits have " + std::to_string(acceleration_limits.size()) +
+                       " values, the path " + std::to_string(dof));
+  }
+  for (Eigen::Index j = 0; j < dof; ++j) {
+    if (!(acceleration_limits[j] > 0.0) || !std::isfinite(acceleration_limits[j])) {
+      throw PlannerError(
+          "joint " + std::to_string(j) +
+          " has no positive finite acceleration limit: " + std::to_string(acceleration_limits[j]));
+    }
+  }
+}
+
+/// Per-segment timing: constant speed (`amax` empty) or rest-to-rest trapezoids.
+JointTrajectory SegmentTiming(const std::vector<Eigen::VectorXd>& path, const Eigen::VectorXd& vmax,
+                              const Eigen::VectorXd& amax, double sample_dt_s) {
   JointTrajectory traj;
   traj.t.push_back(0.0);
   traj.q.push_back(path.front());
@@ -267,17 +277,18 @@ JointTrajectory TimeParameterize(const std::vector<Eigen::VectorXd>& path,
     if (ad.maxCoeff() == 0.0) continue;
     // Normalized segment s in [0, 1]: q = q_prev + s d, |qdot_j| = |d_j| sdot.
     double sdot_max = std::numeric_limits<double>::infinity();
+    double sddot_max = std::numeric_limits<double>::infinity();
     for (Eigen::Index j = 0; j < d.size(); ++j) {
       if (ad[j] > 0.0) sdot_max = std::min(sdot_max, vmax[j] / ad[j]);
+      if (ad[j] > 0.0 && amax.size() > 0) sddot_max = std::min(sddot_max, amax[j] / ad[j]);
     }
     const double t0 = traj.t.back();
     const Eigen::VectorXd q0 = traj.q.back();
-    if (amax == 0.0) {
+    if (amax.size() == 0) {
       traj.t.push_back(t0 + 1.0 / sdot_max);
       traj.q.push_back(path[i]);
       continue;
     }
-    const double sddot_max = amax / ad.maxCoeff();
     // Trapezoid (or triangle) for distance 1.
     double t_acc = sdot_max / sddot_max;
     double t_total, peak;
@@ -297,13 +308,143 @@ JointTrajectory TimeParameterize(const std::vector<Eigen::VectorXd>& path,
       }
       return 0.5 * sddot_max * t_acc * t_acc + peak * (tau - t_acc);
     };
-    const int n = std::max(1, static_cast<int>(std::ceil(t_total / options.sample_dt_s)));
+    const int n = std::max(1, static_cast<int>(std::ceil(t_total / sample_dt_s)));
     for (int k = 1; k <= n; ++k) {
       const double tau = t_total * k / n;
       traj.t.push_back(t0 + tau);
       traj.q.push_back(k == n ? path[i] : Eigen::VectorXd(q0 + std::min(1.0, s_at(tau)) * d));
     }
   }
+  return traj;
+}
+
+/// Fastest time over an interval of length h between squared path speeds b0 and b1, with the
+/// path acceleration within `a` and the squared speed within `cap`: accelerate, coast, brake.
+double IntervalSeconds(double b0, double b1, double cap, double a, double h) {
+  const double peak = std::max(std::min(cap, 0.5 * (b0 + b1) + a * h), std::max(b0, b1));
+  const double v = std::sqrt(peak);
+  const double coast = std::max(0.0, h - (peak - b0) / (2.0 * a) - (peak - b1) / (2.0 * a));
+  return (v - std::sqrt(b0)) / a + (v - std::sqrt(b1)) / a + (v > 0.0 ? coast / v : 0.0);
+}
+
+}  // namespace
+
+JointTrajectory TimeParameterize(const std::vector<Eigen::VectorXd>& path,
+                                 const Eigen::VectorXd& velocity_limits,
+                                 const TimingOptions& options) {
+  if (!(options.velocity_scale > 0.0 && options.velocity_scale <= 1.0)) {
+    throw PlannerError("velocity_scale must be in (0, 1], got " +
+                       std::to_string(options.velocity_scale));
+  }
+  if (!(options.acceleration_rad_per_s2 >= 0.0) ||
+      !std::isfinite(options.acceleration_rad_per_s2)) {
+    throw PlannerError("acceleration_rad_per_s2 must be >= 0 and finite");
+  }
+  if (options.acceleration_rad_per_s2 > 0.0 && !(options.sample_dt_s > 0.0)) {
+    throw PlannerError("sample_dt_s must be positive");
+  }
+  CheckTimingInput(path, velocity_limits, options.velocity_scale);
+  const Eigen::VectorXd amax =
+      options.acceleration_rad_per_s2 > 0.0
+          ? Eigen::VectorXd::Constant(velocity_limits.size(), options.acceleration_rad_per_s2)
+          : Eigen::VectorXd();
+  return SegmentTiming(path, velocity_limits * options.velocity_scale, amax, options.sample_dt_s);
+}
+
+JointTrajectory RestToRestTrapezoids(const std::vector<Eigen::VectorXd>& path,
+                                     const Eigen::VectorXd& velocity_limits,
+                                     const Eigen::VectorXd& acceleration_limits,
+                                     double velocity_scale, double sample_dt_s) {
+  CheckTimingInput(path, velocity_limits, velocity_scale);
+  CheckAccelerationLimits(acceleration_limits, velocity_limits.size());
+  if (!(sample_dt_s > 0.0) || !std::isfinite(sample_dt_s))
+    throw PlannerError("sample_dt_s must be positive");
+  return SegmentTiming(path, velocity_limits * velocity_scale, acceleration_limits, sample_dt_s);
+}
+
+JointTrajectory TimeOptimalParameterize(const std::vector<Eigen::VectorXd>& path,
+                                        const Eigen::VectorXd& velocity_limits,
+                                        const Eigen::VectorXd& acceleration_limits,
+                                        const TimeOptimalOptions& options) {
+  CheckTimingInput(path, velocity_limits, options.velocity_scale);
+  CheckAccelerationLimits(acceleration_limits, velocity_limits.size());
+  if (!(options.max_step_rad > 0.0) || !std::isfinite(options.max_step_rad))
+    throw PlannerError("max_step_rad must be positive");
+  const Eigen::VectorXd vmax = velocity_limits * options.velocity_scale;
+  const Eigen::VectorXd& amax = acceleration_limits;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  // The dense sampling: every waypoint (repeats dropped), each segment cut into equal intervals.
+  std::vector<Eigen::VectorXd> q{path.front()};
+  std::vector<double> h;           // interval lengths (joint-space Euclidean)
+  std::vector<Eigen::VectorXd> u;  // interval directions dq/ds (unit)
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Eigen::VectorXd start = q.back();
+    const Eigen::VectorXd d = path[k] - start;
+    if (d.cwiseAbs().maxCoeff() == 0.0) continue;
+    const double len = d.norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / options.max_step_rad)));
+    for (int m = 1; m <= n; ++m) {
+      q.push_back(m == n ? path[k] : Eigen::VectorXd(start + d * (static_cast<double>(m) / n)));
+      h.push_back(len / n);
+      u.push_back(d / len);
+    }
+  }
+  const std::size_t n = h.size();
+  if (n == 0) return JointTrajectory{{0.0}, {q.front()}};
+
+  // Per interval: the squared-speed cap of the velocity limits and the path acceleration.
+  std::vector<double> cap(n, kInf), alpha(n, kInf);
+  for (std::size_t i = 0; i < n; ++i) {
+    double rate = kInf;
+    for (Eigen::Index j = 0; j < u[i].size(); ++j) {
+      const double c = std::abs(u[i][j]);
+      if (c == 0.0) continue;
+      rate = std::min(rate, vmax[j] / c);
+      alpha[i] = std::min(alpha[i], amax[j] / c);
+    }
+    cap[i] = rate * rate;
+  }
+  std::vector<double> bmax(n + 1, kInf);
+  bmax[0] = bmax[n] = 0.0;
+  // Turns: half of each joint's acceleration goes to the direction change, half to the path.
+  std::vector<bool> half(n, false);
+  for (std::size_t c = 1; c < n; ++c) {
+    const Eigen::VectorXd du = u[c] - u[c - 1];
+    if (du.cwiseAbs().maxCoeff() <= 1e-12) continue;  // straight on (up to rounding)
+    const double hmin = std::min(h[c - 1], h[c]);
+    double turn_cap = kInf;
+    for (Eigen::Index j = 0; j < du.size(); ++j) {
+      if (du[j] != 0.0) turn_cap = std::min(turn_cap, 0.5 * amax[j] * hmin / std::abs(du[j]));
+    }
+    const double from_rest = 2.0 * std::min(alpha[c - 1], alpha[c]) * std::max(h[c - 1], h[c]);
+    if (turn_cap > from_rest) {
+      cap[c - 1] = std::min(cap[c - 1], turn_cap);
+      cap[c] = std::min(cap[c], turn_cap);
+      half[c - 1] = half[c] = true;
+    } else {
+      bmax[c] = 0.0;  // too sharp: passed at rest
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (half[i]) alpha[i] *= 0.5;
+    bmax[i] = std::min(bmax[i], cap[i]);
+    bmax[i + 1] = std::min(bmax[i + 1], cap[i]);
+  }
+  // Forward (accelerate) and backward (decelerate) passes on the squared speed.
+  std::vector<double> b(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    b[i + 1] = std::min(bmax[i + 1], b[i] + 2.0 * alpha[i] * h[i]);
+  for (std::size_t i = n; i-- > 0;) b[i] = std::min(b[i], b[i + 1] + 2.0 * alpha[i] * h[i]);
+
+  JointTrajectory traj;
+  traj.t.reserve(n + 1);
+  traj.t.push_back(0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    traj.t.push_back(traj.t.back() + IntervalSeconds(b[i], b[i + 1], cap[i], alpha[i], h[i]));
+  traj.q = std::move(q);
+  JointTrajectory trapezoids = SegmentTiming(path, vmax, amax, 0.01);
+  if (trapezoids.duration_s() < traj.duration_s()) return trapezoids;
   return traj;
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "robosched/sim/workcell_robot.hpp"
+
 namespace robosched {
 namespace {
 
@@ -21,7 +23,8 @@ RobotMotionModel::RobotMotionModel(RobotLimits limits,
     : line_(limits),
       robot_(std::move(robot)),
       base_inverse_(robot_base.Inverse()),
-      posture_(std::move(posture)) {}
+      posture_(std::move(posture)),
+      joint_accel_(JointAccelerationLimits(limits, *robot_)) {}
 
 double RobotMotionModel::JointTime(const Pose& from, const Pose& to) const {
   const auto key = Key(from, to);
@@ -39,8 +42,22 @@ double RobotMotionModel::JointTime(const Pose& from, const Pose& to) const {
     if (b.ok) {
       const Eigen::VectorXd v = robot_->velocity_limits();
       time = 0.0;
-      for (int j = 0; j < v.size(); ++j) {
-        if (v[j] > 0) time = std::max(time, std::abs(b.q[j] - a.q[j]) / v[j]);
+      if (joint_accel_) {
+        // The synchronised rest-to-rest trapezoid of the straight joint move (what
+        // planning::TimeOptimalParameterize gives for one segment).
+        double rate = 0.0, accel = 0.0;
+        for (int j = 0; j < v.size(); ++j) {
+          const double d = std::abs(b.q[j] - a.q[j]);
+          if (!(d > 0.0)) continue;
+          if (v[j] > 0) rate = rate > 0.0 ? std::min(rate, v[j] / d) : v[j] / d;
+          const double aj = (*joint_accel_)[j] / d;
+          accel = accel > 0.0 ? std::min(accel, aj) : aj;
+        }
+        if (accel > 0.0) time = RestToRestLaw::Fastest(rate, accel).duration_s;
+      } else {
+        for (int j = 0; j < v.size(); ++j) {
+          if (v[j] > 0) time = std::max(time, std::abs(b.q[j] - a.q[j]) / v[j]);
+        }
       }
     }
   }

@@ -114,6 +114,7 @@ struct Validator {
   Eigen::Isometry3d base;
   CollisionScene fixed;
   std::vector<std::string> gripper;
+  std::optional<Eigen::VectorXd> joint_accel;  ///< robot.joint_accel_rad_per_s2, if given.
 
   Validator(const Scenario& s, const RunResult& r, std::shared_ptr<const planning::RobotModel> rb,
             const ValidationOptions& o)
@@ -123,7 +124,8 @@ struct Validator {
         opt(o),
         base(s.workcell.robot_base.ToIsometry()),
         fixed(robot, base),
-        gripper(GripperBodies(*robot)) {
+        gripper(GripperBodies(*robot)),
+        joint_accel(JointAccelerationLimits(s.limits, *robot)) {
     if (sc.workcell.table) {
       const WorkcellBox& t = *sc.workcell.table;
       fixed.AddTable(t.id, t.pose.position.z() + t.size_m.z() / 2.0, t.size_m,
@@ -425,8 +427,11 @@ struct Validator {
     const planning::JointPlanner planner(scene, po, cache);
     const planning::PlanResult plan = planner.Plan(from, to);
     if (!plan.ok()) return std::nullopt;
+    // With joint acceleration limits: the time-optimal parameterisation of the whole path.
     const planning::JointTrajectory traj =
-        planning::TimeParameterize(plan.path, robot->velocity_limits());
+        joint_accel
+            ? planning::TimeOptimalParameterize(plan.path, robot->velocity_limits(), *joint_accel)
+            : planning::TimeParameterize(plan.path, robot->velocity_limits());
     return JointTrajectory{traj.t, traj.q};
   }
   std::shared_ptr<planning::PlanCache> cache = std::make_shared<planning::PlanCache>();

@@ -60,4 +60,19 @@ planning::AllowedCollisionMatrix WorkcellAllowedCollisions(const Scenario& sc,
   return acm;
 }
 
+std::optional<Eigen::VectorXd> JointAccelerationLimits(const RobotLimits& limits,
+                                                       const planning::RobotModel& robot) {
+  const std::vector<double>& a = limits.joint_accel_rad_per_s2;
+  if (a.empty()) return std::nullopt;
+  const auto n = static_cast<std::size_t>(robot.dof());
+  if (a.size() == 1) return Eigen::VectorXd::Constant(robot.dof(), a.front());
+  if (a.size() != n) {
+    throw planning::RobotModelError(
+        fmt::format("robot.joint_accel_rad_per_s2 has {} values, robot {} ({}) has {} joints "
+                    "(expected one value, or one per joint)",
+                    a.size(), input::Quote(robot.name()), robot.source(), n));
+  }
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), robot.dof());
+}
+
 }  // namespace robosched

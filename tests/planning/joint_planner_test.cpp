@@ -89,6 +89,114 @@ TEST(TimeParameterizeTest, TrapezoidRespectsVelocityAndAcceleration) {
   }
 }
 
+// ---- time-optimal parameterisation -----------------------------------------------------------
+
+/// The synchronised rest-to-rest trapezoid of one straight joint move, worked out by hand.
+double AnalyticTrapezoid(const Eigen::VectorXd& d, const Eigen::VectorXd& v,
+                         const Eigen::VectorXd& a) {
+  double rate = 1e300, acc = 1e300;  // on u in [0, 1]
+  for (Eigen::Index j = 0; j < d.size(); ++j) {
+    if (d[j] == 0.0) continue;
+    rate = std::min(rate, v[j] / std::abs(d[j]));
+    acc = std::min(acc, a[j] / std::abs(d[j]));
+  }
+  return rate * rate / acc >= 1.0 ? 2.0 / std::sqrt(acc) : 1.0 / rate + rate / acc;
+}
+
+/// Velocity on every interval and acceleration at every sample (the change of the interval
+/// velocities over the time between the intervals' midpoints) within the limits; time increasing.
+void ExpectWithinLimits(const JointTrajectory& t, const Eigen::VectorXd& v,
+                        const Eigen::VectorXd& a) {
+  ASSERT_GE(t.t.size(), 2u);
+  EXPECT_EQ(t.t.front(), 0.0);
+  std::vector<Eigen::VectorXd> qd;
+  for (std::size_t i = 1; i < t.q.size(); ++i) {
+    ASSERT_GT(t.t[i], t.t[i - 1]) << i;
+    qd.push_back((t.q[i] - t.q[i - 1]) / (t.t[i] - t.t[i - 1]));
+    for (Eigen::Index j = 0; j < v.size(); ++j)
+      ASSERT_LE(std::abs(qd.back()[j]), v[j] * (1 + 1e-9)) << "interval " << i << " joint " << j;
+  }
+  for (std::size_t i = 1; i < qd.size(); ++i) {
+    const double dt = (t.t[i + 1] - t.t[i - 1]) / 2.0;
+    for (Eigen::Index j = 0; j < a.size(); ++j) {
+      ASSERT_LE(std::abs(qd[i][j] - qd[i - 1][j]) / dt, a[j] * (1 + 1e-6))
+          << "sample " << i << " joint " << j;
+    }
+  }
+}
+
+TEST(TimeOptimalParameterizeTest, SingleSegmentIsTheAnalyticTrapezoid) {
+  const Eigen::VectorXd v = Q({1.0, 0.5});
+  // Joint 0 critical in speed and acceleration: 2 rad at 1 rad/s, 2 rad/s^2: 2 + 0.5 s.
+  const JointTrajectory t = TimeOptimalParameterize({Q({0, 0}), Q({2, 0.5})}, v, Q({2, 2}));
+  EXPECT_NEAR(t.duration_s(), 2.5, 1e-9);
+  EXPECT_TRUE(t.q.back() == Q({2, 0.5}));
+  ExpectWithinLimits(t, v, Q({2, 2}));
+  // Joint 1 critical in acceleration (0.2 rad/s^2), joint 0 in speed: 2 + 1.25 s.
+  EXPECT_NEAR(AnalyticTrapezoid(Q({2, 0.5}), v, Q({2, 0.2})), 3.25, 1e-12);
+  EXPECT_NEAR(TimeOptimalParameterize({Q({0, 0}), Q({2, 0.5})}, v, Q({2, 0.2})).duration_s(), 3.25,
+              1e-9);
+  // A short move never reaches the speed limit: a triangle, 2 sqrt(0.1 / 2) s.
+  EXPECT_NEAR(TimeOptimalParameterize({Q({0, 0}), Q({0.1, 0})}, v, Q({2, 2})).duration_s(),
+              2.0 * std::sqrt(0.05), 1e-9);
+  for (const auto& [d, a] :
+       {std::pair{Q({0.3, -0.7}), Q({1, 3})}, std::pair{Q({-3, 1}), Q({5, 1})}}) {
+    EXPECT_NEAR(TimeOptimalParameterize({Q({0, 0}), d}, v, a).duration_s(),
+                AnalyticTrapezoid(d, v, a), 1e-9);
+  }
+}
+
+/// A 3-joint path with gentle and sharp turns.
+std::vector<Eigen::VectorXd> Zigzag() {
+  return {Q({0, 0, 0}),       Q({1, 0.1, 0}),     Q({2, 0.25, 0.05}),   Q({2.2, 1.2, 0.1}),
+          Q({1.5, 1.3, 0.6}), Q({1.5, 1.3, 0.6}), Q({0.4, 1.35, 0.65}), Q({0, 0.2, 0})};
+}
+
+TEST(TimeOptimalParameterizeTest, LimitsRespectedAtEverySampleAndTimeMonotone) {
+  const Eigen::VectorXd v = Q({1.0, 0.8, 1.5});
+  const Eigen::VectorXd a = Q({2.0, 1.0, 4.0});
+  for (const double step : {0.05, 0.01, 0.002}) {
+    const JointTrajectory t = TimeOptimalParameterize(Zigzag(), v, a, {.max_step_rad = step});
+    ExpectWithinLimits(t, v, a);
+    EXPECT_TRUE(t.q.back() == Zigzag().back());
+    // Every sample on the path: between two consecutive waypoints (same direction).
+    for (const auto& w : Zigzag()) {
+      bool found = false;
+      for (const auto& q : t.q) found = found || q == w;
+      EXPECT_TRUE(found) << "a waypoint is not a sample";
+    }
+  }
+}
+
+TEST(TimeOptimalParameterizeTest, NeverSlowerThanRestToRestAndFasterThroughGentleTurns) {
+  const Eigen::VectorXd v = Q({1.0, 0.8, 1.5});
+  const Eigen::VectorXd a = Q({2.0, 1.0, 4.0});
+  const double rest = RestToRestTrapezoids(Zigzag(), v, a).duration_s();
+  EXPECT_LE(TimeOptimalParameterize(Zigzag(), v, a).duration_s(), rest + 1e-9);
+  // Nearly straight: the waypoints are passed at speed, not at rest.
+  const std::vector<Eigen::VectorXd> gentle = {Q({0, 0, 0}), Q({1, 0.02, 0}), Q({2, 0.05, 0}),
+                                               Q({3, 0.07, 0.01})};
+  const double gentle_rest = RestToRestTrapezoids(gentle, v, a).duration_s();
+  const JointTrajectory fast = TimeOptimalParameterize(gentle, v, a);
+  ExpectWithinLimits(fast, v, a);
+  EXPECT_LT(fast.duration_s(), 0.85 * gentle_rest);
+  // Straight through split waypoints: the same as one segment.
+  EXPECT_NEAR(
+      TimeOptimalParameterize({Q({0, 0, 0}), Q({1, 1, 0}), Q({3, 3, 0})}, v, a).duration_s(),
+      AnalyticTrapezoid(Q({3, 3, 0}), v, a), 1e-9);
+}
+
+TEST(TimeOptimalParameterizeTest, BadInputIsAPlannerError) {
+  const Eigen::VectorXd v = Q({1.0, 1.0});
+  EXPECT_THROW(TimeOptimalParameterize({Q({0, 0}), Q({1, 1})}, v, Q({1})), PlannerError);
+  EXPECT_THROW(TimeOptimalParameterize({Q({0, 0}), Q({1, 1})}, v, Q({1, 0})), PlannerError);
+  EXPECT_THROW(TimeOptimalParameterize({}, v, Q({1, 1})), PlannerError);
+  EXPECT_THROW(TimeOptimalParameterize({Q({0, 0})}, v, Q({1, 1}), {.max_step_rad = 0}),
+               PlannerError);
+  const JointTrajectory still = TimeOptimalParameterize({Q({0, 0}), Q({0, 0})}, v, Q({1, 1}));
+  EXPECT_EQ(still.duration_s(), 0.0);
+}
+
 TEST(PlanCacheTest, KeysUseExactBits) {
   const PlannerOptions o;
   const Eigen::VectorXd a = Q({0.1, 0.2}), b = Q({0.3, 0.4});

@@ -60,6 +60,43 @@ JointTrajectory TimeParameterize(const std::vector<Eigen::VectorXd>& path,
                                  const Eigen::VectorXd& velocity_limits,
                                  const TimingOptions& options = {});
 
+struct TimeOptimalOptions {
+  double velocity_scale = 1.0;  ///< Fraction of the robot's joint velocity limits, (0, 1].
+  /// Longest joint-space step (Euclidean, rad) between the samples of the path; every
+  /// waypoint is a sample. The accelerations are those between consecutive samples.
+  double max_step_rad = 0.01;
+};
+
+/// Time-optimal parameterisation of a piecewise-linear joint path under per-joint velocity
+/// and acceleration limits, from rest to rest, following the path exactly (every sample lies on
+/// it). The numerical-integration idea of TOPP on a dense sampling s_0..s_N of the path: the
+/// squared path speed b_i at each sample is capped by the velocity limits, a forward pass
+/// accelerates at the largest admissible rate (b_{i+1} <= b_i + 2 alpha_i h_i, alpha_i the
+/// tightest a_j / |dq_j/ds| of the interval) and a backward pass decelerates likewise; each
+/// interval is then timed by its fastest bang-coast-bang law between the two speeds. A waypoint
+/// where the path turns is not a forced stop: the direction change at speed sqrt(b) over the
+/// sampling costs |delta(dq_j/ds)| b / h of joint j's acceleration, so the two intervals around
+/// it get half of every joint's acceleration and a speed cap that keeps the turn within the
+/// other half; a turn too sharp for that (the cap below the speed the robot would reach from rest
+/// within those intervals) is passed at rest. Accelerations, measured as the change of the
+/// piecewise-constant joint velocity between consecutive samples over the time between the
+/// intervals' midpoints, stay within the limits at every sample. The result is never slower than
+/// rest-to-rest trapezoids per segment (RestToRestTrapezoids): when it would be (paths of only
+/// sharp turns, where the halved accelerations cost more than the turns gain), those are
+/// returned. On a single straight segment it is the analytic synchronised trapezoid.
+/// `acceleration_limits`: one positive value per joint (rad/s^2, m/s^2 for prismatic joints).
+JointTrajectory TimeOptimalParameterize(const std::vector<Eigen::VectorXd>& path,
+                                        const Eigen::VectorXd& velocity_limits,
+                                        const Eigen::VectorXd& acceleration_limits,
+                                        const TimeOptimalOptions& options = {});
+
+/// Rest-to-rest trapezoid on every segment with per-joint acceleration limits (the joints
+/// synchronised, the tightest joint at its limit), samples every `sample_dt_s`.
+JointTrajectory RestToRestTrapezoids(const std::vector<Eigen::VectorXd>& path,
+                                     const Eigen::VectorXd& velocity_limits,
+                                     const Eigen::VectorXd& acceleration_limits,
+                                     double velocity_scale = 1.0, double sample_dt_s = 0.01);
+
 struct PlannerOptions {
   std::string planner = "RRTConnect";  ///< See JointPlanner::PlannerNames().
   std::uint32_t seed = 1;              ///< OMPL seed (0 is mapped to 1, as OMPL does).

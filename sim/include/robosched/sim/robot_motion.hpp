@@ -6,10 +6,14 @@
 /// The default model of the event engine stays StraightLineMotionModel (fast sweeps); this one
 /// is what `validate` and `run --motion robot` use. Joint times are cached by the exact bits
 /// of the two poses, so sweeps over schedulers reuse them; results never depend on the cache.
+/// With robot.joint_accel_rad_per_s2 the joint-space time is the synchronised rest-to-rest
+/// trapezoid of the move under the joint velocity and acceleration limits, and the TCP line
+/// follows robot.linear_accel_m_per_s2 / angular_accel_rad_per_s2 (StraightLineMotionModel).
 
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <utility>
 
 #include "robosched/planning/robot_model.hpp"
@@ -36,6 +40,7 @@ class RobotMotionModel final : public MotionModel {
   std::shared_ptr<const planning::RobotModel> robot_;
   Pose base_inverse_;
   Eigen::VectorXd posture_;
+  std::optional<Eigen::VectorXd> joint_accel_;  ///< robot.joint_accel_rad_per_s2, if given.
   mutable std::mutex mutex_;
   mutable std::map<std::array<double, 14>, double> cache_;
 };

@@ -3,7 +3,8 @@
 /// The scenario's robot as the planning layer needs it: the tool frame and tool geometry of
 /// robot.tcp and robot.tool_geometry, the SRDF of robot.srdf and the pairs never checked for
 /// collision (the SRDF's disable_collisions and robot.allowed_collisions), each name checked
-/// against the loaded robot. See docs/robot-model.md, "Your own robot".
+/// against the loaded robot, and the joint acceleration limits of robot.joint_accel_rad_per_s2.
+/// See docs/robot-model.md, "Your own robot".
 
 #include <optional>
 #include <string>
@@ -30,5 +31,11 @@ std::optional<planning::SemanticDescription> WorkcellSrdf(const Workcell& workce
 /// naming them.
 planning::AllowedCollisionMatrix WorkcellAllowedCollisions(const Scenario& scenario,
                                                            const planning::RobotModel& robot);
+
+/// Joint acceleration limits of validation-timed runs: robot.joint_accel_rad_per_s2 (one
+/// value for every joint, or one per joint); nullopt when the scenario gives none. Throws
+/// planning::RobotModelError when the list's length is not the robot's number of joints.
+std::optional<Eigen::VectorXd> JointAccelerationLimits(const RobotLimits& limits,
+                                                       const planning::RobotModel& robot);
 
 }  // namespace robosched
