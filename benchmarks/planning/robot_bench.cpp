@@ -1,12 +1,15 @@
 // Robot model: forward kinematics (all links, TCP only), the TCP Jacobian and IK of the default
-// robot (experiments/robots/kuka_lwr4/kuka_lwr4.urdf).
+// robot (experiments/robots/kuka_lwr4/kuka_lwr4.urdf), and the timing of a joint path under its
+// velocity limits (time-optimal with acceleration limits, rest-to-rest trapezoids).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "robosched/common/random.hpp"
+#include "robosched/planning/joint_planner.hpp"
 #include "robosched/planning/robot_model.hpp"
 
 namespace {
@@ -112,6 +115,60 @@ void BM_SolveIkWorkcell(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SolveIkWorkcell)->Unit(benchmark::kMicrosecond);
+
+/// Arg 0: a planned-looking path, 8 seeded configurations of the LWR (sharp turns). Arg 1: a
+/// smooth one, 50 waypoints on an arc through the joint space (the IK of a curved TCP path).
+std::vector<Eigen::VectorXd> TimingPath(int kind) {
+  const auto qs = Configurations();
+  if (kind == 0) return std::vector<Eigen::VectorXd>(qs.begin(), qs.begin() + 8);
+  std::vector<Eigen::VectorXd> path;
+  const Eigen::VectorXd mid = (Lwr().lower_limits() + Lwr().upper_limits()) / 2.0;
+  for (int k = 0; k < 50; ++k) {
+    const double phi = 1.5 * k / 49.0;
+    Eigen::VectorXd q = mid;
+    for (int j = 0; j < q.size(); ++j) q[j] += 0.8 * std::sin(phi + 0.7 * j);
+    path.push_back(q);
+  }
+  return path;
+}
+
+/// Args: the path (TimingPath) and the sampling step in mrad; 3 rad/s^2 on every joint.
+void BM_TimeOptimalParameterize(benchmark::State& state) {
+  const RobotModel& r = Lwr();
+  const auto path = TimingPath(static_cast<int>(state.range(0)));
+  const Eigen::VectorXd a = Eigen::VectorXd::Constant(r.dof(), 3.0);
+  robosched::planning::TimeOptimalOptions options;
+  options.max_step_rad = static_cast<double>(state.range(1)) * 1e-3;
+  double duration = 0;
+  for (auto _ : state) {
+    const auto t =
+        robosched::planning::TimeOptimalParameterize(path, r.velocity_limits(), a, options);
+    duration = t.duration_s();
+    benchmark::DoNotOptimize(duration);
+  }
+  state.counters["duration_s"] = duration;
+}
+BENCHMARK(BM_TimeOptimalParameterize)
+    ->Args({0, 10})
+    ->Args({0, 2})
+    ->Args({1, 10})
+    ->Args({1, 2})
+    ->Unit(benchmark::kMicrosecond);
+
+/// Arg: the path (TimingPath).
+void BM_RestToRestTrapezoids(benchmark::State& state) {
+  const RobotModel& r = Lwr();
+  const auto path = TimingPath(static_cast<int>(state.range(0)));
+  const Eigen::VectorXd a = Eigen::VectorXd::Constant(r.dof(), 3.0);
+  double duration = 0;
+  for (auto _ : state) {
+    const auto t = robosched::planning::RestToRestTrapezoids(path, r.velocity_limits(), a);
+    duration = t.duration_s();
+    benchmark::DoNotOptimize(duration);
+  }
+  state.counters["duration_s"] = duration;
+}
+BENCHMARK(BM_RestToRestTrapezoids)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -110,6 +110,53 @@ TEST(RobotPort, TrajectoryCommandsLeaveTheScheduleUnchanged) {
   }
 }
 
+// With acceleration limits and a switch overhead the robot still plays what the simulator
+// assumed: the same schedule, and every free-move command's samples within the TCP speed and
+// acceleration limits (the ramps are in the samples, so a robot interpolating them linearly
+// stays within the limits).
+TEST(RobotPort, AcceleratedCommandsLeaveTheScheduleUnchangedAndKeepTheLimits) {
+  Scenario sc = Paper(1);
+  sc.limits.linear_accel_m_per_s2 = 0.05;
+  sc.limits.angular_accel_rad_per_s2 = 0.5;
+  sc.limits.switch_overhead_s = 1.5;
+  for (const auto& [name, q] :
+       std::vector<std::pair<std::string, double>>{{"ps", 0.0}, {"rr", 20.0}}) {
+    SCOPED_TRACE(fmt::format("{} {}", name, q));
+    const auto policy = MakePolicy(name, q);
+    SimOptions o;
+    o.record_trace = true;
+    o.check_invariants = true;
+    const RunResult sim = Simulate(sc, *policy, o);
+    CheckingRobot robot;
+    const RunResult real = RunEpisode(sc, *policy, robot, o);
+    ASSERT_EQ(real.outcome, RunOutcome::kCompleted);
+    EXPECT_EQ(TraceToCsv(sim.trace), TraceToCsv(real.trace));
+    EXPECT_EQ(sim.total, real.total);
+    EXPECT_GT(sim.total, Simulate(Paper(1), *policy, o).total);
+    int checked = 0;
+    for (const auto& c : robot.commands) {
+      if (c.label.rfind("switch", 0) != 0 && c.label.rfind("connect", 0) != 0) continue;
+      std::vector<double> speed, dt;
+      for (std::size_t k = 1; k < c.samples.size(); ++k) {
+        dt.push_back(static_cast<double>(c.samples[k].t_ns - c.samples[k - 1].t_ns) * 1e-9);
+        const double d = TranslationDistance(c.samples[k - 1].pose, c.samples[k].pose);
+        speed.push_back(dt.back() > 0 ? d / dt.back() : 0.0);
+        ASSERT_TRUE(dt.back() > 0 || d == 0.0) << c.label;
+        EXPECT_LE(speed.back(), sc.limits.linear_speed_m_per_s * (1 + 1e-6)) << c.label;
+      }
+      for (std::size_t k = 1; k < speed.size(); ++k) {
+        const double span = (dt[k - 1] + dt[k]) / 2;
+        if (span <= 0) continue;
+        EXPECT_LE(std::abs(speed[k] - speed[k - 1]) / span,
+                  sc.limits.linear_accel_m_per_s2 * (1 + 1e-3))
+            << c.label << " sample " << k;
+      }
+      ++checked;
+    }
+    EXPECT_GT(checked, 0);
+  }
+}
+
 // A task command ends where the simulator says the action ends, and its gripper steps come at
 // the simulator's grasp and release times.
 TEST(RobotPort, TaskCommandsCarryThePathAndToolTimes) {
