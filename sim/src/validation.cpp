@@ -80,9 +80,12 @@ std::vector<std::string> GripperBodies(const planning::RobotModel& robot) {
 Geometry BoxOf(const WorkcellBox& b) { return planning::BoxShape(b.size_m, b.pose.ToIsometry()); }
 
 /// TCP samples of a recorded motion with their times; free moves are straight lines sampled
-/// finely enough for IK to follow them.
-void Samples(const MotionRecord& m, const ValidationOptions& o, std::vector<Pose>* poses,
-             std::vector<double>* times, std::vector<std::size_t>* index_of_record_pose) {
+/// finely enough for IK to follow them, timed on their rest-to-rest law under the scenario's
+/// TCP acceleration limits (without them: at constant speed).
+void Samples(const MotionRecord& m, const ValidationOptions& o, const RobotLimits& limits,
+             std::vector<Pose>* poses, std::vector<double>* times,
+             std::vector<std::size_t>* index_of_record_pose) {
+  const bool free_move = m.kind != MotionKind::kTask && m.kind != MotionKind::kTransfer;
   poses->clear();
   times->clear();
   index_of_record_pose->clear();
@@ -94,10 +97,13 @@ void Samples(const MotionRecord& m, const ValidationOptions& o, std::vector<Pose
           std::max({1, static_cast<int>(std::ceil(TranslationDistance(a, b) / o.line_step_m)),
                     static_cast<int>(std::ceil(RotationDistance(a, b) / o.line_step_rad))});
       const double t0 = m.times[k - 1].seconds(), t1 = m.times[k].seconds();
+      const bool ramps = free_move && limits.accelerated() && n > 1;
+      const RestToRestLaw law =
+          ramps ? FreeMoveLaw(limits, a, b).StretchedTo(t1 - t0) : RestToRestLaw{};
       for (int i = 1; i < n; ++i) {
         const double s = static_cast<double>(i) / n;
         poses->push_back(Interpolate(a, b, s));
-        times->push_back(t0 + s * (t1 - t0));
+        times->push_back(ramps ? t0 + law.TimeAt(s) : t0 + s * (t1 - t0));
       }
     }
     index_of_record_pose->push_back(poses->size());
@@ -282,7 +288,7 @@ struct Validator {
     std::vector<Pose> poses;
     std::vector<double> times;
     std::vector<std::size_t> record_index;
-    Samples(m, opt, &poses, &times, &record_index);
+    Samples(m, opt, sc.limits, &poses, &times, &record_index);
     std::vector<Eigen::Isometry3d> targets;
     targets.reserve(poses.size());
     for (const auto& p : poses) targets.push_back(ToRoot(p));

@@ -225,5 +225,32 @@ TEST(Validation, ExportedTrajectoryIsTimeOrderedAndWithinLimits) {
   EXPECT_GT(rows, 100);
 }
 
+// With TCP acceleration limits a free move's exported joint trajectory follows its rest-to-rest
+// law: the first centimetre takes longer than one in the cruise (0.01 m/s, 0.005 m/s^2: a 2 s
+// ramp), and the schedule still validates.
+TEST(Validation, FreeMovesAreTimedOnTheirRamps) {
+  Scenario sc = Paper();
+  sc.limits.linear_accel_m_per_s2 = 0.005;
+  const RunResult run = Schedule(sc, "ps", 0.0);
+  const ValidationReport r = ValidateSchedule(sc, run, Robot());
+  EXPECT_TRUE(r.passed());
+  int checked = 0;
+  for (const auto& c : r.motions) {
+    const MotionRecord& m = run.motions[c.index];
+    if (m.kind == MotionKind::kTask || m.kind == MotionKind::kTransfer) continue;
+    if (c.status != MotionStatus::kOk || c.trajectory.t.size() < 20) continue;
+    const auto& t = c.trajectory.t;
+    const std::size_t mid = t.size() / 2;
+    // Moves whose rotation sets the speed ramp up within a sample: not these.
+    if (FreeMoveLaw(sc.limits, m.poses[0], m.poses[1]).ramp_s < 1.5 * (t[mid + 1] - t[mid]))
+      continue;
+    EXPECT_GT(t[1] - t[0], 1.5 * (t[mid + 1] - t[mid])) << c.index;
+    EXPECT_GT(t.back() - t[t.size() - 2], 1.5 * (t[mid + 1] - t[mid])) << c.index;
+    EXPECT_DOUBLE_EQ(t.front(), m.times.front().seconds());
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
 }  // namespace
 }  // namespace robosched
