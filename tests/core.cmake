@@ -24,10 +24,12 @@ robosched_add_test(sim_test
           ${CMAKE_CURRENT_LIST_DIR}/sim/textbook_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/tie_rules_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/preemption_points_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/deploy_policy_test.cpp
   LIBS robosched::sim)
 # The simulator engine's parts, one test file each (docs/architecture.md).
 robosched_add_test(engine_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/engine/coordinator_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/deploy_order_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/event_loop_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/invariant_checker_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/motion_recorder_test.cpp

@@ -78,15 +78,15 @@ std::vector<NeededPose> NeededPoses(const Scenario& sc, const SchedulingPolicy& 
       }
     }
   }
-  // An object deposited in a slot sits at the slot pose: the TCP holds it as at the first grasp
-  // (without one, pointing as at home).
+  // An object deposited in a slot sits at the slot pose, turned with its area: the TCP holds it
+  // as at the first grasp (without one, pointing as at home, turned with the area).
   for (const DeployArea& a : sc.deploy_areas) {
     for (int i = 0; i < a.slots; ++i) {
       Pose p = a.SlotPose(i);
       if (grasp_offset != nullptr) {
         p = p * grasp_offset->Inverse();
       } else {
-        p.orientation = sc.home.orientation;
+        p.orientation = a.pose.orientation * sc.home.orientation;
       }
       std::string label = "slot ";
       label.append(a.id).append("[").append(std::to_string(i)).append("]");

@@ -254,15 +254,25 @@ const char* ToString(PreemptAt v) {
 
 const char* ToString(RrNewProcess v) { return v == RrNewProcess::kHead ? "head" : "tail"; }
 
+std::optional<DeployPolicy> DeployPolicyNamed(std::string_view name) {
+  for (const DeployPolicy v : {DeployPolicy::kFixedRow, DeployPolicy::kNearestFree})
+    if (name == ToString(v)) return v;
+  return std::nullopt;
+}
+
+const char* ToString(DeployPolicy v) {
+  return v == DeployPolicy::kNearestFree ? "nearest_free" : "fixed_row";
+}
+
 Scenario ParseScenario(const std::string& text, const std::string& src,
                        const std::string& base_dir) {
   // The jobs list is read without a node per value (100,000 jobs in a fraction of a second).
   const yaml::ListDocument doc = yaml::LoadTextWithList(text, src, "jobs");
   const YAML::Node& root = doc.root;
-  yaml::ExpectMap(
-      src, root, "",
-      {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors", "jobs",
-       "scheduler", "quantum_s", "rr_arrival_order", "preempt_at", "rr_new_process", "max_time_s"});
+  yaml::ExpectMap(src, root, "",
+                  {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors",
+                   "jobs", "scheduler", "quantum_s", "rr_arrival_order", "preempt_at",
+                   "rr_new_process", "deploy", "max_time_s"});
   Scenario s;
   s.source = src;
   s.name = root["name"] ? yaml::String(src, root["name"], "name")
@@ -504,6 +514,12 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     if (!where)
       yaml::Fail(src, n, "rr_new_process", std::string(kRrNewProcessExpected) + input::Quote(v));
     s.rr_new_process = *where;
+  }
+  if (const YAML::Node n = root["deploy"]) {
+    const std::string v = yaml::String(src, n, "deploy");
+    const auto policy = DeployPolicyNamed(v);
+    if (!policy) yaml::Fail(src, n, "deploy", std::string(kDeployPolicyExpected) + input::Quote(v));
+    s.deploy = *policy;
   }
   if (root["max_time_s"])
     s.max_time_s = yaml::PositiveSeconds(src, root["max_time_s"], "max_time_s");

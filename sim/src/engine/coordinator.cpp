@@ -397,10 +397,12 @@ void Coordinator::PreparePath(ProcessId p) {
 }
 
 // ---- context switches -----------------------------------------------------------------------
-DeployTarget Coordinator::ChooseDeposit(ProcessId q) const {
-  const auto slot = world.FreeSlot(q);
+DeployTarget Coordinator::ChooseDeposit(ProcessId q, const std::optional<Pose>& onward) const {
+  const auto order = world.DepositOrder(
+      q, motion, onward, [this](const DeployArea& a) { return physics.SurfaceOf(a); });
+  const auto slot = world.FirstWithRoom(order, q);
   Demand(slot.has_value(), "no free deploy slot");
-  return physics.ChooseSlot(*world.held(), *slot, q);
+  return physics.ChooseSlot(*world.held(), *slot, q, order);
 }
 
 void Coordinator::ApplyDeposit(const DeployTarget& target, const SwitchPlan& plan) {
@@ -467,23 +469,6 @@ void Coordinator::SwitchTo(ProcessId q) {
   req.tcp = world.tcp();
   req.process = q;
   Notes notes;
-  std::optional<DeployTarget> deposit;
-  if (world.held() && world.held_by() != q) {
-    deposit = ChooseDeposit(q);
-    const ResourceIndex obj = *world.held();
-    const auto& stack = world.stack(deposit->slot);
-    std::vector<std::string> contacts;  // stacked: the object is set down on the one below
-    if (!stack.empty()) contacts.push_back(Id(stack.back()));
-    req.deposit = SwitchRequest::Deposit{world.held_by(), Id(obj), deposit->pose,
-                                         world.grasp_offset(), contacts};
-    if (trajectories_) {
-      notes.emplace_back(
-          obj, fmt::format("{}: in the gripper (held for {}; its deposit in "
-                           "{}[{}] was not done)",
-                           Id(obj), kernel.process(world.held_by()).name,
-                           scenario.deploy_areas[deposit->slot.first].id, deposit->slot.second));
-    }
-  }
   const Deposit* own = world.deposit(q);
   const bool from_slot = own != nullptr;  // (the pointer does not outlive the deposit below)
   std::optional<std::pair<ResourceIndex, Pose>> regrasp;
@@ -510,6 +495,27 @@ void Coordinator::SwitchTo(ProcessId q) {
     req.target = *c.saved_pose;
   } else if (!c.path->abstract) {
     req.target = c.path->poses.front();
+  }
+  // The deposit, chosen once the switch's next pose is known: the regrasp, else the target.
+  std::optional<DeployTarget> deposit;
+  if (world.held() && world.held_by() != q) {
+    std::optional<Pose> onward = req.target;
+    if (req.regrasp) onward = req.regrasp->object_pose * req.regrasp->offset.Inverse();
+    deposit = ChooseDeposit(q, onward);
+    const ResourceIndex obj = *world.held();
+    const auto& stack = world.stack(deposit->slot);
+    std::vector<std::string> contacts;  // stacked: the object is set down on the one below
+    if (!stack.empty()) contacts.push_back(Id(stack.back()));
+    req.deposit = SwitchRequest::Deposit{world.held_by(), Id(obj), deposit->pose,
+                                         world.grasp_offset(), contacts};
+    if (trajectories_) {
+      notes.emplace(
+          notes.begin(), obj,
+          fmt::format("{}: in the gripper (held for {}; its deposit in "
+                      "{}[{}] was not done)",
+                      Id(obj), kernel.process(world.held_by()).name,
+                      scenario.deploy_areas[deposit->slot.first].id, deposit->slot.second));
+    }
   }
   const SwitchPlan plan = planner.Plan(req);
   sw.deploy = plan.deploy;

@@ -145,6 +145,12 @@ std::optional<std::string> PlacementAdapter::ContainerUnder(ResourceIndex skip,
 
 DeployTarget PlacementAdapter::ChooseSlot(ResourceIndex obj, SlotKey first_free,
                                           ProcessId for_process) const {
+  return ChooseSlot(obj, first_free, for_process, world_.SlotOrder(for_process));
+}
+
+DeployTarget PlacementAdapter::ChooseSlot(ResourceIndex obj, SlotKey first_free,
+                                          ProcessId for_process,
+                                          const std::vector<SlotKey>& order) const {
   const Resource& r = kernel_.resources()[obj];
   const DeployTarget fallback{
       first_free,
@@ -152,8 +158,7 @@ DeployTarget PlacementAdapter::ChooseSlot(ResourceIndex obj, SlotKey first_free,
       std::nullopt};
   if (!model_ || !HasShape(r)) return fallback;
   DeployRequest req;
-  const auto index = world_.SlotOrder(for_process);
-  for (const auto& [a, k] : index) {
+  for (const auto& [a, k] : order) {
     DeploySlot ds;
     ds.pose = sc_.deploy_areas[a].SlotPose(k);
     ds.surface_z_m = SurfaceOf(sc_.deploy_areas[a]);
@@ -172,7 +177,7 @@ DeployTarget PlacementAdapter::ChooseSlot(ResourceIndex obj, SlotKey first_free,
   req.table = table_;
   req.world = WorldBodies(obj, /*deployed=*/false);  // occupants come with their slots
   const DeployChoice c = ChooseDeploySlot(*model_, req);
-  if (c.found) return {index[static_cast<std::size_t>(c.slot)], c.target, c.placement};
+  if (c.found) return {order[static_cast<std::size_t>(c.slot)], c.target, c.placement};
   return fallback;
 }
 

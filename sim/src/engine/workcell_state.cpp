@@ -128,10 +128,46 @@ bool WorkcellState::HasRoom(SlotKey slot, ProcessId for_process) const {
 }
 
 std::optional<SlotKey> WorkcellState::FreeSlot(ProcessId for_process) const {
-  for (const auto& k : SlotOrder(for_process)) {
+  return FirstWithRoom(SlotOrder(for_process), for_process);
+}
+
+std::optional<SlotKey> WorkcellState::FirstWithRoom(const std::vector<SlotKey>& order,
+                                                    ProcessId for_process) const {
+  for (const auto& k : order) {
     if (HasRoom(k, for_process)) return k;
   }
   return std::nullopt;
+}
+
+std::vector<SlotKey> WorkcellState::DepositOrder(ProcessId for_process, const MotionModel& motion,
+                                                 const std::optional<Pose>& onward,
+                                                 const SurfaceOf& surface) const {
+  std::vector<SlotKey> order = SlotOrder(for_process);
+  if (sc_.deploy == DeployPolicy::kFixedRow || !held_) return order;
+  // SlotOrder's groups: empty slots, then slots with room on top, then the rest.
+  const auto empty_end =
+      std::find_if(order.begin(), order.end(), [&](const SlotKey& k) { return !stack(k).empty(); });
+  const auto room_end = std::find_if(empty_end, order.end(),
+                                     [&](const SlotKey& k) { return !HasRoom(k, for_process); });
+  const Pose to_tcp = grasp_offset_.Inverse();
+  std::vector<std::pair<SimTime, SlotKey>> costed;
+  auto sort_by_cost = [&](std::vector<SlotKey>::iterator from, std::vector<SlotKey>::iterator to) {
+    costed.clear();
+    for (auto it = from; it != to; ++it) {
+      const Pose drop = GeometricTarget(*held_, *it, surface(sc_.deploy_areas[it->first])) * to_tcp;
+      SimTime cost = motion.MoveDuration(tcp_, drop);
+      if (onward) cost += motion.MoveDuration(drop, *onward);
+      costed.emplace_back(cost, *it);
+    }
+    // Stable: equal costs keep SlotOrder's area and slot order.
+    std::stable_sort(costed.begin(), costed.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t i = 0; i < costed.size(); ++i)
+      *(from + static_cast<std::ptrdiff_t>(i)) = costed[i].second;
+  };
+  sort_by_cost(order.begin(), empty_end);
+  sort_by_cost(empty_end, room_end);
+  return order;
 }
 
 bool WorkcellState::Buried(ProcessId p) const {

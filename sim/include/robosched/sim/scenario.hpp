@@ -102,6 +102,11 @@ enum class PreemptAt { kInstant, kSegmentEnd, kGripperEmpty };
 /// Where round robin queues a newly created process: behind every waiting process, or ahead.
 enum class RrNewProcess { kTail, kHead };
 
+/// Which deploy slot a context switch sets a held object down in: the first free slot in area
+/// and slot order, or the free slot of any area with the least path cost from the TCP
+/// (docs/scenario-format.md, "Where a deposit goes").
+enum class DeployPolicy { kFixedRow, kNearestFree };
+
 /// Everything the simulator needs to run one episode. Copyable value.
 struct Scenario {
   std::string name;
@@ -117,6 +122,7 @@ struct Scenario {
   RrArrivalOrder rr_arrival_order = RrArrivalOrder::kBeforePreempted;
   PreemptAt preempt_at = PreemptAt::kInstant;
   RrNewProcess rr_new_process = RrNewProcess::kTail;
+  DeployPolicy deploy = DeployPolicy::kFixedRow;
   double max_time_s = 1e7;  ///< Simulated-time limit; reaching it ends the run with a report.
 };
 
@@ -126,10 +132,14 @@ std::optional<PreemptAt> PreemptAtNamed(std::string_view name);
 std::optional<RrNewProcess> RrNewProcessNamed(std::string_view name);
 const char* ToString(PreemptAt v);
 const char* ToString(RrNewProcess v);
+/// `fixed_row`, `nearest_free` and back; nullopt for an unknown name.
+std::optional<DeployPolicy> DeployPolicyNamed(std::string_view name);
+const char* ToString(DeployPolicy v);
 /// What an error about an unknown name says before the name given.
 inline constexpr const char* kPreemptAtExpected =
     "expected instant, segment_end or gripper_empty, got ";
 inline constexpr const char* kRrNewProcessExpected = "expected tail or head, got ";
+inline constexpr const char* kDeployPolicyExpected = "expected fixed_row or nearest_free, got ";
 
 /// Loads a scenario file; behavior files are resolved relative to it. Throws InputError.
 Scenario LoadScenario(const std::string& path);

@@ -109,8 +109,9 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void SwitchTo(ProcessId q);
   void BeginNext(ProcessId p);
   void PreparePath(ProcessId p);
-  /// The deposit of the held object for a switch to `q`: where it goes and the request part.
-  DeployTarget ChooseDeposit(ProcessId q) const;
+  /// The deposit of the held object for a switch to `q`: where it goes, after the scenario's
+  /// `deploy`; `onward` is where the switch moves after the deposit (nullopt: it stays there).
+  DeployTarget ChooseDeposit(ProcessId q, const std::optional<Pose>& onward) const;
   /// Applies the deposit of a plan: the object settles in its slot for its holder.
   void ApplyDeposit(const DeployTarget& target, const SwitchPlan& plan);
   /// Applies a regrasp of a plan: `obj` is in the gripper for `p`.

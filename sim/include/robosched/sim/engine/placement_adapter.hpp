@@ -56,6 +56,10 @@ class PlacementAdapter {
   /// `first_free` with its geometric target; with physics the first slot in SlotOrder with room
   /// where the object rests stably, else `first_free`.
   DeployTarget ChooseSlot(ResourceIndex obj, SlotKey first_free, ProcessId for_process) const;
+  /// The same with the slots tried in `order` (WorkcellState::DepositOrder) instead of
+  /// SlotOrder; `first_free` is the first slot of `order` with room.
+  DeployTarget ChooseSlot(ResourceIndex obj, SlotKey first_free, ProcessId for_process,
+                          const std::vector<SlotKey>& order) const;
 
  private:
   const PhysicalProperties& PhysicsOf(const Resource& r) const;

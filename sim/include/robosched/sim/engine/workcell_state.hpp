@@ -7,6 +7,7 @@
 /// (docs/architecture.md).
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -82,6 +83,20 @@ class WorkcellState {
   bool HasRoom(SlotKey slot, ProcessId for_process) const;
   /// Without physics: the first slot of SlotOrder with room.
   std::optional<SlotKey> FreeSlot(ProcessId for_process = kNoProcess) const;
+  /// The first slot of `order` with room.
+  std::optional<SlotKey> FirstWithRoom(const std::vector<SlotKey>& order,
+                                       ProcessId for_process) const;
+  /// The order in which a deposit of the held object for a switch to `for_process` tries the
+  /// slots, after the scenario's `deploy`. fixed_row: SlotOrder. nearest_free: SlotOrder with
+  /// its empty slots, and then its slots with room on top, each sorted by path cost, least
+  /// first, equal costs in area and slot order (full slots last, in area and slot order). The
+  /// cost of a slot is motion.MoveDuration(tcp, drop) plus, when `onward` is given,
+  /// motion.MoveDuration(drop, *onward), where drop is the TCP pose that sets the object down
+  /// at GeometricTarget(held, slot, surface(area)) with the current grasp offset.
+  using SurfaceOf = std::function<std::optional<double>(const DeployArea&)>;
+  std::vector<SlotKey> DepositOrder(ProcessId for_process, const MotionModel& motion,
+                                    const std::optional<Pose>& onward,
+                                    const SurfaceOf& surface) const;
   /// True when p's deposit has others on top of it (it cannot be regrasped yet).
   bool Buried(ProcessId p) const;
   /// "X waits for its cube in deploy[0] under cube_b (deployed by Y)".
