@@ -22,3 +22,8 @@ robosched_add_test(workcell_checks_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/layout_warnings_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/validate/robot_section_test.cpp
   LIBS robosched::sim_validation)
+# Deploy areas anywhere on the table: layout warnings, and validate checking run's deposits.
+robosched_add_test(deploy_layout_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/validate/deploy_layout_test.cpp
+  LIBS robosched::sim_validation
+  CLI ROBOSCHED_CLI)

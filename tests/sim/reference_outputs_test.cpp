@@ -66,6 +66,7 @@ constexpr Shipped kScenarios[] = {
     {"paper_setting2", "paper_setting2.yaml"},
     {"01_two_jobs_rr", "examples/01_two_jobs_rr.yaml"},
     {"02_pick_place_preempt", "examples/02_pick_place_preempt.yaml"},
+    {"03_two_deploy_areas", "examples/03_two_deploy_areas.yaml"},
 };
 
 struct Schedule {
