@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "robosched/sim/engine/placement_adapter.hpp"
 #include "robosched/sim/engine/workcell_state.hpp"
 #include "support/resource_builders.hpp"
 
@@ -158,6 +159,22 @@ TEST(DeployOrder, EmptySlotsBeforeStackingThenTheNearestWithRoom) {
   const Slots to2 = f.Order(At(0.47, 0.30, 0.10), std::nullopt, 2);
   EXPECT_EQ(to2.front(), SlotKey(1, 0));
   EXPECT_EQ(to2.back(), SlotKey(1, 1));
+}
+
+TEST(DeployOrder, WithPhysicsTheSlotsAreOfferedInTheSameOrder) {
+  TwoAreas f(DeployPolicy::kNearestFree);
+  const KeepPlacementModel keep;  // every release rests where it is: the first slot offered wins
+  const PlacementAdapter physics(f.scenario, &keep, *f.kernel, *f.world);
+  const Slots order = f.Order(At(0.47, 0.30, 0.10));
+  const DeployTarget t = physics.ChooseSlot(f.cubes[0], order.front(), kNoProcess, order);
+  EXPECT_EQ(t.slot, SlotKey(1, 1));
+  ASSERT_TRUE(t.settled);
+  // On the table top (z = 0) with the cube's lowest point: centre 2 cm up, at east[1].
+  EXPECT_NEAR(t.pose.position.x(), 0.5, 1e-12);
+  EXPECT_NEAR(t.pose.position.y(), 0.4, 1e-12);
+  EXPECT_NEAR(t.pose.position.z(), 0.02, 1e-12);
+  // The three-argument form keeps the fixed order.
+  EXPECT_EQ(physics.ChooseSlot(f.cubes[0], {0, 0}, kNoProcess).slot, SlotKey(0, 0));
 }
 
 TEST(DeployOrder, NamesOfThePolicy) {
