@@ -315,7 +315,17 @@ std::optional<ConnectFrom> ConnectFromNamed(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<DeployPolicy> DeployPolicyNamed(std::string_view name) {
+  for (const DeployPolicy v : {DeployPolicy::kFixedRow, DeployPolicy::kNearestFree})
+    if (name == ToString(v)) return v;
+  return std::nullopt;
+}
+
 const char* ToString(ConnectFrom v) { return v == ConnectFrom::kCurrent ? "current" : "home"; }
+
+const char* ToString(DeployPolicy v) {
+  return v == DeployPolicy::kNearestFree ? "nearest_free" : "fixed_row";
+}
 
 Scenario ParseScenario(const std::string& text, const std::string& src,
                        const std::string& base_dir) {
@@ -325,7 +335,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
   yaml::ExpectMap(src, root, "",
                   {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors",
                    "jobs", "scheduler", "quantum_s", "rr_arrival_order", "preempt_at",
-                   "rr_new_process", "connect_from", "max_time_s"});
+                   "rr_new_process", "connect_from", "deploy", "max_time_s"});
   Scenario s;
   s.source = src;
   s.name = root["name"] ? yaml::String(src, root["name"], "name")
@@ -561,6 +571,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
   ReadNamed(src, root, "rr_new_process", RrNewProcessNamed, kRrNewProcessExpected,
             s.rr_new_process);
   ReadNamed(src, root, "connect_from", ConnectFromNamed, kConnectFromExpected, s.connect_from);
+  ReadNamed(src, root, "deploy", DeployPolicyNamed, kDeployPolicyExpected, s.deploy);
   if (root["max_time_s"])
     s.max_time_s = yaml::PositiveSeconds(src, root["max_time_s"], "max_time_s");
   return s;

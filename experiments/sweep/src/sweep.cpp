@@ -84,6 +84,8 @@ const std::vector<OptionAxis>& OptionAxes() {
       EnumOption<&Scenario::preempt_at, &PreemptAtNamed>(
           "preempt_at", {"instant", "segment_end", "gripper_empty"}),
       EnumOption<&Scenario::rr_new_process, &RrNewProcessNamed>("rr_new_process", {"tail", "head"}),
+      EnumOption<&Scenario::connect_from, &ConnectFromNamed>("connect_from", {"home", "current"}),
+      EnumOption<&Scenario::deploy, &DeployPolicyNamed>("deploy", {"fixed_row", "nearest_free"}),
   };
   return kAxes;
 }

@@ -107,6 +107,11 @@ enum class RrNewProcess { kTail, kHead };
 /// when the process's first transition begins (the job goes straight on from there).
 enum class ConnectFrom { kHome, kCurrent };
 
+/// Which deploy slot a context switch sets a held object down in: the first free slot in area
+/// and slot order, or the free slot of any area with the least path cost from the TCP
+/// (docs/scenario-format.md, "Where a deposit goes").
+enum class DeployPolicy { kFixedRow, kNearestFree };
+
 /// Everything the simulator needs to run one episode. Copyable value.
 struct Scenario {
   std::string name;
@@ -123,6 +128,7 @@ struct Scenario {
   PreemptAt preempt_at = PreemptAt::kInstant;
   RrNewProcess rr_new_process = RrNewProcess::kTail;
   ConnectFrom connect_from = ConnectFrom::kHome;
+  DeployPolicy deploy = DeployPolicy::kFixedRow;
   double max_time_s = 1e7;  ///< Simulated-time limit; reaching it ends the run with a report.
 };
 
@@ -135,11 +141,16 @@ const char* ToString(RrNewProcess v);
 /// `home`, `current`; nullopt for an unknown name.
 std::optional<ConnectFrom> ConnectFromNamed(std::string_view name);
 const char* ToString(ConnectFrom v);
+
+/// `fixed_row`, `nearest_free` and back; nullopt for an unknown name.
+std::optional<DeployPolicy> DeployPolicyNamed(std::string_view name);
+const char* ToString(DeployPolicy v);
 /// What an error about an unknown name says before the name given.
 inline constexpr const char* kPreemptAtExpected =
     "expected instant, segment_end or gripper_empty, got ";
 inline constexpr const char* kRrNewProcessExpected = "expected tail or head, got ";
 inline constexpr const char* kConnectFromExpected = "expected home or current, got ";
+inline constexpr const char* kDeployPolicyExpected = "expected fixed_row or nearest_free, got ";
 
 /// Loads a scenario file; behavior files are resolved relative to it. Throws InputError.
 Scenario LoadScenario(const std::string& path);

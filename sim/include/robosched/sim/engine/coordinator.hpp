@@ -112,8 +112,9 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   /// before it (connect_from current: the arm refs of a first transition are anchored where
   /// that work leaves the TCP).
   void PreparePath(ProcessId p, const SwitchRequest& req);
-  /// The deposit of the held object for a switch to `q`: where it goes and the request part.
-  DeployTarget ChooseDeposit(ProcessId q) const;
+  /// The deposit of the held object for a switch to `q`: where it goes, after the scenario's
+  /// `deploy`; `onward` is where the switch moves after the deposit (nullopt: it stays there).
+  DeployTarget ChooseDeposit(ProcessId q, const std::optional<Pose>& onward) const;
   /// Applies the deposit of a plan: the object settles in its slot for its holder.
   void ApplyDeposit(const DeployTarget& target, const SwitchPlan& plan);
   /// Applies a regrasp of a plan: `obj` is in the gripper for `p`.
