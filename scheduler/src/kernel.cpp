@@ -20,49 +20,56 @@ void Demand(bool ok) {
 
 namespace {
 
-constexpr char kSep = '\x1f';
-
-std::string TypeKey(const std::string& type) {
-  std::string key;
-  key.reserve(2 + type.size());
-  key += 't';
-  key += kSep;
-  key += type;
-  return key;
+// Pool keys: a type, or a type with one feature value. Each string is written with its length
+// first, so that distinct (type, name, value) never make one key (a pool member then surely has
+// the key's type and value: see ConditionPool::exact).
+void AppendPart(std::string& key, const std::string& part) {
+  key += std::to_string(part.size());
+  key += ':';
+  key += part;
 }
 
-std::string FeatureKey(const std::string& type, const std::string& name, const FeatureValue& v) {
-  const std::string* text = std::get_if<std::string>(&v);
-  std::string key;
-  key.reserve(5 + type.size() + name.size() + (text ? text->size() : 17));
+// The keys are written into `key` (cleared first), so that a caller can reuse one buffer.
+void TypeKey(const std::string& type, std::string& key) {
+  key.clear();
+  key += 't';
+  AppendPart(key, type);
+}
+
+void FeatureKey(const std::string& type, const std::string& name, const FeatureValue& v,
+                std::string& key) {
+  key.clear();
   key += 'f';
-  key += kSep;
-  key += type;
-  key += kSep;
-  key += name;
-  key += kSep;
-  if (text == nullptr) {
+  AppendPart(key, type);
+  AppendPart(key, name);
+  if (const std::string* text = std::get_if<std::string>(&v)) {
+    key += 's';
+    key += *text;
+  } else {
     // Exact: the bits of the number (-0 as +0, since they compare equal).
     const double d = std::get<double>(v);
     const double x = d == 0.0 ? 0.0 : d;
     fmt::format_to(std::back_inserter(key), "d{:016x}", std::bit_cast<std::uint64_t>(x));
-  } else {
-    key += 's';
-    key += *text;
   }
-  return key;
 }
 
 }  // namespace
 
-Kernel::PoolKey Kernel::KeyOf(const Condition& c) {
-  // The narrowest index a condition can use: a required feature value, else its type.
-  std::string key = TypeKey(c.type);
-  for (const auto& f : c.features) {
-    if (f.op == FeatureRequirement::Op::kEquals) {
-      key = FeatureKey(c.type, f.name, f.value);
-      break;
-    }
+Kernel::PoolKey Kernel::KeyOf(const Condition& c, bool& exact) {
+  // The narrowest index a condition can use: a required feature value, else its type. Its
+  // members satisfy the whole feature part of the condition when that value is all it
+  // requires (and the value equals itself: not NaN).
+  std::string key;
+  exact = c.features.empty();
+  const auto eq = std::find_if(c.features.begin(), c.features.end(), [](const auto& f) {
+    return f.op == FeatureRequirement::Op::kEquals;
+  });
+  if (eq == c.features.end()) {
+    TypeKey(c.type, key);
+  } else {
+    FeatureKey(c.type, eq->name, eq->value, key);
+    const double* d = std::get_if<double>(&eq->value);
+    exact = c.features.size() == 1 && (d == nullptr || *d == *d);
   }
   return key_ids_.emplace(std::move(key), key_ids_.size()).first->second;
 }
@@ -78,6 +85,7 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
   // Most workloads create about one process per behavior (an abstract job is one behavior):
   // the per-process tables then grow without moving.
   processes_.reserve(nb);
+  key_ids_.reserve(nb + 2);  // a key or more per behavior (its own object), the arm's
   held_.reserve(nb);
   generation_.reserve(nb);
   changed_.reserve(nb);
@@ -98,7 +106,11 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
       outgoing_at_.push_back(outgoing_.size());
     }
     for (std::size_t t = 0; t < ts.size(); ++t) {
-      for (const Condition& c : ts[t].conditions) condition_keys_.push_back(KeyOf(c));
+      for (const Condition& c : ts[t].conditions) {
+        bool exact = false;
+        condition_keys_.push_back(KeyOf(c, exact));
+        condition_exact_.push_back(exact ? 1 : 0);
+      }
       condition_at_.push_back(condition_keys_.size());
       if (!start_transition_[b] && ts[t].from == beh.initial_state()) start_transition_[b] = t;
     }
@@ -109,7 +121,9 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
   pools_.resize(nk);
   key_watchers_.resize(nk);
   condition_pools_.reserve(condition_keys_.size());
-  for (PoolKey k : condition_keys_) condition_pools_.push_back(&pools_[k]);
+  for (std::size_t i = 0; i < condition_keys_.size(); ++i)
+    condition_pools_.push_back({&pools_[condition_keys_[i]], condition_exact_[i] != 0});
+  condition_exact_ = {};
   // Per key, the conditions that use it and the behaviors whose start conditions do: counted
   // first, then filled in (behavior, transition, condition) order.
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
@@ -158,8 +172,14 @@ void Kernel::IndexResource(ResourceIndex r) {
     pools_[it->second].push_back(r);
     keys_of_resource_.items.push_back(it->second);
   };
-  enter(TypeKey(res.type));
-  for (const auto& [name, value] : res.features) enter(FeatureKey(res.type, name, value));
+  // One buffer for the keys of every resource (an arrival then allocates no key).
+  thread_local std::string key;
+  TypeKey(res.type, key);
+  enter(key);
+  for (const auto& [name, value] : res.features) {
+    FeatureKey(res.type, name, value, key);
+    enter(key);
+  }
   keys_of_resource_.at.push_back(keys_of_resource_.items.size());
 }
 
@@ -341,7 +361,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
     const Behavior& beh = *behaviors_[b].behavior;
     const std::optional<std::size_t> st = start_transition_[b];
     const auto& start = st ? beh.transitions()[*st].conditions : kNoConditions;
-    const auto pools = st ? Pools(b, *st) : std::span<const CandidatePool* const>{};
+    const auto pools = st ? Pools(b, *st) : std::span<const ConditionPool>{};
     // Objects a process of this behavior failed on look taken to it (a process id no live
     // process has), so it is not started on them again.
     constexpr ProcessId kMask = std::numeric_limits<ProcessId>::max();

@@ -68,6 +68,15 @@ std::size_t MaxMatching(std::size_t n, const ResourceView& v, ProcessId self, Av
   return matched;
 }
 
+// The applied-behavior counts of Match: all an exact pool's member still has to satisfy.
+bool AppliedHolds(const Condition& c, const Resource& r) {
+  for (const auto& a : c.applied) {
+    const int n = r.AppliedCount(a.behavior);
+    if (n < a.at_least || (a.at_most && n > *a.at_most)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 namespace {
@@ -78,7 +87,7 @@ class Check {
  public:
   Check(std::span<const Condition> conditions, const std::map<std::string, ResourceIndex>& bindings,
         ProcessId self, const ResourceView& view, StatusWorkspace& ws,
-        std::span<const CandidatePool* const> pools)
+        std::span<const ConditionPool> pools)
       : conditions_(conditions), self_(self), view_(view), ws_(ws), n_(conditions.size()) {
     const std::size_t nr = view.resources.size();
     if (ws.candidates.size() < n_) ws.candidates.resize(n_);
@@ -93,22 +102,26 @@ class Check {
       auto& cand = ws.candidates[c];
       cand.clear();
       const Condition& cond = conditions[c];
+      const CandidatePool* pool = c < pools.size() ? pools[c].pool : nullptr;
+      const bool exact = pool != nullptr && pools[c].exact;
       auto bound = cond.ref.empty() || bindings.empty() ? bindings.end() : bindings.find(cond.ref);
       if (bound != bindings.end()) {
         ws.bound[c] = 1;
         const ResourceIndex r = bound->second;
-        if (r < nr && Match(cond, view.resources[r]) &&
-            Availability(view, r, self) != Avail::kNone) {
-          cand.push_back(r);
-        }
+        const bool matches = r < nr && (exact ? std::binary_search(pool->begin(), pool->end(), r) &&
+                                                    AppliedHolds(cond, view.resources[r])
+                                              : Match(cond, view.resources[r]));
+        if (matches && Availability(view, r, self) != Avail::kNone) cand.push_back(r);
         continue;
       }
-      const CandidatePool* pool = c < pools.size() ? pools[c] : nullptr;
       bool sorted = true;  // already in preference order (then index)
       Avail last = Avail::kHeld;
       auto consider = [&](ResourceIndex r) {
         const Avail a = Availability(view, r, self);
-        if (a == Avail::kNone || !Match(cond, view.resources[r])) return;
+        if (a == Avail::kNone) return;
+        if (exact ? !AppliedHolds(cond, view.resources[r]) : !Match(cond, view.resources[r])) {
+          return;
+        }
         sorted = sorted && a >= last;
         last = a;
         cand.push_back(r);
@@ -198,7 +211,7 @@ class Check {
 ConditionCheck CheckConditions(std::span<const Condition> conditions,
                                const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                                const ResourceView& view, StatusWorkspace& ws,
-                               std::span<const CandidatePool* const> pools) {
+                               std::span<const ConditionPool> pools) {
   Check check(conditions, bindings, self, view, ws, pools);
   ConditionCheck out;
   out.used_matching = !check.disjoint();
@@ -217,7 +230,7 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
 Verdict AssignConditions(std::span<const Condition> conditions,
                          const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                          const ResourceView& view, StatusWorkspace& ws,
-                         std::span<const CandidatePool* const> pools) {
+                         std::span<const ConditionPool> pools) {
   Check check(conditions, bindings, self, view, ws, pools);
   if (check.Evaluate(Avail::kFree, ws.assign)) return Verdict::kCanRun;
   return check.Evaluate(Avail::kWithdrawable, ws.assign) ? Verdict::kReady : Verdict::kNeither;
@@ -226,7 +239,7 @@ Verdict AssignConditions(std::span<const Condition> conditions,
 bool ConditionsHold(std::span<const Condition> conditions,
                     const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,
-                    std::span<const CandidatePool* const> pools, bool counting_withdrawable) {
+                    std::span<const ConditionPool> pools, bool counting_withdrawable) {
   Check check(conditions, bindings, self, view, ws, pools);
   // Equation (1) implies (2): one evaluation decides either.
   return check.Evaluate(counting_withdrawable ? Avail::kWithdrawable : Avail::kFree, ws.assign);

@@ -136,7 +136,8 @@ class Kernel {
   /// Index of a candidate pool: a resource type, or a type with one required feature value.
   using PoolKey = std::size_t;
   ResourceView View() const { return {resources_, owners_}; }
-  PoolKey KeyOf(const Condition& c);
+  /// The pool key of `c`; `exact` tells whether its pool is exact for it (ConditionPool).
+  PoolKey KeyOf(const Condition& c, bool& exact);
   void IndexResource(ResourceIndex r);
   void Acquire(ResourceIndex r, ProcessId id);
   /// Marks `r` free and reports the change; the caller keeps the held lists.
@@ -209,9 +210,10 @@ class Kernel {
   /// Per transition row, its conditions' entries in condition_pools_ and condition_keys_
   /// (parallel to its conditions): from condition_at_[row] up to condition_at_[row + 1].
   std::vector<std::size_t> condition_at_;
-  std::vector<const CandidatePool*> condition_pools_;  ///< The pool of each condition.
-  std::vector<PoolKey> condition_keys_;                ///< The pool key of each condition.
-  std::span<const CandidatePool* const> Pools(std::size_t behavior, std::size_t transition) const {
+  std::vector<ConditionPool> condition_pools_;  ///< The pool of each condition.
+  std::vector<PoolKey> condition_keys_;         ///< The pool key of each condition.
+  std::vector<char> condition_exact_;           ///< Construction's scratch: exact per condition.
+  std::span<const ConditionPool> Pools(std::size_t behavior, std::size_t transition) const {
     const std::size_t t = transition_base_[behavior] + transition;
     return {condition_pools_.data() + condition_at_[t], condition_at_[t + 1] - condition_at_[t]};
   }

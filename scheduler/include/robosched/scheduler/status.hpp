@@ -63,16 +63,26 @@ struct StatusWorkspace {
 /// matches (each candidate is still checked with Match).
 using CandidatePool = std::vector<ResourceIndex>;
 
+/// One condition's candidate pool as an index keeps it. With `exact` set, every member has the
+/// condition's type and satisfies its feature requirements (the pool is keyed by its one
+/// equality requirement, or by its type when it has none), and a resource of that type left
+/// out of the pool cannot match the condition: membership stands for the type and feature part
+/// of Match, and only the applied-behavior counts are checked.
+struct ConditionPool {
+  const CandidatePool* pool = nullptr;  ///< nullptr: scan every resource.
+  bool exact = false;
+};
+
 /// Checks `conditions` for process `self` (which holds the resources whose owner is `self`).
 /// `bindings` restrict conditions with a bound ref to that resource. With `spawning` set, the
 /// check is for creating a process: non-preemptive resources must be free.
 ///
 /// `pools`, when given, has one entry per condition: the candidate pool of that condition
-/// (nullptr: scan every resource). Without pools every resource is scanned.
+/// (a null pool: scan every resource). Without pools every resource is scanned.
 ConditionCheck CheckConditions(std::span<const Condition> conditions,
                                const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                                const ResourceView& view, StatusWorkspace& ws,
-                               std::span<const CandidatePool* const> pools = {});
+                               std::span<const ConditionPool> pools = {});
 
 /// The verdict of CheckConditions alone, without the assignment: Equation (2) (ready) with
 /// `counting_withdrawable`, else Equation (1) (can run). Allocates nothing once the workspace
@@ -84,11 +94,11 @@ enum class Verdict { kNeither, kReady, kCanRun };
 Verdict AssignConditions(std::span<const Condition> conditions,
                          const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                          const ResourceView& view, StatusWorkspace& ws,
-                         std::span<const CandidatePool* const> pools);
+                         std::span<const ConditionPool> pools);
 
 bool ConditionsHold(std::span<const Condition> conditions,
                     const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,
-                    std::span<const CandidatePool* const> pools, bool counting_withdrawable);
+                    std::span<const ConditionPool> pools, bool counting_withdrawable);
 
 }  // namespace robosched
