@@ -73,6 +73,149 @@ std::vector<FaultSpec> RandomFaults(std::uint64_t seed, int count, std::int64_t 
   return out;
 }
 
+// ---- the fake robot's own timing --------------------------------------------------------------
+
+std::vector<CommandPiece> CommandPieces(const RobotCommand& c) {
+  using T = CommandPiece::Type;
+  std::vector<CommandPiece> out;
+  if (c.samples.empty()) return out;
+  const bool task = c.label.rfind("switch ", 0) != 0 && c.label.rfind("connect ", 0) != 0;
+  const MotionKind last =
+      c.label.rfind("switch ", 0) == 0 ? MotionKind::kRestore : MotionKind::kConnect;
+  std::int64_t at = c.samples.front().t_ns;
+  std::size_t g = 0;
+  for (std::size_t k = 0; k < c.samples.size(); ++k) {
+    for (; g < c.gripper.size() && c.gripper[g].after_sample <= k; ++g) {
+      CommandPiece p;
+      p.type = c.gripper[g].close ? T::kClose : T::kOpen;
+      p.kind = task                 ? MotionKind::kTask
+               : c.gripper[g].close ? MotionKind::kRegrasp
+                                    : MotionKind::kDeploy;
+      p.begin_ns = at;
+      p.end_ns = std::max(at, c.gripper[g].t_ns);
+      p.sample = g;
+      at = p.end_ns;
+      out.push_back(p);
+    }
+    if (k + 1 == c.samples.size()) break;
+    CommandPiece p;
+    p.kind = MotionKind::kTask;
+    if (!task) {
+      p.kind = g == c.gripper.size() ? last
+               : c.gripper[g].close  ? MotionKind::kRegrasp
+                                     : MotionKind::kDeploy;
+    }
+    p.distance_m = TranslationDistance(c.samples[k].pose, c.samples[k + 1].pose);
+    p.angle_rad = RotationDistance(c.samples[k].pose, c.samples[k + 1].pose);
+    p.begin_ns = at;
+    p.end_ns = std::max(at, c.samples[k + 1].t_ns);
+    p.sample = k;
+    at = p.end_ns;
+    out.push_back(p);
+  }
+  CommandPiece hold;
+  hold.type = T::kHold;
+  hold.begin_ns = at;
+  hold.end_ns = std::max(at, c.duration_ns);
+  out.push_back(hold);
+  return out;
+}
+
+namespace {
+/// Rest-to-rest time over `d` at speed `v` and acceleration `a` (0: unlimited), and its
+/// derivative by `v`.
+double Trapezoid(double d, double v, double a, double* dv) {
+  if (dv) *dv = 0.0;
+  if (d <= 0.0 || v <= 0.0) return 0.0;
+  if (a > 0.0 && d < v * v / a) return 2.0 * std::sqrt(d / a);
+  if (dv) *dv = -d / (v * v) + (a > 0.0 ? 1.0 / a : 0.0);
+  return d / v + (a > 0.0 ? v / a : 0.0);
+}
+}  // namespace
+
+double MoveSeconds(double distance_m, double angle_rad, double floor_s, const KindTiming& t,
+                   double* d_linear, double* d_angular) {
+  double dl = 0.0, da = 0.0;
+  const double lin = Trapezoid(distance_m, t.linear_speed_m_per_s, t.linear_accel_m_per_s2, &dl);
+  const double ang =
+      Trapezoid(angle_rad, t.angular_speed_rad_per_s, t.angular_accel_rad_per_s2, &da);
+  double out = floor_s;
+  if (d_linear) *d_linear = 0.0;
+  if (d_angular) *d_angular = 0.0;
+  if (lin > out && lin >= ang) {
+    out = lin;
+    if (d_linear) *d_linear = dl;
+  } else if (ang > out) {
+    out = ang;
+    if (d_angular) *d_angular = da;
+  }
+  return out;
+}
+
+void ApplyTimeSetting(FakeTimeModel& model, const std::string& setting) {
+  const auto bad = [&](const std::string& why) {
+    return std::invalid_argument(
+        "bad time setting '" + setting + "': " + why +
+        " (expected KIND.KEY=VALUE, KIND one of task, connect, deploy, regrasp, restore, all; "
+        "KEY one of linear_speed_m_per_s, angular_speed_rad_per_s, linear_accel_m_per_s2, "
+        "angular_accel_rad_per_s2, grasp_s, release_s; VALUE a finite number >= 0)");
+  };
+  const auto dot = setting.find('.');
+  const auto eq = setting.find('=');
+  if (dot == std::string::npos || eq == std::string::npos || eq < dot) throw bad("malformed");
+  const std::string kind = setting.substr(0, dot);
+  const std::string key = setting.substr(dot + 1, eq - dot - 1);
+  const std::string text = setting.substr(eq + 1);
+  std::vector<MotionKind> kinds;
+  if (kind == "all") {
+    kinds = {MotionKind::kTask, MotionKind::kConnect, MotionKind::kDeploy, MotionKind::kRegrasp,
+             MotionKind::kRestore};
+  } else {
+    for (MotionKind k : {MotionKind::kTask, MotionKind::kConnect, MotionKind::kDeploy,
+                         MotionKind::kRegrasp, MotionKind::kRestore}) {
+      if (kind == MotionKindName(k)) kinds.push_back(k);
+    }
+    if (kinds.empty()) throw bad("unknown kind '" + kind + "'");
+  }
+  double KindTiming::*field = nullptr;
+  if (key == "linear_speed_m_per_s") field = &KindTiming::linear_speed_m_per_s;
+  if (key == "angular_speed_rad_per_s") field = &KindTiming::angular_speed_rad_per_s;
+  if (key == "linear_accel_m_per_s2") field = &KindTiming::linear_accel_m_per_s2;
+  if (key == "angular_accel_rad_per_s2") field = &KindTiming::angular_accel_rad_per_s2;
+  if (key == "grasp_s") field = &KindTiming::grasp_s;
+  if (key == "release_s") field = &KindTiming::release_s;
+  if (!field) throw bad("unknown key '" + key + "'");
+  double v = 0.0;
+  std::size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v) || v < 0.0 || v > 1e6)
+    throw bad("VALUE '" + text + "' is not a finite number in [0, 1e6]");
+  for (MotionKind k : kinds) model.of(k).*field = v;
+  model.enabled = true;
+}
+
+double PieceSeconds(const CommandPiece& piece, const FakeTimeModel& model) {
+  const double commanded = static_cast<double>(piece.commanded_ns()) * 1e-9;
+  if (!model.enabled) return commanded;
+  const KindTiming& t = model.of(piece.kind);
+  switch (piece.type) {
+    case CommandPiece::Type::kClose:
+      return t.grasp_s;
+    case CommandPiece::Type::kOpen:
+      return t.release_s;
+    case CommandPiece::Type::kHold:
+      return commanded;
+    case CommandPiece::Type::kMove:
+      break;
+  }
+  return MoveSeconds(piece.distance_m, piece.angle_rad,
+                     piece.kind == MotionKind::kTask ? commanded : 0.0, t);
+}
+
 namespace {
 
 using asio::ip::tcp;
@@ -97,7 +240,13 @@ struct Session {
 
 struct Active {
   RobotCommand cmd;
+  /// How far the robot got, on its own time line (the command's own with no time model).
   std::int64_t progress_ns = 0;
+  // The robot's time line: when each gripper step ends and each sample is reached, the whole
+  // command's length, and (with a time model) the breakpoints mapping it to the command's.
+  std::vector<std::int64_t> step_end, sample_at;
+  std::int64_t total_ns = 0;
+  std::vector<std::int64_t> cmd_at, robot_at;
   std::size_t gripper_done = 0;
   std::size_t sample = 0;  ///< Last sample reached (reported).
   bool moving = false;
@@ -110,11 +259,14 @@ struct Active {
 }  // namespace
 
 struct FakeRobot::Impl {
-  explicit Impl(FakeRobotOptions o) : options(std::move(o)), timer(io), acceptor(io) {
+  explicit Impl(FakeRobotOptions o)
+      : options(std::move(o)), timer(io), acceptor(io), noise(options.time_model.seed) {
     std::stable_sort(options.faults.begin(), options.faults.end(),
                      [](const FaultSpec& a, const FaultSpec& b) { return a.at_ns < b.at_ns; });
     if (!(options.time_scale > 0.0) || !std::isfinite(options.time_scale))
       throw std::invalid_argument("time_scale must be a finite number > 0");
+    if (!(options.time_model.noise >= 0.0) || !std::isfinite(options.time_model.noise))
+      throw std::invalid_argument("time model noise must be a finite number >= 0");
   }
 
   FakeRobotOptions options;
@@ -140,6 +292,7 @@ struct FakeRobot::Impl {
   bool estopped = false;
   bool silent = false;  ///< Timeout fault: neither answer nor move until a new connection.
   std::ofstream log;
+  Random noise{1};  ///< The time model's noise.
 
   // ---- log --------------------------------------------------------------------------------
   void Log(json j) {
@@ -191,11 +344,51 @@ struct FakeRobot::Impl {
     });
   }
 
+  /// Where robot time `r` of the active command is on the command's time line.
+  std::int64_t ToCommand(std::int64_t r) const {
+    const auto& ra = active->robot_at;
+    if (ra.empty()) return r;
+    const auto it = std::upper_bound(ra.begin(), ra.end(), r);
+    if (it == ra.begin()) return active->cmd_at.front();
+    const std::size_t i = static_cast<std::size_t>(it - ra.begin()) - 1;
+    if (i + 1 >= ra.size()) return active->cmd_at.back();
+    const double f = static_cast<double>(r - ra[i]) / static_cast<double>(ra[i + 1] - ra[i]);
+    return active->cmd_at[i] +
+           std::llround(f * static_cast<double>(active->cmd_at[i + 1] - active->cmd_at[i]));
+  }
+
+  /// The active command's time line on this robot: as commanded, or the time model's.
+  void PlanTimeLine() {
+    Active& a = *active;
+    const RobotCommand& c = a.cmd;
+    a.step_end.clear();
+    a.sample_at.clear();
+    for (const auto& g : c.gripper) a.step_end.push_back(g.t_ns);
+    for (const auto& smp : c.samples) a.sample_at.push_back(smp.t_ns);
+    a.total_ns = c.duration_ns;
+    const FakeTimeModel& m = options.time_model;
+    if (!m.enabled) return;
+    std::int64_t robot = c.samples.front().t_ns;
+    a.cmd_at = {robot};
+    a.robot_at = {robot};
+    for (const CommandPiece& piece : CommandPieces(c)) {
+      double secs = PieceSeconds(piece, m);
+      if (secs > 0.0 && m.noise > 0.0) secs *= std::max(0.0, 1.0 + m.noise * noise.Normal());
+      robot += std::llround(secs * 1e9);
+      a.cmd_at.push_back(piece.end_ns);
+      a.robot_at.push_back(robot);
+      if (piece.type == CommandPiece::Type::kClose || piece.type == CommandPiece::Type::kOpen)
+        a.step_end[piece.sample] = robot;
+      if (piece.type == CommandPiece::Type::kMove) a.sample_at[piece.sample + 1] = robot;
+    }
+    a.total_ns = robot;
+  }
+
   RobotEvent CommandEvent(RobotEvent::Kind kind) const {
     RobotEvent e;
     e.kind = kind;
     e.command = active->cmd.id;
-    e.progress_ns = active->progress_ns;
+    e.progress_ns = std::min(active->cmd.duration_ns, ToCommand(active->progress_ns));
     e.sample = active->sample;
     e.gripper_done = active->gripper_done;
     return e;
@@ -215,9 +408,9 @@ struct FakeRobot::Impl {
   }
   /// The next point where something happens: a fault, a gripper step's end, the end.
   std::int64_t HardLimit() const {
-    std::int64_t limit = active->cmd.duration_ns;
+    std::int64_t limit = active->total_ns;
     if (active->gripper_done < active->cmd.gripper.size())
-      limit = std::min(limit, active->cmd.gripper[active->gripper_done].t_ns);
+      limit = std::min(limit, active->step_end[active->gripper_done]);
     if (next_fault < options.faults.size()) {
       const std::int64_t at =
           active->progress_ns +
@@ -230,9 +423,9 @@ struct FakeRobot::Impl {
   void AdvanceTo(std::int64_t p) {
     robot_time_ns += p - active->progress_ns;
     active->progress_ns = p;
-    const auto& s = active->cmd.samples;
+    const auto& s = active->sample_at;
     std::size_t k = active->sample;
-    while (k + 1 < s.size() && s[k + 1].t_ns <= p) ++k;
+    while (k + 1 < s.size() && s[k + 1] <= p) ++k;
     if (k != active->sample) {
       active->sample = k;
       Send(Encode(CommandEvent(RobotEvent::Kind::kProgress)));
@@ -247,8 +440,8 @@ struct FakeRobot::Impl {
       Log({{"event", "motion"},
            {"command", active->cmd.id},
            {"label", active->cmd.label},
-           {"from_ns", active->piece_from},
-           {"to_ns", active->progress_ns}});
+           {"from_ns", ToCommand(active->piece_from)},
+           {"to_ns", ToCommand(active->progress_ns)}});
     }
   }
   void StartMoving() {
@@ -263,7 +456,7 @@ struct FakeRobot::Impl {
          {"kind", ToString(f.kind)},
          {"robot_time_ns", robot_time_ns},
          {"command", active->cmd.id},
-         {"progress_ns", active->progress_ns}});
+         {"progress_ns", ToCommand(active->progress_ns)}});
     const std::string when = " injected at robot time " + std::to_string(robot_time_ns) + " ns";
     switch (f.kind) {
       case FaultKind::kGrasp:
@@ -312,7 +505,7 @@ struct FakeRobot::Impl {
         continue;
       }
       if (active->gripper_done < active->cmd.gripper.size() &&
-          active->cmd.gripper[active->gripper_done].t_ns <= p) {
+          active->step_end[active->gripper_done] <= p) {
         const GripperStep& g = active->cmd.gripper[active->gripper_done];
         const bool fail = g.close && grasp_armed;
         Log({{"event", "gripper"},
@@ -342,9 +535,9 @@ struct FakeRobot::Impl {
       active.reset();
     }
     if (active && active->moving) {
-      const auto& s = active->cmd.samples;
+      const auto& s = active->sample_at;
       std::int64_t target = HardLimit();
-      if (active->sample + 1 < s.size()) target = std::min(target, s[active->sample + 1].t_ns);
+      if (active->sample + 1 < s.size()) target = std::min(target, s[active->sample + 1]);
       timer.expires_at(WallAt(target));
       timer.async_wait([this](const asio::error_code& ec) {
         if (ec) return;
@@ -362,7 +555,7 @@ struct FakeRobot::Impl {
     h.last_done = last_done;
     if (active) {
       h.active = active->cmd.id;
-      h.active_progress_ns = active->progress_ns;
+      h.active_progress_ns = std::min(active->cmd.duration_ns, ToCommand(active->progress_ns));
       h.active_gripper_done = active->gripper_done;
       h.moving = active->moving;
     }
@@ -408,6 +601,7 @@ struct FakeRobot::Impl {
     // another id the stopped command is abandoned. Either way it plays as given.
     active.emplace();
     active->cmd = c;
+    PlanTimeLine();
     StartMoving();
     Send(Encode(CommandEvent(RobotEvent::Kind::kStarted)));
     Tick();

@@ -36,6 +36,9 @@ struct FakeRobotArgs {
   std::string log;
   int max_connections = 0;
   std::string name = "fake-robot";
+  std::vector<std::string> times;
+  double time_noise = 0.0;
+  std::uint64_t time_seed = 1;
 };
 
 void RunFakeRobot(const FakeRobotArgs& args) {
@@ -78,6 +81,11 @@ void RunFakeRobot(const FakeRobotArgs& args) {
   o.log_path = args.log;
   o.max_connections = args.max_connections;
   o.robot_name = args.name;
+  for (const auto& t : args.times) drivers::ApplyTimeSetting(o.time_model, t);
+  o.time_model.noise = args.time_noise;
+  o.time_model.seed = args.time_seed;
+  if (args.time_noise > 0.0 && !o.time_model.enabled)
+    throw std::invalid_argument("--time-noise needs a time model (--time KIND.KEY=VALUE)");
 
   // SIGINT/SIGTERM are taken synchronously here (the server thread inherits the mask).
   sigset_t signals;
@@ -135,6 +143,19 @@ void RegisterFakeRobotCommand(CLI::App& app) {
                   "Exit after serving this many connections (0: run until SIGINT/SIGTERM)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--time", args->times,
+                  "KIND.KEY=VALUE (repeatable): the robot's own timing (docs/executor.md, \"The "
+                  "fake robot's time model\"). KIND task, connect, deploy, regrasp, restore or "
+                  "all; KEY linear_speed_m_per_s, angular_speed_rad_per_s, linear_accel_m_per_s2, "
+                  "angular_accel_rad_per_s2, grasp_s, release_s. Unset keys: 0.1 m/s, 1 rad/s, "
+                  "unlimited acceleration, 0 s. Without --time every command takes exactly its "
+                  "commanded time");
+  cmd->add_option("--time-noise", args->time_noise,
+                  "Relative noise of the time model: each piece's duration times "
+                  "max(0, 1 + X z), z standard normal")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--time-seed", args->time_seed, "Seed of --time-noise (std::mt19937_64)")
+      ->capture_default_str();
   cmd->add_option("--name", args->name, "Robot name reported in hello")->capture_default_str();
 }
 
