@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <fstream>
 #include <locale>
 #include <optional>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "plot_script.hpp"
 #include "robosched/common/csv_writer.hpp"
 #include "robosched/common/json_writer.hpp"
+#include "robosched/sim/journal.hpp"
 #include "robosched/sim/validation.hpp"
 #include "robosched/sim/workcell_robot.hpp"
 
@@ -236,6 +238,19 @@ Schedule LoadSchedule(const ScheduleArgs& args) {
                                                  HomeJoints(sc, *s.robot));
   }
   return s;
+}
+
+std::string RunFingerprint(const ScheduleArgs& args, const Schedule& schedule) {
+  const auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  const Scenario& sc = schedule.scenario;
+  return Fingerprint(fmt::format("{}\nscheduler={} quantum={} motion={} robot={}",
+                                 bytes(args.scenario), sc.scheduler, sc.quantum_s, args.motion,
+                                 bytes(schedule.urdf)));
 }
 
 std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const std::string& what) {

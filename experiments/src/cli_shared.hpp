@@ -80,6 +80,9 @@ struct Schedule {
   std::vector<WorkcellBox> obstacles;
 };
 Schedule LoadSchedule(const ScheduleArgs& args);
+/// The run fingerprint of an execute journal's header (robosched/sim/journal.hpp): the
+/// scenario file's bytes, the scheduler, quantum and motion model, and the robot's URDF bytes.
+std::string RunFingerprint(const ScheduleArgs& args, const Schedule& schedule);
 
 // ---- output level ----------------------------------------------------------------------------
 // stdout carries what a command was asked for (tables, CSV, JSON) and is the same at every

@@ -22,6 +22,8 @@ void RegisterSweepCommands(CLI::App& app);
 void RegisterFakeRobotCommand(CLI::App& app);
 /// execute: run a validated schedule on a robot through a driver.
 void RegisterExecuteCommands(CLI::App& app);
+/// calibrate-journal: fit the robot's timing from executor journals.
+void RegisterCalibrateJournalCommand(CLI::App& app);
 /// plot gantt, plot sweep: PNGs from a run's trace or a sweep's results.
 void RegisterPlotCommands(CLI::App& app);
 

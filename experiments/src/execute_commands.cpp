@@ -26,13 +26,6 @@
 namespace robosched::cli {
 namespace {
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::chrono::milliseconds Millis(double seconds) {
   return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(seconds * 1000.0)));
 }
@@ -159,9 +152,7 @@ std::unique_ptr<JournalWriter> OpenJournal(const ExecuteArgs& a, const Schedule&
   const std::string& scenario = a.schedule.scenario;
   const std::string& motion = a.schedule.motion;
   JournalHeader header;
-  header.run =
-      Fingerprint(fmt::format("{}\nscheduler={} quantum={} motion={} robot={}", ReadBytes(scenario),
-                              sc.scheduler, sc.quantum_s, motion, ReadBytes(schedule.urdf)));
+  header.run = RunFingerprint(a.schedule, schedule);
   header.description = fmt::format("{} scheduler={} quantum={} s motion={} driver={}", scenario,
                                    sc.scheduler, sc.quantum_s, motion, a.driver);
   const bool resume = std::filesystem::exists(a.journal);

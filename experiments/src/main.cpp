@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   RegisterSweepCommands(app);
   RegisterFakeRobotCommand(app);
   RegisterExecuteCommands(app);
+  RegisterCalibrateJournalCommand(app);
   RegisterPlotCommands(app);
   AddVerbosityFlags(app);  // last: every command registered above gets -q and -v
   return RunCommandLine(app, argc, argv);
