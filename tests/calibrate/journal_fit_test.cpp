@@ -16,7 +16,9 @@
 #include <map>
 #include <thread>
 
+#include "drivers/driver_test_support.hpp"
 #include "robosched/drivers/fake_robot.hpp"
+#include "robosched/drivers/open_driver.hpp"
 #include "robosched/scheduler/policy.hpp"
 #include "robosched/sim/journal.hpp"
 #include "robosched/sim/simulator.hpp"
@@ -331,6 +333,43 @@ TEST(FakeRobotTimeModel, SplitsASwitchIntoKindsAndTimesThem) {
   EXPECT_DOUBLE_EQ(drivers::MoveSeconds(0.1, 0.0, 0.0, t), 0.1 / 0.1 + 0.1 / 0.5);
   EXPECT_DOUBLE_EQ(drivers::MoveSeconds(0.01, 0.0, 0.0, t), 2.0 * std::sqrt(0.01 / 0.5));
   EXPECT_DOUBLE_EQ(drivers::MoveSeconds(0.01, 0.0, 3.0, t), 3.0);
+}
+
+// On the wire: a task command 10x slower than commanded (its moves at 0.01 m/s) takes the
+// robot's own time, and a stop halfway reports where the arm is on the command's time line.
+TEST(FakeRobotTimeModel, PlaysAtItsOwnSpeedAndReportsOnTheCommandsTimeLine) {
+  using drivers::testing::Follow;
+  using drivers::testing::PollUntil;
+  using drivers::testing::Stop;
+  drivers::FakeRobotOptions fo;
+  fo.time_scale = 10.0;
+  drivers::ApplyTimeSetting(fo.time_model, "task.linear_speed_m_per_s=0.01");
+  drivers::FakeRobot robot(fo);
+  robot.Start();
+  auto d = drivers::OpenDriver(robot.spec());
+  d->Connect(std::chrono::milliseconds(2000));
+  // Three samples 0.1 s apart, ~0.0104 m apart: 1.04 s each at 0.01 m/s, 209 ms of wall time.
+  RobotCommand c = Follow(1, 0.2, 3);
+  c.label = "task p transition 0";
+  const double step = TranslationDistance(c.samples[0].pose, c.samples[1].pose) / 0.01;
+  d->Send(c);
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(step * 100)));
+  d->Send(Stop(1));
+  const auto stopped = PollUntil(*d, RobotEvent::Kind::kStopped);
+  ASSERT_TRUE(stopped.has_value());
+  // Halfway through its own time: about halfway through the command's 0.2 s.
+  EXPECT_GT(stopped->progress_ns, 60'000'000);
+  EXPECT_LT(stopped->progress_ns, 160'000'000);
+  RobotCommand c2 = Follow(2, 0.2, 3);
+  c2.label = "task p transition 1";
+  const auto t0 = std::chrono::steady_clock::now();
+  d->Send(c2);
+  const auto done = PollUntil(*d, RobotEvent::Kind::kDone);
+  ASSERT_TRUE(done.has_value());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(wall, 2.0 * step / fo.time_scale) << "commanded: 0.02 s of wall time";
+  EXPECT_EQ(done->progress_ns, c2.duration_ns);
+  d->Close();
 }
 
 }  // namespace

@@ -216,12 +216,14 @@ Solution Fit(const std::vector<Observation>& obs, const Layout& l, const std::ve
     const int slot = Layout::SlotOf(id, l.per_kind);
     return upper ? kUpper[slot] : kLower[slot];
   };
-  // A problem over `x` (fitted ids as parameter blocks); constant ids stay in `x` too.
-  const auto build = [&](std::vector<double>& x, ceres::Problem& problem) {
+  // A problem over `x`, the ids in `vary` as parameter blocks (bounded); the others stay
+  // in `x` as constants.
+  const auto build = [&](std::vector<double>& x, const std::vector<bool>& vary,
+                         ceres::Problem& problem) {
     for (const Observation& o : obs) {
       std::vector<int> ids;
       for (int id : Uses(o, l)) {
-        if (fitted[id]) ids.push_back(id);
+        if (vary[id]) ids.push_back(id);
       }
       if (ids.empty()) continue;
       std::vector<double*> blocks;
@@ -246,7 +248,7 @@ Solution Fit(const std::vector<Observation>& obs, const Layout& l, const std::ve
         x[id] = std::clamp(0.1 * f, bound(id, false), bound(id, true));  // a zero time
     }
     ceres::Problem problem;
-    build(x, problem);
+    build(x, fitted, problem);
     if (problem.NumResidualBlocks() == 0) {
       best.x = x;
       best.cost = 0.0;
@@ -292,23 +294,11 @@ Solution Fit(const std::vector<Observation>& obs, const Layout& l, const std::ve
   if (p == 0 || dof <= 0) return best;
   // Uncertainties: ceres::Covariance is (J'J)^-1 for unit residual variance; scaled by the
   // variance of the weighted residuals, SSR / (n - p).
+  // Only identified parameters vary; the others are held where they are.
   std::vector<double> x = best.x;
   ceres::Problem problem;
-  std::vector<bool> both(n);
-  for (int id = 0; id < n; ++id) both[id] = best.identified[id];
-  {
-    // Only identified parameters vary; the others are held where they are.
-    for (const Observation& o : obs) {
-      std::vector<int> ids;
-      for (int id : Uses(o, l)) {
-        if (both[id]) ids.push_back(id);
-      }
-      if (ids.empty()) continue;
-      std::vector<double*> blocks;
-      for (int id : ids) blocks.push_back(&x[id]);
-      problem.AddResidualBlock(new CommandCost(o, l, ids, x), nullptr, blocks);
-    }
-  }
+  const std::vector<bool>& both = best.identified;
+  build(x, both, problem);
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.num_threads = 1;
