@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 #include <string_view>
@@ -254,15 +255,143 @@ const char* ToString(PreemptAt v) {
 
 const char* ToString(RrNewProcess v) { return v == RrNewProcess::kHead ? "head" : "tail"; }
 
+namespace {
+
+// ---- extends: a scenario file written as changes to another ----------------------------------
+
+/// Files an `extends:` chain may hold (the file itself and the ones it extends, transitively).
+constexpr std::size_t kMaxExtendsDepth = 16;
+
+/// One file of a scenario document: where its lines are in the merged document (each file's lines
+/// are shifted past the ones before it, so that a node's line tells its file) and the folder its
+/// relative paths resolve from.
+struct SourceFile {
+  std::string path, dir;
+  int first_line = 0;  ///< Lines first_line + 1 .. first_line + lines are this file's.
+  int lines = 0;
+};
+
+/// The files of a document, the extending one first.
+class SourceFiles {
+ public:
+  void Add(SourceFile f) { files_.push_back(std::move(f)); }
+  bool empty() const { return files_.empty(); }
+  /// The file whose lines hold `line` (the first file for a line outside every file).
+  const SourceFile& At(int line) const {
+    for (const SourceFile& f : files_)
+      if (line > f.first_line && line <= f.first_line + f.lines) return f;
+    return files_.front();
+  }
+  /// The folder a path written at `node` resolves from.
+  const std::string& DirOf(const YAML::Node& node) const { return At(yaml::Line(node)).dir; }
+  /// `e` thrown while reading the merged document of `src`, naming the file and line it is in.
+  InputError Locate(const InputError& e, const std::string& src) const {
+    if (e.file() != src || files_.size() < 2) return e;
+    const SourceFile& f = At(e.line());
+    if (f.first_line == 0) return e;
+    // The message is "FILE:LINE: field 'F': WHAT": keep WHAT.
+    const std::string prefix = InputError(e.file(), e.line(), e.field(), "").what();
+    const std::string what = std::string(e.what()).substr(prefix.size());
+    return InputError(f.path, e.line() - f.first_line, e.field(), what);
+  }
+
+ private:
+  std::vector<SourceFile> files_;
+};
+
+int LineCount(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) + 1;
+}
+
+/// Merges `over` into `base` key by key: maps merge recursively, anything else in `over`
+/// (scalars, lists, null) replaces what `base` has. The nodes keep their marks (lines).
+void MergeOver(YAML::Node base, const YAML::Node& over) {
+  for (const auto& kv : over) {
+    const std::string key = kv.first.Scalar();
+    const YAML::Node& lookup = base;  // const: looking a key up does not add it
+    YAML::Node mine = lookup[key];
+    if (!mine.IsDefined()) {
+      base.force_insert(kv.first, kv.second);
+    } else if (mine.IsMap() && kv.second.IsMap()) {
+      MergeOver(mine, kv.second);
+    } else {
+      mine = kv.second;
+    }
+  }
+}
+
+/// The document of file `src` (text `text`, folder `dir`) with the files it extends merged under
+/// it. Its lines start after `first_line` lines; `chain` holds the files being extended (their
+/// canonical paths), for cycles and depth.
+YAML::Node LoadExtending(const std::string& text, const std::string& src, const std::string& dir,
+                         int first_line, std::vector<std::string>& chain, SourceFiles& files) {
+  // Read as it is first, so that its own errors name its own lines.
+  const YAML::Node plain = yaml::LoadText(text, src);
+  const int lines = LineCount(text);
+  files.Add({src, dir, first_line, lines});
+  YAML::Node root =
+      first_line == 0 ? plain : yaml::LoadText(std::string(first_line, '\n') + text, src);
+  const YAML::Node ext = plain.IsMap() ? plain["extends"] : YAML::Node();
+  if (!ext) return root;
+  const std::string name = yaml::String(src, ext, "extends");
+  const std::filesystem::path path = std::filesystem::path(dir) / name;
+  if (!std::filesystem::is_regular_file(path))
+    yaml::Fail(src, ext, "extends",
+               fmt::format("scenario file {} not found", input::Quote(path.string())));
+  const std::string canonical = std::filesystem::weakly_canonical(path).string();
+  if (std::find(chain.begin(), chain.end(), canonical) != chain.end())
+    yaml::Fail(src, ext, "extends",
+               fmt::format("{} extends itself (a cycle of extends:)", input::Quote(path.string())));
+  if (chain.size() >= kMaxExtendsDepth)
+    yaml::Fail(src, ext, "extends",
+               fmt::format("more than {} files in a chain of extends:", kMaxExtendsDepth));
+  chain.push_back(canonical);
+  const std::string base_src = path.lexically_normal().string();
+  YAML::Node base = LoadExtending(input::ReadTextFile(base_src, input::kYamlLimits), base_src,
+                                  path.parent_path().lexically_normal().string(),
+                                  first_line + lines, chain, files);
+  if (!base.IsMap()) throw InputError(base_src, 1, "", "expected a map (a scenario to extend)");
+  root.remove("extends");
+  MergeOver(base, root);
+  return base;
+}
+
+Scenario ParseDocument(const yaml::ListDocument& doc, const std::string& src,
+                       const SourceFiles& files);
+
+}  // namespace
+
 Scenario ParseScenario(const std::string& text, const std::string& src,
                        const std::string& base_dir) {
   // The jobs list is read without a node per value (100,000 jobs in a fraction of a second).
-  const yaml::ListDocument doc = yaml::LoadTextWithList(text, src, "jobs");
+  yaml::ListDocument doc = yaml::LoadTextWithList(text, src, "jobs");
+  SourceFiles files;
+  if (doc.root.IsMap() && doc.root["extends"]) {
+    // A file written as changes to another: the merged document, jobs read from its nodes.
+    std::vector<std::string> chain = {
+        std::filesystem::weakly_canonical(std::filesystem::path(src)).string()};
+    doc.root = LoadExtending(text, src, base_dir, 0, chain, files);
+    doc.list.reset();
+    if (doc.root["jobs"]) doc.list = yaml::ReadFlatList(doc.root["jobs"]);
+    try {
+      return ParseDocument(doc, src, files);
+    } catch (const InputError& e) {
+      throw files.Locate(e, src);
+    }
+  }
+  files.Add({src, base_dir, 0, LineCount(text)});
+  return ParseDocument(doc, src, files);
+}
+
+namespace {
+
+Scenario ParseDocument(const yaml::ListDocument& doc, const std::string& src,
+                       const SourceFiles& files) {
   const YAML::Node& root = doc.root;
-  yaml::ExpectMap(
-      src, root, "",
-      {"name", "robot", "table", "obstacles", "deploy_areas", "objects", "behaviors", "jobs",
-       "scheduler", "quantum_s", "rr_arrival_order", "preempt_at", "rr_new_process", "max_time_s"});
+  yaml::ExpectMap(src, root, "",
+                  {"name", "extends", "robot", "table", "obstacles", "deploy_areas", "objects",
+                   "behaviors", "jobs", "scheduler", "quantum_s", "rr_arrival_order", "preempt_at",
+                   "rr_new_process", "max_time_s"});
   Scenario s;
   s.source = src;
   s.name = root["name"] ? yaml::String(src, root["name"], "name")
@@ -277,9 +406,11 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
         {"home", "linear_speed_m_per_s", "angular_speed_rad_per_s", "grasp_s", "release_s", "urdf",
          "base", "home_joints", "srdf", "allowed_collisions", "tcp", "tool_geometry"});
     if (r["home"]) s.home = yaml::ReadPose(src, r["home"], "robot.home");
-    if (r["urdf"]) s.workcell.robot_urdf = ExistingFile(src, r["urdf"], "robot.urdf", base_dir);
+    if (r["urdf"])
+      s.workcell.robot_urdf = ExistingFile(src, r["urdf"], "robot.urdf", files.DirOf(r["urdf"]));
     if (r["base"]) s.workcell.robot_base = yaml::ReadPose(src, r["base"], "robot.base");
-    if (r["srdf"]) s.workcell.robot_srdf = ExistingFile(src, r["srdf"], "robot.srdf", base_dir);
+    if (r["srdf"])
+      s.workcell.robot_srdf = ExistingFile(src, r["srdf"], "robot.srdf", files.DirOf(r["srdf"]));
     if (r["home_joints"] && r["home_joints"].IsScalar()) {
       s.workcell.home_state = yaml::String(src, r["home_joints"], "robot.home_joints");
     } else if (r["home_joints"]) {
@@ -406,7 +537,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
       if (bs[i]["demo"]) {
         // Single-shot learning on every run: demo.csv + scene.yaml in the folder.
         const std::string dir = yaml::String(src, bs[i]["demo"], f + ".demo");
-        const std::filesystem::path path = std::filesystem::path(base_dir) / dir;
+        const std::filesystem::path path = std::filesystem::path(files.DirOf(bs[i]["demo"])) / dir;
         if (!std::filesystem::is_directory(path)) {
           yaml::Fail(src, bs[i]["demo"], f + ".demo",
                      fmt::format("demonstration folder {} not found", input::Quote(path.string())));
@@ -434,7 +565,7 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
           yaml::Fail(src, bs[i]["transfer"], f + ".transfer", "transfer goes with demo");
         const std::string file = yaml::String(
             src, yaml::Required(src, bs[i], "file", f + ".file (or demo)"), f + ".file");
-        const std::filesystem::path path = std::filesystem::path(base_dir) / file;
+        const std::filesystem::path path = std::filesystem::path(files.DirOf(bs[i]["file"])) / file;
         if (!std::filesystem::exists(path)) {
           yaml::Fail(src, bs[i]["file"], f + ".file",
                      fmt::format("behavior file {} not found", input::Quote(path.string())));
@@ -509,6 +640,8 @@ Scenario ParseScenario(const std::string& text, const std::string& src,
     s.max_time_s = yaml::PositiveSeconds(src, root["max_time_s"], "max_time_s");
   return s;
 }
+
+}  // namespace
 
 Scenario LoadScenario(const std::string& path) {
   return ParseScenario(input::ReadTextFile(path, input::kYamlLimits), path,
