@@ -6,6 +6,7 @@ target_include_directories(robosched_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(robosched_experiments PUBLIC robosched::sim)
 
 add_subdirectory(sweep)
+add_subdirectory(calibrate)
 
 # How every command's errors become exit codes (exit_codes.hpp), shared with its tests.
 add_library(robosched_cli_exit STATIC src/exit_codes.cpp)
@@ -27,6 +28,6 @@ target_link_libraries(robosched PRIVATE robosched::experiments robosched::sim_ph
                                          robosched_options)
 
 # The command groups: their sources and the libraries they call.
-foreach(part robot sweep validate executor drivers)
+foreach(part robot sweep validate executor drivers calibrate)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
 endforeach()

@@ -37,7 +37,7 @@ endfunction()
 include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/learning.cmake)
 # Each capability keeps its own list.
-foreach(part robot collision physics sweep validate executor drivers)
+foreach(part robot collision physics sweep validate executor drivers calibrate)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
 endforeach()
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)

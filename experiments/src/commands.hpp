@@ -24,5 +24,7 @@ void RegisterFakeRobotCommand(CLI::App& app);
 void RegisterExecuteCommands(CLI::App& app);
 /// plot gantt, plot sweep: PNGs from a run's trace or a sweep's results.
 void RegisterPlotCommands(CLI::App& app);
+/// calibrate: fit scenario parameters to measured runs.
+void RegisterCalibrateCommand(CLI::App& app);
 
 }  // namespace robosched::cli

@@ -111,17 +111,24 @@ void RegisterCoreCommands(CLI::App& app) {
                                    "SJF, RR(20..160)) beside its numbers.");
   struct TableArgs {
     std::string format = "text", dir;
-    bool physics = false;
+    bool physics = false, uncalibrated = false;
   };
   auto ta = std::make_shared<TableArgs>();
   AddPhysicsFlag(*table, ta->physics, "");
+  table->add_flag("--uncalibrated", ta->uncalibrated,
+                  "Run the paper scenarios as written (experiments/scenarios) instead of the "
+                  "calibrated ones (experiments/scenarios/calibrated, docs/calibration.md)");
   AddChoice(*table, "--format", ta->format, "Output: text or csv", {"text", "csv"});
   table
       ->add_option("--scenarios", ta->dir,
-                   "Folder with paper_setting1.yaml and paper_setting2.yaml")
-      ->check(CLI::ExistingDirectory);
+                   "Folder with paper_setting1.yaml and paper_setting2.yaml (default: the "
+                   "calibrated ones)")
+      ->check(CLI::ExistingDirectory)
+      ->excludes("--uncalibrated");
   table->callback([ta] {
-    const std::string dir = ta->dir.empty() ? ExperimentsDir() + "/scenarios" : ta->dir;
+    const std::string dir = !ta->dir.empty()   ? ta->dir
+                            : ta->uncalibrated ? ExperimentsDir() + "/scenarios"
+                                               : ExperimentsDir() + "/scenarios/calibrated";
     const Scenario s1 = LoadScenario(dir + "/paper_setting1.yaml");
     const Scenario s2 = LoadScenario(dir + "/paper_setting2.yaml");
     const BulletPlacementModel bullet;

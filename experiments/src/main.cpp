@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   RegisterFakeRobotCommand(app);
   RegisterExecuteCommands(app);
   RegisterPlotCommands(app);
+  RegisterCalibrateCommand(app);
   AddVerbosityFlags(app);  // last: every command registered above gets -q and -v
   return RunCommandLine(app, argc, argv);
 }

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "robosched/common/csv_writer.hpp"
 
 namespace robosched::experiments {
@@ -100,6 +103,49 @@ std::string TableText(const std::vector<TableRow>& rows) {
         r.setting, r.scheduler, r.per_process_s, r.flow_s, r.wait_s, r.total_s, r.switches,
         r.paper_flow_s, r.paper_wait_s, r.paper_total_s, r.paper_switches,
         r.outcome == RunOutcome::kCompleted ? "" : "  (did not finish)");
+  }
+  out += '\n';
+  out += TableSummary(rows);
+  return out;
+}
+
+TableDeviation CompareWithPaper(const std::vector<TableRow>& rows) {
+  TableDeviation d;
+  std::vector<double> devs;
+  for (const auto& r : rows) {
+    const std::pair<double, double> cells[] = {{r.per_process_s, r.paper_flow_s},
+                                               {r.wait_s, r.paper_wait_s},
+                                               {r.total_s, r.paper_total_s}};
+    const char* names[] = {"per-process", "wait", "total"};
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double dev = std::abs(cells[i].first / cells[i].second - 1.0);
+      devs.push_back(dev);
+      if (dev > d.worst) {
+        d.worst = dev;
+        d.worst_cell = fmt::format("E{} {} {}", r.setting, r.scheduler, names[i]);
+      }
+    }
+    d.switches.push_back(static_cast<double>(r.switches) / r.paper_switches - 1.0);
+  }
+  d.cells = devs.size();
+  if (!devs.empty()) {
+    std::sort(devs.begin(), devs.end());
+    const std::size_t n = devs.size();
+    d.median = n % 2 == 1 ? devs[n / 2] : 0.5 * (devs[n / 2 - 1] + devs[n / 2]);
+  }
+  return d;
+}
+
+std::string TableSummary(const std::vector<TableRow>& rows) {
+  const TableDeviation d = CompareWithPaper(rows);
+  std::string out = fmt::format(
+      "|ours/paper - 1| over the {} timing cells (per-process, wait, total): median {:.3f}, "
+      "worst {:.3f} ({})\n",
+      d.cells, d.median, d.worst, d.worst_cell);
+  out += "switch counts, ours/paper - 1:";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    out += fmt::format(" E{} {} {:+.2f}", rows[i].setting, rows[i].scheduler, d.switches[i]);
+    out += i + 1 < rows.size() ? ',' : '\n';
   }
   return out;
 }

@@ -39,7 +39,19 @@ std::vector<TableRow> RunPaperTable(
 
 /// CSV with the documented header.
 std::string TableCsv(const std::vector<TableRow>& rows);
-/// Aligned text for people.
+/// Aligned text for people, with TableSummary under it.
 std::string TableText(const std::vector<TableRow>& rows);
+
+/// How far our table is from the paper's: |ours/paper - 1| over the timing cells (per-process,
+/// wait and total of every row: 42 for the whole table) and ours/paper - 1 of the switch counts.
+struct TableDeviation {
+  std::size_t cells = 0;
+  double median = 0, worst = 0;
+  std::string worst_cell;        ///< "E1 RR(20) wait".
+  std::vector<double> switches;  ///< Per row.
+};
+TableDeviation CompareWithPaper(const std::vector<TableRow>& rows);
+/// The median and worst timing deviation and the switch-count deviations, as text lines.
+std::string TableSummary(const std::vector<TableRow>& rows);
 
 }  // namespace robosched::experiments
