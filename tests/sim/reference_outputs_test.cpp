@@ -98,9 +98,9 @@ TEST(ReferenceOutputs, EveryShippedScenarioIsCovered) {
 
 TEST(ReferenceOutputs, PaperTableCsv) {
   const Scenario s1 =
-      LoadScenario((SourceDir() / "experiments/scenarios/paper_setting1.yaml").string());
+      LoadScenario((SourceDir() / "experiments/scenarios/calibrated/paper_setting1.yaml").string());
   const Scenario s2 =
-      LoadScenario((SourceDir() / "experiments/scenarios/paper_setting2.yaml").string());
+      LoadScenario((SourceDir() / "experiments/scenarios/calibrated/paper_setting2.yaml").string());
   CheckReference("table.csv", experiments::TableCsv(experiments::RunPaperTable(s1, s2, {})));
 }
 

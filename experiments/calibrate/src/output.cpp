@@ -83,15 +83,13 @@ std::string ReportJson(const FitResult& fit, const std::string& command) {
   doc["command"] = command;
   Json params = Json::array();
   for (const FittedParameter& p : fit.parameters) {
-    Json j = Json::object();
-    j["name"] = p.name;
-    j["unit"] = p.unit;
-    j["start"] = p.start;
-    j["value"] = p.value;
-    j["sigma"] = p.sigma ? Json(*p.sigma) : Json(nullptr);
-    j["lower"] = p.lower;
-    j["upper"] = p.upper;
-    params.push_back(j);
+    params.push_back(Json{{"name", p.name},
+                          {"unit", p.unit},
+                          {"start", p.start},
+                          {"value", p.value},
+                          {"sigma", p.sigma ? Json(*p.sigma) : Json(nullptr)},
+                          {"lower", p.lower},
+                          {"upper", p.upper}});
   }
   doc["parameters"] = params;
   doc["cost"] = fit.cost;
@@ -99,14 +97,12 @@ std::string ReportJson(const FitResult& fit, const std::string& command) {
   doc["best_start"] = fit.best_start;
   Json cells = Json::array();
   for (const Cell& c : fit.cells) {
-    Json j = Json::object();
-    j["cell"] = c.label;
-    j["measured"] = c.measured;
-    j["simulated"] = c.simulated;
-    j["deviation"] = c.Deviation();
-    j["residual"] = c.residual;
-    j["timing"] = c.timing;
-    cells.push_back(j);
+    cells.push_back(Json{{"cell", c.label},
+                         {"measured", c.measured},
+                         {"simulated", c.simulated},
+                         {"deviation", c.Deviation()},
+                         {"residual", c.residual},
+                         {"timing", c.timing}});
   }
   doc["cells"] = cells;
   doc["median_abs_deviation"] = fit.median_abs_deviation;
