@@ -28,6 +28,6 @@ target_link_libraries(robosched PRIVATE robosched::experiments robosched::sim_ph
                                          robosched_options)
 
 # The command groups: their sources and the libraries they call.
-foreach(part robot sweep validate executor drivers calibrate_journal)
+foreach(part robot sweep validate executor drivers calibrate calibrate_journal)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
 endforeach()

@@ -26,5 +26,7 @@ void RegisterExecuteCommands(CLI::App& app);
 void RegisterCalibrateJournalCommand(CLI::App& app);
 /// plot gantt, plot sweep: PNGs from a run's trace or a sweep's results.
 void RegisterPlotCommands(CLI::App& app);
+/// calibrate: fit scenario parameters to measured runs.
+void RegisterCalibrateCommand(CLI::App& app);
 
 }  // namespace robosched::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   RegisterExecuteCommands(app);
   RegisterCalibrateJournalCommand(app);
   RegisterPlotCommands(app);
+  RegisterCalibrateCommand(app);
   AddVerbosityFlags(app);  // last: every command registered above gets -q and -v
   return RunCommandLine(app, argc, argv);
 }

@@ -142,7 +142,8 @@ calibrate::JournalFitResult FitPaperJournals(
 
 // Every identified per-kind parameter within 4 sigma of the hidden value (about 1 in 16000 for
 // a normal error; the noise is 2 % per piece and the wall clock adds the link's latency, which
-// latency_s absorbs), and every parameter the hidden model sets is identified.
+// latency_s absorbs) plus a 1 % floor for the wall clock, and every parameter the hidden model
+// sets is identified.
 TEST_F(JournalFit, RecoversTheHiddenTimeModelWithinItsUncertainty) {
   std::vector<calibrate::JournalCommand> commands;
   const auto r = FitPaperJournals({{0, Journal(0)}, {1, Journal(1)}}, &commands);
@@ -159,7 +160,11 @@ TEST_F(JournalFit, RecoversTheHiddenTimeModelWithinItsUncertainty) {
     const auto& p = fitted[name];
     ASSERT_TRUE(p.identified);
     EXPECT_GT(p.sigma, 0.0);
-    EXPECT_LE(std::abs(p.value - hidden), 4.0 * p.sigma)
+    // Plus 1 % of the value: the fake robot plays on the wall clock at 100x, and decoding a
+    // command's samples takes wall time (growing with their number, longer on a loaded
+    // machine) that no parameter models; it biases the task speed by up to ~0.5 % (-4.4 sigma
+    // seen at load average 14). The scenario's own values are 20-100 % away.
+    EXPECT_LE(std::abs(p.value - hidden), 4.0 * p.sigma + 0.01 * hidden)
         << fmt::format("fitted {} +- {}, hidden {}", p.value, p.sigma, hidden);
     // Deposits and regrasps mostly come in the same switch command: only their sum is well
     // determined (the report says how well each is).
