@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "robosched/calibrate/fit.hpp"
 #include "robosched/calibrate/output.hpp"
+#include "robosched/calibrate/parameters.hpp"
 
 namespace robosched::cli {
 namespace {
@@ -120,10 +121,12 @@ void RegisterCalibrateCommand(CLI::App& app) {
                   "per_process_s,switches; docs/calibration.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--fit", args->fit,
-                  "Parameters to fit, comma-separated scenario keys: robot.linear_speed_m_per_s, "
-                  "robot.angular_speed_rad_per_s, robot.grasp_s, robot.release_s, "
-                  "deploy_areas.ID.x, deploy_areas.ID.y, deploy_areas.ID.yaw")
+  std::string names;
+  for (const calibrate::ParameterInfo& p : calibrate::ParameterRegistry())
+    names.append(names.empty() ? "" : ", ").append(p.name);
+  cmd->add_option(
+         "--fit", args->fit,
+         "Parameters to fit, comma-separated scenario keys (bounds: docs/calibration.md): " + names)
       ->required();
   cmd->add_option("-o,--output", args->outputs,
                   "Calibrated scenario to write, one per scenario in order (extends the input)")

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ceres_quiet.hpp"
 #include "robosched/behaviors/yaml_error.hpp"
 #include "robosched/common/random.hpp"
 #include "robosched/scheduler/policy.hpp"
@@ -242,10 +243,22 @@ FitResult Fit(const std::vector<Scenario>& scenarios, const std::vector<Paramete
   // rank-deficient or there are no more residuals than parameters.
   std::vector<std::optional<double>> sigma(parameters.size());
   const std::size_t m = model.residuals(), k = parameters.size();
+  QuietCeres();
   if (k > 0 && m > k) {
     std::vector<double> x = best;
     ceres::Problem problem;
     SetUp(problem, model, parameters, options.relative_step, options.loss_scale, x);
+    // A parameter that ended on a bound is held there: its direction says nothing about the
+    // others' spread (and would make J^T J singular when the cost is flat past the bound).
+    std::vector<int> held;
+    for (std::size_t i = 0; i < k; ++i) {
+      const double span = parameters[i].upper - parameters[i].lower;
+      if (best[i] <= parameters[i].lower + 1e-9 * span ||
+          best[i] >= parameters[i].upper - 1e-9 * span)
+        held.push_back(static_cast<int>(i));
+    }
+    if (!held.empty() && held.size() < k)
+      problem.SetManifold(x.data(), new ceres::SubsetManifold(static_cast<int>(k), held));
     ceres::Covariance::Options copt;
     copt.algorithm_type = ceres::DENSE_SVD;
     copt.null_space_rank = 0;
@@ -259,7 +272,9 @@ FitResult Fit(const std::vector<Scenario>& scenarios, const std::vector<Paramete
       const double variance = 2.0 * best_cost / static_cast<double>(m - k);
       for (std::size_t i = 0; i < k; ++i) {
         const double v = c[i * k + i] * variance;
-        if (std::isfinite(v) && v >= 0) sigma[i] = std::sqrt(v);
+        const bool at_bound =
+            std::find(held.begin(), held.end(), static_cast<int>(i)) != held.end();
+        if (!at_bound && std::isfinite(v) && v >= 0) sigma[i] = std::sqrt(v);
       }
     }
   }

@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "ceres_quiet.hpp"
 #include "robosched/drivers/fake_robot.hpp"
 #include "robosched/sim/journal.hpp"
 #include "robosched/sim/realtime_robot.hpp"
@@ -299,6 +300,7 @@ Solution Fit(const std::vector<Observation>& obs, const Layout& l, const std::ve
   ceres::Problem problem;
   const std::vector<bool>& both = best.identified;
   build(x, both, problem);
+  QuietCeres();
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.num_threads = 1;
