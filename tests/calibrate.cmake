@@ -10,3 +10,8 @@ robosched_add_test(calibrate_cli_tests
   LIBS robosched::calibrate
   CLI ROBOSCHED_CALIBRATE_CLI
 )
+# The shipped calibrated paper scenarios meet the calibration targets (median deviation, RR
+# switch counts).
+robosched_add_test(calibrated_table_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/calibrate/calibrated_table_test.cpp
+  LIBS robosched::experiments)
