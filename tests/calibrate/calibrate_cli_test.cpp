@@ -42,7 +42,11 @@ TEST(CalibrateCli, WritesScenariosThatExtendTheirInputsAndAReport) {
   const std::string text = ReadText(out);
   EXPECT_NE(text.find("# Calibrated by robosched calibrate"), std::string::npos) << text;
   EXPECT_NE(text.find("#   robot.linear_speed_m_per_s = "), std::string::npos) << text;
-  EXPECT_NE(text.find("\nextends: ../../../"), std::string::npos) << text;  // relative to out/
+  // The input, written relative to out/ (wherever the checkout and the temp dir are).
+  const std::string relative =
+      std::filesystem::path(scenario).lexically_relative(tmp.path() / "out").generic_string();
+  EXPECT_EQ(relative.rfind("../", 0), 0u) << relative;
+  EXPECT_NE(text.find("\nextends: " + relative + "\n"), std::string::npos) << text;
   const Scenario calibrated = LoadScenario(out);
   const Scenario original = LoadScenario(scenario);
   EXPECT_EQ(calibrated.behaviors.size(), original.behaviors.size());
