@@ -76,6 +76,16 @@ Scenario Paper(int setting) {
           .string());
 }
 
+/// The episode simulated, and played on `robot` (both with trace and invariant checks).
+std::pair<RunResult, RunResult> SimulatedAndPlayed(const Scenario& sc,
+                                                   const SchedulingPolicy& policy,
+                                                   CheckingRobot& robot) {
+  SimOptions o;
+  o.record_trace = true;
+  o.check_invariants = true;
+  return {Simulate(sc, policy, o), RunEpisode(sc, policy, robot, o)};
+}
+
 // The commands a real robot gets change nothing in the schedule: the same trace, metrics and
 // motions as the simulator's, for every policy, including preemptive round robin.
 TEST(RobotPort, TrajectoryCommandsLeaveTheScheduleUnchanged) {
@@ -85,12 +95,8 @@ TEST(RobotPort, TrajectoryCommandsLeaveTheScheduleUnchanged) {
              {"ps", 0.0}, {"sjf", 0.0}, {"fcfs", 0.0}, {"rr", 20.0}, {"rr", 60.0}}) {
       SCOPED_TRACE(fmt::format("setting {} {} {}", setting, name, q));
       const auto policy = MakePolicy(name, q);
-      SimOptions o;
-      o.record_trace = true;
-      o.check_invariants = true;
-      const RunResult sim = Simulate(sc, *policy, o);
       CheckingRobot robot;
-      const RunResult real = RunEpisode(sc, *policy, robot, o);
+      const auto [sim, real] = SimulatedAndPlayed(sc, *policy, robot);
       ASSERT_EQ(real.outcome, RunOutcome::kCompleted);
       EXPECT_EQ(TraceToCsv(sim.trace), TraceToCsv(real.trace));
       EXPECT_EQ(sim.total, real.total);
@@ -123,16 +129,12 @@ TEST(RobotPort, AcceleratedCommandsLeaveTheScheduleUnchangedAndKeepTheLimits) {
        std::vector<std::pair<std::string, double>>{{"ps", 0.0}, {"rr", 20.0}}) {
     SCOPED_TRACE(fmt::format("{} {}", name, q));
     const auto policy = MakePolicy(name, q);
-    SimOptions o;
-    o.record_trace = true;
-    o.check_invariants = true;
-    const RunResult sim = Simulate(sc, *policy, o);
     CheckingRobot robot;
-    const RunResult real = RunEpisode(sc, *policy, robot, o);
+    const auto [sim, real] = SimulatedAndPlayed(sc, *policy, robot);
     ASSERT_EQ(real.outcome, RunOutcome::kCompleted);
     EXPECT_EQ(TraceToCsv(sim.trace), TraceToCsv(real.trace));
     EXPECT_EQ(sim.total, real.total);
-    EXPECT_GT(sim.total, Simulate(Paper(1), *policy, o).total);
+    EXPECT_GT(sim.total, Simulate(Paper(1), *policy, {}).total);
     int checked = 0;
     for (const auto& c : robot.commands) {
       if (c.label.rfind("switch", 0) != 0 && c.label.rfind("connect", 0) != 0) continue;
