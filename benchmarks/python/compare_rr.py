@@ -6,12 +6,14 @@
 1. `bench_scaling --write_jobs` writes the job list of the engine-scaling benchmark
    (BM_JobsEpisode: Poisson arrivals with a 6 s mean gap, bursts uniform in 0.5-10.5 s, on a
    millisecond grid) as a scenario under RR(0.5 s);
-2. `robosched run FILE --format csv` simulates it end to end (parse included), timed;
+2. `robosched run FILE --format csv -v` simulates it end to end (parse included), timed; its
+   `cpu:` line on stderr gives the simulation's own CPU time, the like-for-like figure;
 3. simpy_rr.py simulates the same file with SimPy, timed (its simulation alone, not its
    reading of the file);
 4. the two mean turnarounds are compared to the nanosecond (the sums of the integer turnaround
    times must be equal), and the throughputs (jobs per second of CPU time, the best of
-   --repeat runs) are printed.
+   --repeat runs) are printed: end to end (process start, parse, simulation, output) and
+   simulation against simulation.
 
 Exit status 1 when the turnarounds differ. Needs Debian's python3-simpy (for /usr/bin/python3)
 and a build with the robosched and bench_scaling targets.
@@ -20,6 +22,7 @@ and a build with the robosched and bench_scaling targets.
 import argparse
 import json
 import os
+import re
 import resource
 import subprocess
 import sys
@@ -40,6 +43,15 @@ def robosched_sum_ns(csv_text):
         whole, _, frac = line.split(",")[col].partition(".")
         total += int(whole) * 10**9 + int(frac.ljust(9, "0")[:9])
     return total, len(lines) - 1
+
+
+def simulation_cpu(stderr_text):
+    """The simulation's CPU seconds from `robosched run -v` (its `cpu: ... simulate X s` line)."""
+    for line in stderr_text.splitlines():
+        m = re.search(r"cpu: load [0-9.]+ s, simulate ([0-9.]+) s", line)
+        if m:
+            return float(m.group(1))
+    sys.exit("compare_rr.py: `robosched run -v` printed no cpu: line")
 
 
 def main(argv=None):
@@ -66,13 +78,16 @@ def main(argv=None):
             r = resource.getrusage(resource.RUSAGE_CHILDREN)
             return r.ru_utime + r.ru_stime
 
-        ours = None
+        ours = ours_sim = None
         for _ in range(args.repeat):
             start = children_cpu()
-            out = subprocess.run([robosched, "run", jobs_file, "--format", "csv"], check=True,
-                                 capture_output=True, text=True).stdout
+            done = subprocess.run([robosched, "run", jobs_file, "--format", "csv", "-v"],
+                                  check=True, capture_output=True, text=True)
             cpu = children_cpu() - start
+            out = done.stdout
             ours = cpu if ours is None else min(ours, cpu)
+            sim = simulation_cpu(done.stderr)
+            ours_sim = sim if ours_sim is None else min(ours_sim, sim)
         our_sum, our_jobs = robosched_sum_ns(out)
 
         jobs = simpy_rr.read_jobs(jobs_file)
@@ -90,11 +105,14 @@ def main(argv=None):
     print(json.dumps({
         "jobs": len(jobs),
         "robosched": {"mean_turnaround_ns": our_sum / our_jobs, "sum_turnaround_ns": our_sum,
-                      "cpu_s_end_to_end": round(ours, 4), "jobs_per_s": round(our_jobs / ours)},
+                      "cpu_s_end_to_end": round(ours, 4), "jobs_per_s": round(our_jobs / ours),
+                      "cpu_s_simulation": round(ours_sim, 4),
+                      "jobs_per_s_simulation": round(our_jobs / ours_sim)},
         "simpy": {"mean_turnaround_ns": peer_sum / len(jobs), "sum_turnaround_ns": peer_sum,
                   "cpu_s_simulation": round(peer, 4), "jobs_per_s": round(len(jobs) / peer)},
         "same_turnaround": same,
-        "throughput_ratio": round(peer / ours, 1),
+        "throughput_ratio_end_to_end": round(peer / ours, 2),
+        "throughput_ratio_simulation": round(peer / ours_sim, 2),
     }, indent=2))
     return 0 if same else 1
 

@@ -1,6 +1,8 @@
 // run and table: the simulator and the paper's experiment on the command line.
 #include <fmt/format.h>
 
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <optional>
 
@@ -14,6 +16,16 @@
 #include "robosched/sweep/sweep.hpp"
 
 namespace robosched::cli {
+namespace {
+
+/// CPU seconds of this process so far (user + system, all threads): what -v reports per phase.
+double CpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
 
 void RegisterCoreCommands(CLI::App& app) {
   // ---- run ----------------------------------------------------------------------------------
@@ -56,7 +68,9 @@ void RegisterCoreCommands(CLI::App& app) {
     } else if (ra->format == "row") {
       throw CLI::ValidationError("--format", "row needs --from-sweep");
     }
+    const double cpu_start = CpuSeconds();
     Scenario sc = point ? point->episode.scenario : LoadScenario(ra->scenario);
+    const double cpu_loaded = CpuSeconds();
     ApplyPolicyOptions(ra->policy, sc);
     const auto policy = MakePolicy(sc.scheduler, sc.quantum_s);
     SimOptions opt;
@@ -64,12 +78,19 @@ void RegisterCoreCommands(CLI::App& app) {
     if (point) opt.motion = point->episode.motion.get();
     const BulletPlacementModel bullet;
     if (ra->physics) opt.placement = &bullet;
+    const double cpu_simulating = CpuSeconds();
     const RunResult r = SimulateWithProgress(fmt::format("run {}", sc.name), sc, *policy, opt);
+    const double cpu_simulated = CpuSeconds();
     if (point && ra->format == "row") {
       fmt::print("{}{}", point->sweep->csv_header(), sweep::Sweep::Row(point->params, r));
     } else {
       fmt::print("{}", PrintRun(r, ra->format));
     }
+    std::fflush(stdout);
+    // benchmarks/python/compare_rr.py reads this line (the simulation alone, like its peer's).
+    Detail(fmt::format("cpu: load {:.4f} s, simulate {:.4f} s ({} events), output {:.4f} s",
+                       cpu_loaded - cpu_start, cpu_simulated - cpu_simulating, r.events,
+                       CpuSeconds() - cpu_simulated));
     if (ra->physics) {
       Note(fmt::format("{} placements, {} unstable", r.placements.size(), r.unstable_placements()));
       for (const auto& p : r.placements) {
