@@ -2,6 +2,7 @@
 robosched_add_library(behaviors
   src/behavior.cpp
   src/behavior_io.cpp
+  src/common/allocator_tuning.cpp
   src/common/csv_writer.cpp
   src/common/json_writer.cpp
   src/condition.cpp

@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "robosched/common/allocator_tuning.hpp"
 #include "robosched/common/random.hpp"
 #include "robosched/scheduler/policy.hpp"
 #include "robosched/sim/scenario.hpp"
@@ -278,6 +279,8 @@ int WriteJobs(int argc, char** argv) {
 }  // namespace robosched
 
 int main(int argc, char** argv) {
+  // The allocator settings of the robosched command line (so the episodes cost what a run does).
+  robosched::TuneAllocatorOrReexec(argv);
   if (const int written = robosched::WriteJobs(argc, argv); written >= 0) return written;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

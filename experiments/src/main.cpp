@@ -3,9 +3,11 @@
 #include "cli_shared.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "robosched/common/allocator_tuning.hpp"
 #include "robosched/version.hpp"
 
 int main(int argc, char** argv) {
+  robosched::TuneAllocatorOrReexec(argv);  // large runs: huge pages, fewer page faults
   using namespace robosched::cli;
   CLI::App app{
       "robosched: behaviors learned from one demonstration, run as interruptible processes on a "
