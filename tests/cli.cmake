@@ -19,3 +19,9 @@ robosched_add_test(cli_verbosity_cli_test
   LIBS robosched::sim
   CLI ROBOSCHED_CLI
 )
+# The allocator settings the executable re-executes itself with for large inputs.
+robosched_add_test(cli_allocator_tuning_cli_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli/allocator_tuning_cli_test.cpp
+  LIBS robosched::sim
+  CLI ROBOSCHED_CLI
+)

@@ -12,6 +12,7 @@
 #include "paper_table.hpp"
 #include "plot_script.hpp"
 #include "robosched/behaviors/learning/demonstration_io.hpp"
+#include "robosched/common/allocator_tuning.hpp"
 #include "robosched/sim/simulator.hpp"
 #include "robosched/sweep/sweep.hpp"
 
@@ -88,9 +89,11 @@ void RegisterCoreCommands(CLI::App& app) {
     }
     std::fflush(stdout);
     // benchmarks/python/compare_rr.py reads this line (the simulation alone, like its peer's).
-    Detail(fmt::format("cpu: load {:.4f} s, simulate {:.4f} s ({} events), output {:.4f} s",
-                       cpu_loaded - cpu_start, cpu_simulated - cpu_simulating, r.events,
-                       CpuSeconds() - cpu_simulated));
+    Detail(fmt::format(
+        "cpu: load {:.4f} s, simulate {:.4f} s ({} events), output {:.4f} s; {}",
+        cpu_loaded - cpu_start, cpu_simulated - cpu_simulating, r.events,
+        CpuSeconds() - cpu_simulated,
+        AllocatorTuned() ? "allocator tuned for a large input" : "default allocator settings"));
     if (ra->physics) {
       Note(fmt::format("{} placements, {} unstable", r.placements.size(), r.unstable_placements()));
       for (const auto& p : r.placements) {

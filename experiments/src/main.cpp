@@ -7,7 +7,8 @@
 #include "robosched/version.hpp"
 
 int main(int argc, char** argv) {
-  robosched::TuneAllocatorOrReexec(argv);  // large runs: huge pages, fewer page faults
+  // Large inputs: malloc on huge pages, fewer page faults (allocator_tuning.hpp).
+  robosched::TuneAllocatorOrReexec(argv, robosched::kTuneFromInputBytes);
   using namespace robosched::cli;
   CLI::App app{
       "robosched: behaviors learned from one demonstration, run as interruptible processes on a "
