@@ -168,8 +168,9 @@ void Coordinator::Spawn() {
     ProcessContext& c = Ctx(p);
     c.since = now();
     observer.OnCreated(p, kernel.process(p).name, kernel.behavior_of(p).name(), now());
-    for (const auto& [ref, r] : kernel.process(p).bindings)
-      c.frame_poses[ref] = kernel.resources()[r].pose;
+    const auto& bindings = kernel.process(p).bindings;
+    c.frame_poses.Reserve(bindings.size());
+    for (const auto& [ref, r] : bindings) c.frame_poses.Set(ref, kernel.resources()[r].pose);
     c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
     if (head) {
       c.stamp = head_next++;
@@ -377,7 +378,12 @@ void Coordinator::Suspend(ProcessId p, bool could_continue) {
   EndSlice();
   active_ = kNoProcess;
   // An unstable release of the interrupted action is acted on at suspension.
-  if (!c.unstable.empty() && HandleUnstable(p)) return;
+  if (c.HasUnstable() && HandleUnstable(p)) return;
+  // The status evaluated now is current: the kernel's reports of changes up to here need not
+  // be evaluated again for `p` at the next decision (its suspension is one of them). The
+  // reports of the others wait for that decision in pending_, as they would in the kernel.
+  kernel.TakeStatusChanges(pending_);
+  std::erase(pending_, p);
   SetStatus(p, kernel.EvaluateStatus(p));
 }
 
@@ -487,10 +493,10 @@ void Coordinator::SwitchTo(ProcessId q) {
           fmt::format("{}: in deploy slot {}[{}] (its regrasp for {} was not done)",
                       Id(own->object), scenario.deploy_areas[own->area].id, own->slot, sw.to));
     }
-  } else if (c.grasp_back) {
+  } else if (c.grasp_back()) {
     // Rolled back while suspended: grasp the object again where it came to rest.
-    regrasp = c.grasp_back;
-    NoteGraspBack(c.grasp_back->first, sw.to, notes);
+    regrasp = c.grasp_back();
+    NoteGraspBack(regrasp->first, sw.to, notes);
   }
   if (regrasp) {
     req.regrasp = SwitchRequest::Regrasp{q, Id(regrasp->first),
@@ -554,7 +560,7 @@ void Coordinator::SwitchTo(ProcessId q) {
                         FormatSeconds(sw.regrasp)));
     }
   } else if (regrasp) {
-    c.grasp_back.reset();
+    c.rollback->grasp_back.reset();
     ApplyGraspBack(q, *regrasp, plan);
   }
   if (plan.restore > SimTime::Zero()) observer.OnMove(plan.moves.back(), now());
@@ -591,11 +597,11 @@ void Coordinator::BeginNext(ProcessId p) {
   req.process = p;
   req.last_kind = MotionKind::kConnect;
   Notes notes;
-  const auto grasp_back = c.grasp_back;
+  const auto grasp_back = c.grasp_back();
   if (grasp_back) {
     // A rolled-back transition: first grasp the object again where it came to rest.
     const auto [obj, offset] = *grasp_back;
-    c.grasp_back.reset();
+    c.rollback->grasp_back.reset();
     NoteGraspBack(obj, kernel.process(p).name, notes);
     req.regrasp = SwitchRequest::Regrasp{p, Id(obj), kernel.resources()[obj].pose, offset};
   }

@@ -34,8 +34,10 @@ void Coordinator::StartAction() {
   run_from_ = c.progress;
   if (c.progress > 0) RestartFromRest(*c.path, c.progress);  // resumes from rest
   if (c.progress == 0) {
-    c.held_at_start.reset();
-    if (world.Holds(active_)) c.held_at_start = std::make_pair(*world.held(), world.grasp_offset());
+    if (c.rollback) c.rollback->held_at_start.reset();
+    if (world.Holds(active_))
+      c.rollback.get_or_create().held_at_start =
+          std::make_pair(*world.held(), world.grasp_offset());
   }
   observer.OnTaskBegin(active_, c.progress, action_start_);
   const std::size_t transition = *kernel.process(active_).current_transition;
@@ -69,13 +71,14 @@ void Coordinator::FinishAction() {
   mode_ = Mode::kIdle;
   const std::size_t t = *kernel.process(p).current_transition;
   // Unstable releases of this action are acted on now that it has ended.
-  if (!c.unstable.empty()) {
+  if (c.HasUnstable()) {
     if (HandleUnstable(p)) return;                      // failed
     if (!kernel.process(p).current_transition) return;  // rolled back: runs again
   }
-  c.retries = 0;
+  if (c.rollback) c.rollback->retries = 0;
   if (kernel.CompleteTransition(p)) {
     SetStatus(p, ProcessStatus::kTerminated);
+    c.ReleaseLive();
     observer.OnTerminated(p, now());
     Trace(p, "terminated");
     active_ = kNoProcess;
@@ -238,10 +241,10 @@ void Coordinator::Perceive(const RobotEvent& e) {
 
 // ---- unstable placements --------------------------------------------------------------------
 bool Coordinator::HandleUnstable(ProcessId p) {
-  ProcessContext& c = Ctx(p);
+  if (!Ctx(p).HasUnstable()) return false;
+  ProcessContext::Rollback& c = *Ctx(p).rollback;
   const auto unstable = std::move(c.unstable);
   c.unstable.clear();
-  if (unstable.empty()) return false;
   const PlacementPolicy& placement = kernel.behavior_of(p).placement_policy();
   if (placement.on_unstable == UnstablePlacementPolicy::kContinue) return false;
   std::vector<std::string> what;
@@ -274,16 +277,16 @@ bool Coordinator::HandleUnstable(ProcessId p) {
 std::string Coordinator::RollBack(ProcessId p) {
   ProcessContext& c = Ctx(p);
   const bool holds = world.Holds(p);
-  if (holds && (!c.held_at_start || c.held_at_start->first != *world.held()))
+  const auto& held_at_start = c.held_at_start();
+  if (holds && (!held_at_start || held_at_start->first != *world.held()))
     return "the gripper holds an object grasped after the release: no rollback";
   kernel.AbortTransition(p);
   c.ClearAction();
   for (const auto& [ref, r] : kernel.process(p).bindings) {
-    const auto it = c.frame_poses.find(ref);
-    if (it != c.frame_poses.end() && !kernel.resources()[r].preemptive)
-      it->second = kernel.resources()[r].pose;
+    Pose* const pose = c.frame_poses.Find(ref);
+    if (pose && !kernel.resources()[r].preemptive) *pose = kernel.resources()[r].pose;
   }
-  if (c.held_at_start && !holds) c.grasp_back = c.held_at_start;
+  if (held_at_start && !holds) c.rollback->grasp_back = held_at_start;
   return {};
 }
 
@@ -298,12 +301,13 @@ void Coordinator::FailProcess(ProcessId p, const std::string& why,
     world.SetPlace(obj, Place::kScene);
     world.Release();
     Trace(p, "release", Id(obj));
-    c.unstable.clear();
+    if (c.rollback) c.rollback->unstable.clear();
   }
   SetStatus(p, ProcessStatus::kTerminated);
   kernel.FailProcess(p, objects);
   c.ClearAction();
-  c.grasp_back.reset();
+  c.ReleaseLive();
+  if (c.rollback) c.rollback->grasp_back.reset();
   observer.OnFailed(p, now(), why);
   Trace(p, "failed", why);
   if (active_ == p) {
@@ -339,7 +343,8 @@ Pose Coordinator::Settle(ProcessId p, ResourceIndex obj, const Pose& released,
     }
     if (!rec.stable) {
       Trace(p, "unstable_placement", fmt::format("{}: {}", r.id, res.reason));
-      if (!deploy && p != kNoProcess) Ctx(p).unstable.emplace_back(obj, res.reason);
+      if (!deploy && p != kNoProcess)
+        Ctx(p).rollback.get_or_create().unstable.emplace_back(obj, res.reason);
     }
   }
   observer.OnPlacement(rec);

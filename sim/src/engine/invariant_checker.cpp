@@ -96,11 +96,11 @@ void InvariantChecker::CheckStacks() const {
 void InvariantChecker::CheckProcesses(ProcessId active, bool running) const {
   for (const auto& p : kernel_.processes()) {
     const ProcessContext& c = contexts_.at(static_cast<std::size_t>(p.id));
-    if (p.status == ProcessStatus::kTerminated && (world_.deposit(p.id) || c.grasp_back))
+    if (p.status == ProcessStatus::kTerminated && (world_.deposit(p.id) || c.grasp_back()))
       throw InvariantViolation(p.name + " terminated with an object to grasp again");
     if (metrics_.of(p.id).failed != p.failed)
       throw InvariantViolation(p.name + " failed flag differs between kernel and metrics");
-    if (p.id != active && p.status != ProcessStatus::kTerminated && !c.unstable.empty())
+    if (p.id != active && p.status != ProcessStatus::kTerminated && c.HasUnstable())
       throw InvariantViolation(p.name + " has an unstable placement nobody acted on");
     // preempt_at segment_end: a process is only ever suspended between its actions.
     if (sc_.preempt_at == PreemptAt::kSegmentEnd && p.id != active &&

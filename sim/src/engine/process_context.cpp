@@ -97,6 +97,24 @@ void Retime(TimedPath& path) {
 
 }  // namespace
 
+const Pose* FramePoses::Find(std::string_view ref) const {
+  const auto it = std::lower_bound(
+      entries_.begin(), entries_.end(), ref,
+      [](const auto& e, std::string_view r) { return std::string_view(e.first) < r; });
+  return it != entries_.end() && it->first == ref ? &it->second : nullptr;
+}
+
+void FramePoses::Set(std::string_view ref, const Pose& pose) {
+  const auto it = std::lower_bound(
+      entries_.begin(), entries_.end(), ref,
+      [](const auto& e, std::string_view r) { return std::string_view(e.first) < r; });
+  if (it != entries_.end() && it->first == ref) {
+    it->second = pose;
+  } else {
+    entries_.emplace(it, std::string(ref), pose);
+  }
+}
+
 Pose TimedPath::PoseAt(std::int64_t t) const {
   if (poses.empty()) return {};
   if (t <= arrive.front()) return poses.front();
@@ -241,11 +259,10 @@ void FillTaskCommand(RobotCommand& cmd, const TimedPath& path, std::int64_t from
 }
 
 Pose RefPose(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const std::string& ref) {
-  auto it = ctx.frame_poses.find(ref);
-  if (it != ctx.frame_poses.end()) return it->second;
+  if (const Pose* known = ctx.frame_poses.Find(ref)) return *known;
   if (auto r = kernel.Bound(p, ref)) {
     const Pose pose = kernel.resources()[*r].pose;
-    if (!kernel.resources()[*r].preemptive) ctx.frame_poses[ref] = pose;
+    if (!kernel.resources()[*r].preemptive) ctx.frame_poses.Set(ref, pose);
     return pose;
   }
   return Pose::Identity();
@@ -254,7 +271,7 @@ Pose RefPose(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const std::
 void AnchorArm(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const Pose& tcp) {
   for (const auto& t : kernel.behavior_of(p).transitions()) {
     for (const auto& c : t.conditions) {
-      if (c.type == "arm" && !c.ref.empty()) ctx.frame_poses[c.ref] = tcp;
+      if (c.type == "arm" && !c.ref.empty()) ctx.frame_poses.Set(c.ref, tcp);
     }
   }
   ctx.arm_anchored = true;
@@ -265,9 +282,11 @@ std::vector<std::int64_t> NominalDurations(const Kernel& kernel, ProcessId p, Pr
                                            const Pose& home) {
   const Behavior& beh = kernel.behavior_of(p);
   std::vector<std::int64_t> out;
+  out.reserve(beh.transitions().size());
   for (const auto& t : beh.transitions()) {
     auto resolve = [&](const std::string& ref) -> Pose {
-      if (kernel.Bound(p, ref) || ctx.frame_poses.count(ref)) return RefPose(kernel, p, ctx, ref);
+      if (kernel.Bound(p, ref) || ctx.frame_poses.Contains(ref))
+        return RefPose(kernel, p, ctx, ref);
       for (const auto& c : t.conditions) {
         if (c.ref != ref) continue;
         if (c.type == "arm") return home;

@@ -80,5 +80,56 @@ TEST(ProcessContext, ClearActionForgetsPathProgressAndSavedPose) {
   EXPECT_EQ(c.stamp, 4u);  // the queue position is not the action's
 }
 
+TEST(ProcessContext, FramePosesAreFoundByExactRefInAnyInsertionOrder) {
+  FramePoses f;
+  f.Set("obj", At(1));
+  f.Set("arm", At(2));
+  f.Set("ob", At(3));
+  EXPECT_EQ(f.size(), 3u);
+  ASSERT_NE(f.Find("obj"), nullptr);
+  EXPECT_EQ(f.Find("obj")->position.x(), 1.0);
+  EXPECT_EQ(f.Find("arm")->position.x(), 2.0);
+  EXPECT_EQ(f.Find("ob")->position.x(), 3.0);
+  EXPECT_EQ(f.Find("o"), nullptr);
+  EXPECT_EQ(f.Find("objs"), nullptr);
+  EXPECT_FALSE(f.Contains("gripper"));
+  f.Set("obj", At(4));  // replaced, not added
+  EXPECT_EQ(f.size(), 3u);
+  EXPECT_EQ(f.Find("obj")->position.x(), 4.0);
+  *f.Find("arm") = At(5);
+  EXPECT_EQ(f.Find("arm")->position.x(), 5.0);
+  f.Release();
+  EXPECT_EQ(f.size(), 0u);
+  EXPECT_EQ(f.Find("obj"), nullptr);
+}
+
+TEST(ProcessContext, RollbackDataIsAllocatedOnlyWhenUsedAndCopiesDeeply) {
+  ProcessContext c;
+  EXPECT_FALSE(c.rollback);
+  EXPECT_FALSE(c.HasUnstable());
+  EXPECT_FALSE(c.grasp_back());
+  EXPECT_FALSE(c.held_at_start());
+  c.rollback.get_or_create().grasp_back = std::make_pair(ResourceIndex{3}, At(1));
+  c.rollback->unstable.emplace_back(ResourceIndex{3}, "tipped");
+  ASSERT_TRUE(c.grasp_back());
+  EXPECT_EQ(c.grasp_back()->first, 3u);
+  EXPECT_TRUE(c.HasUnstable());
+  ProcessContext copy = c;
+  c.rollback->unstable.clear();
+  c.path = ThreeSamples();
+  EXPECT_FALSE(c.HasUnstable());
+  EXPECT_TRUE(copy.HasUnstable());  // its own copy
+  EXPECT_FALSE(copy.path);
+  copy = c;
+  ASSERT_TRUE(copy.path);
+  EXPECT_EQ(copy.path->duration, 25);
+}
+
+// A process waits far longer than it runs: what it keeps meanwhile stays small.
+TEST(ProcessContext, StaysSmall) {
+  EXPECT_LE(sizeof(ProcessContext), 200u);
+  EXPECT_LE(sizeof(TimedPath), 128u);
+}
+
 }  // namespace
 }  // namespace robosched::engine

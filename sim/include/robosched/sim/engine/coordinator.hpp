@@ -176,7 +176,9 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   std::vector<Queued> queue_;  ///< A min-heap by Later.
   std::size_t queued_ = 0;     ///< Processes queued (entries with a current token).
   std::uint64_t next_token_ = 1;
-  std::vector<ProcessId> visit_, pending_, scratch_;  ///< Dispatch's lists.
+  /// Dispatch's lists; pending_: the processes the next decision refreshes besides the kernel's
+  /// new reports (an active process reported, the reports taken at a suspension).
+  std::vector<ProcessId> visit_, pending_, scratch_;
   std::vector<Candidate> cands_;
   std::vector<Queued> skipped_;
   RunOutcome outcome_ = RunOutcome::kCompleted;

@@ -8,8 +8,10 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -20,6 +22,66 @@
 #include "robosched/sim/sim_time.hpp"
 
 namespace robosched::engine {
+
+/// An optional value kept on the heap: one pointer in its owner, allocated when set (for the
+/// parts of a process context most processes never use, or use only for a while). Reads like
+/// std::optional. Copyable value (a deep copy).
+template <class T>
+class Boxed {
+ public:
+  Boxed() = default;
+  Boxed(const Boxed& o) : p_(o.p_ ? std::make_unique<T>(*o.p_) : nullptr) {}
+  Boxed(Boxed&&) noexcept = default;
+  Boxed& operator=(const Boxed& o) {
+    if (this != &o) p_ = o.p_ ? std::make_unique<T>(*o.p_) : nullptr;
+    return *this;
+  }
+  Boxed& operator=(Boxed&&) noexcept = default;
+  /// Sets the value (in place when there is one already).
+  Boxed& operator=(T value) {
+    if (p_) {
+      *p_ = std::move(value);
+    } else {
+      p_ = std::make_unique<T>(std::move(value));
+    }
+    return *this;
+  }
+  explicit operator bool() const { return p_ != nullptr; }
+  bool has_value() const { return p_ != nullptr; }
+  T& operator*() { return *p_; }
+  const T& operator*() const { return *p_; }
+  T* operator->() { return p_.get(); }
+  const T* operator->() const { return p_.get(); }
+  /// The value, default-constructed first if there is none.
+  T& get_or_create() {
+    if (!p_) p_ = std::make_unique<T>();
+    return *p_;
+  }
+  void reset() { p_.reset(); }
+
+ private:
+  std::unique_ptr<T> p_;
+};
+
+/// The pose of each ref a process has bound, by ref: a flat map sorted by ref (a process binds
+/// a few refs; lookups are exact). Copyable value.
+class FramePoses {
+ public:
+  const Pose* Find(std::string_view ref) const;
+  Pose* Find(std::string_view ref) {
+    return const_cast<Pose*>(static_cast<const FramePoses&>(*this).Find(ref));
+  }
+  bool Contains(std::string_view ref) const { return Find(ref) != nullptr; }
+  /// Sets the pose of `ref`, adding it if it is not there.
+  void Set(std::string_view ref, const Pose& pose);
+  void Reserve(std::size_t n) { entries_.reserve(n); }
+  std::size_t size() const { return entries_.size(); }
+  /// Forgets every ref and frees the storage.
+  void Release() { std::vector<std::pair<std::string, Pose>>().swap(entries_); }
+
+ private:
+  std::vector<std::pair<std::string, Pose>> entries_;  ///< Sorted by ref.
+};
 
 /// A task action realised in world coordinates and timed by the motion model. Copyable value.
 struct TimedPath {
@@ -52,7 +114,7 @@ struct TimedPath {
     /// Resumes from rest: (ns on the actual timeline, ns on the constant-speed one).
     std::vector<std::pair<std::int64_t, std::int64_t>> restarts;
   };
-  std::optional<Law> law;
+  Boxed<Law> law;  ///< Out of line: only with acceleration limits.
 
   /// The TCP pose `t` ns into the action (linear between samples, still during a dwell).
   Pose PoseAt(std::int64_t t) const;
@@ -78,27 +140,46 @@ void FillTaskCommand(RobotCommand& cmd, const TimedPath& path, std::int64_t from
                      const std::vector<Resource>& resources);
 
 /// What the engine keeps per process besides the kernel's process table. Copyable value.
+/// Kept small (a process waits far longer than it runs): the current path and the rollback
+/// data are out of line, allocated when used.
 struct ProcessContext {
-  std::optional<TimedPath> path;   ///< The current action, realised when it began.
-  std::int64_t progress = 0;       ///< ns into the current action.
-  std::size_t next_tool = 0;       ///< First tool command of the path not yet applied.
-  std::optional<Pose> saved_pose;  ///< TCP pose at suspension (restored when resumed).
-  bool buried_noted = false;       ///< The "buried" trace event was written for the deposit.
-  bool arm_anchored = false;       ///< connect_from current: the arm refs are in frame_poses.
-  /// Releases of the current transition that did not come to rest stably (object, reason).
-  std::vector<std::pair<ResourceIndex, std::string>> unstable;
-  /// The object this process held when its current transition started, and its grasp offset.
-  std::optional<std::pair<ResourceIndex, Pose>> held_at_start;
-  /// After a rollback: grasp this object again (at its settled pose) before the action.
-  std::optional<std::pair<ResourceIndex, Pose>> grasp_back;
-  int retries = 0;                          ///< Rollbacks of the current transition.
-  std::map<std::string, Pose> frame_poses;  ///< Pose of each bound ref when it was first bound.
-  std::vector<std::int64_t> nominal;        ///< Nominal duration of each transition (ns).
-  std::uint64_t stamp = 0;                  ///< Ready-queue position (FIFO order).
-  std::uint64_t queue_token = 0;            ///< In the coordinator's ready queue: nonzero.
-  bool restamped = false;                   ///< Re-stamped at a slice expiry in this instant.
+  /// An object and its grasp offset (object pose relative to the TCP).
+  using Grasp = std::pair<ResourceIndex, Pose>;
+  /// What unstable placements and their rollback need (out of line: most processes never do).
+  struct Rollback {
+    /// Releases of the current transition that did not come to rest stably (object, reason).
+    std::vector<std::pair<ResourceIndex, std::string>> unstable;
+    /// The object this process held when its current transition started, and its grasp offset.
+    std::optional<Grasp> held_at_start;
+    /// After a rollback: grasp this object again (at its settled pose) before the action.
+    std::optional<Grasp> grasp_back;
+    int retries = 0;  ///< Rollbacks of the current transition.
+  };
+
+  // (In the order that packs them.)
+  std::optional<Pose> saved_pose;     ///< TCP pose at suspension (restored when resumed).
+  Boxed<TimedPath> path;              ///< The current action, realised when it began.
+  std::int64_t progress = 0;          ///< ns into the current action.
+  std::size_t next_tool = 0;          ///< First tool command of the path not yet applied.
+  Boxed<Rollback> rollback;           ///< Allocated on first use.
+  FramePoses frame_poses;             ///< Pose of each bound ref when it was first bound.
+  std::vector<std::int64_t> nominal;  ///< Nominal duration of each transition (ns).
+  std::uint64_t stamp = 0;            ///< Ready-queue position (FIFO order).
+  std::uint64_t queue_token = 0;      ///< In the coordinator's ready queue: nonzero.
+  SimTime since;                      ///< When last_status began.
   ProcessStatus last_status = ProcessStatus::kReady;
-  SimTime since;  ///< When last_status began.
+  bool buried_noted = false;  ///< The "buried" trace event was written for the deposit.
+  bool arm_anchored = false;  ///< connect_from current: the arm refs are in frame_poses.
+  bool restamped = false;     ///< Re-stamped at a slice expiry in this instant.
+
+  /// Releases of the current transition that did not come to rest stably.
+  bool HasUnstable() const { return rollback && !rollback->unstable.empty(); }
+  /// The object to grasp again after a rollback, if any.
+  const std::optional<Grasp>& grasp_back() const { return rollback ? rollback->grasp_back : kNone; }
+  /// The object held when the current transition started, if any.
+  const std::optional<Grasp>& held_at_start() const {
+    return rollback ? rollback->held_at_start : kNone;
+  }
 
   /// Forgets the current action (done, rolled back or failed).
   void ClearAction() {
@@ -107,6 +188,14 @@ struct ProcessContext {
     next_tool = 0;
     saved_pose.reset();
   }
+  /// Frees what only a live process needs (its frame poses, nominal durations).
+  void ReleaseLive() {
+    frame_poses.Release();
+    std::vector<std::int64_t>().swap(nominal);
+  }
+
+ private:
+  static inline const std::optional<Grasp> kNone;
 };
 
 /// The world pose of `ref` for process `p`: the pose when it was first bound (objects), the
