@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <iterator>
 #include <limits>
+#include <stdexcept>
 #include <variant>
 
 namespace robosched {
@@ -17,6 +18,75 @@ void Demand(bool ok) {
   if (!ok) std::abort();
 }
 }  // namespace
+
+Bindings::Bindings(std::span<const std::string* const> refs)
+    : refs_(refs.data()), slots_(refs.size()) {
+  if (slots_ > kInline) {
+    heap_ = std::make_unique<ResourceIndex[]>(slots_);
+    std::fill(heap_.get(), heap_.get() + slots_, kUnassigned);
+  }
+}
+
+Bindings::Bindings(const Bindings& o) : refs_(o.refs_), slots_(o.slots_) {
+  std::copy(o.inline_, o.inline_ + kInline, inline_);
+  if (o.heap_) {
+    heap_ = std::make_unique<ResourceIndex[]>(slots_);
+    std::copy(o.heap_.get(), o.heap_.get() + slots_, heap_.get());
+  }
+}
+
+Bindings::Bindings(Bindings&& o) noexcept
+    : refs_(o.refs_), slots_(o.slots_), heap_(std::move(o.heap_)) {
+  std::copy(o.inline_, o.inline_ + kInline, inline_);
+  o.refs_ = nullptr;
+  o.slots_ = 0;
+}
+
+Bindings& Bindings::operator=(const Bindings& o) {
+  if (this != &o) *this = Bindings(o);
+  return *this;
+}
+
+Bindings& Bindings::operator=(Bindings&& o) noexcept {
+  if (this == &o) return *this;
+  refs_ = o.refs_;
+  slots_ = o.slots_;
+  std::copy(o.inline_, o.inline_ + kInline, inline_);
+  heap_ = std::move(o.heap_);
+  o.refs_ = nullptr;
+  o.slots_ = 0;
+  return *this;
+}
+
+std::size_t Bindings::SlotOf(const std::string& ref) const {
+  const std::string* const* end = refs_ + slots_;
+  const auto it = std::lower_bound(
+      refs_, end, ref, [](const std::string* a, const std::string& b) { return *a < b; });
+  return it != end && **it == ref ? static_cast<std::size_t>(it - refs_) : slots_;
+}
+
+Bindings::const_iterator Bindings::find(const std::string& ref) const {
+  const std::size_t s = SlotOf(ref);
+  return {this, s < slots_ && data()[s] != kUnassigned ? s : slots_};
+}
+
+ResourceIndex Bindings::at(const std::string& ref) const {
+  const auto it = find(ref);
+  if (it == end()) throw std::out_of_range("Bindings::at: unbound ref " + ref);
+  return it->second;
+}
+
+std::size_t Bindings::size() const {
+  return static_cast<std::size_t>(
+      std::count_if(data(), data() + slots_, [](ResourceIndex r) { return r != kUnassigned; }));
+}
+
+bool operator==(const Bindings& a, const Bindings& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const Bindings::value_type& x, const Bindings::value_type& y) {
+                      return x.first == y.first && x.second == y.second;
+                    });
+}
 
 namespace {
 
@@ -91,6 +161,8 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
   changed_.reserve(nb);
   state_base_.reserve(nb + 1);
   transition_base_.reserve(nb + 1);
+  ref_at_.reserve(nb + 1);
+  ref_at_.push_back(0);
   // Intern every condition's key first: pools_ must not move once pointers into it exist.
   outgoing_at_.push_back(0);
   condition_at_.push_back(0);
@@ -105,8 +177,31 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
       }
       outgoing_at_.push_back(outgoing_.size());
     }
+    // The ref slots: the distinct non-empty refs in string order.
+    const std::size_t first_ref = ref_names_.size();
+    for (const Transition& t : ts) {
+      for (const Condition& c : t.conditions) {
+        if (!c.ref.empty()) ref_names_.push_back(&c.ref);
+      }
+    }
+    const auto refs = ref_names_.begin() + static_cast<std::ptrdiff_t>(first_ref);
+    std::sort(refs, ref_names_.end(),
+              [](const std::string* a, const std::string* b) { return *a < *b; });
+    ref_names_.erase(
+        std::unique(refs, ref_names_.end(),
+                    [](const std::string* a, const std::string* b) { return *a == *b; }),
+        ref_names_.end());
+    ref_at_.push_back(ref_names_.size());
     for (std::size_t t = 0; t < ts.size(); ++t) {
       for (const Condition& c : ts[t].conditions) {
+        if (c.ref.empty()) {
+          condition_slots_.push_back(kNoSlot);
+        } else {
+          const auto it =
+              std::lower_bound(refs, ref_names_.end(), c.ref,
+                               [](const std::string* a, const std::string& b) { return *a < b; });
+          condition_slots_.push_back(static_cast<std::uint32_t>(it - refs));
+        }
         bool exact = false;
         condition_keys_.push_back(KeyOf(c, exact));
         condition_exact_.push_back(exact ? 1 : 0);
@@ -259,17 +354,14 @@ void Kernel::Rewatch(ProcessId id) {
   const Process& p = processes_[i];
   if (p.status == ProcessStatus::kTerminated) return;
   for (std::size_t t : Outgoing(p.behavior, p.state)) {
-    const auto& conds = behaviors_[p.behavior].behavior->transitions()[t].conditions;
-    for (std::size_t c = 0; c < conds.size(); ++c) {
-      auto bound = conds[c].ref.empty() || p.bindings.empty() ? p.bindings.end()
-                                                              : p.bindings.find(conds[c].ref);
-      if (bound != p.bindings.end() && bound->second < resources_.size() &&
-          !resources_[bound->second].preemptive) {
-        AddWatch(resource_watchers_[bound->second], id);
+    const std::size_t row = transition_base_[p.behavior] + t;
+    const std::uint32_t* slots = SlotsOf(row);
+    for (std::size_t c = 0; c < condition_at_[row + 1] - condition_at_[row]; ++c) {
+      const ResourceIndex bound = slots[c] == kNoSlot ? kUnassigned : p.bindings.slot(slots[c]);
+      if (bound < resources_.size() && !resources_[bound].preemptive) {
+        AddWatch(resource_watchers_[bound], id);
       } else {
-        AddWatch(
-            key_watchers_[condition_keys_[condition_at_[transition_base_[p.behavior] + t] + c]],
-            id);
+        AddWatch(key_watchers_[condition_keys_[condition_at_[row] + c]], id);
       }
     }
   }
@@ -332,16 +424,26 @@ void Kernel::SetResourcePose(ResourceIndex r, const Pose& pose) { resources_.at(
 
 int Kernel::LiveInstances(std::size_t behavior) const { return live_.at(behavior); }
 
+BoundResources Kernel::BoundOf(const Process& p, std::size_t transition) const {
+  const std::size_t row = transition_base_[p.behavior] + transition;
+  const std::size_t n = condition_at_[row + 1] - condition_at_[row];
+  const std::uint32_t* slots = SlotsOf(row);
+  bound_.resize(n);
+  for (std::size_t c = 0; c < n; ++c)
+    bound_[c] = slots[c] == kNoSlot ? kUnassigned : p.bindings.slot(slots[c]);
+  return {bound_.data(), n};
+}
+
 ConditionCheck Kernel::Check(const Process& p, std::size_t transition) const {
   const Behavior& beh = *behaviors_[p.behavior].behavior;
-  return CheckConditions(beh.transitions()[transition].conditions, p.bindings, p.id, View(), ws_,
-                         Pools(p.behavior, transition));
+  return CheckConditions(beh.transitions()[transition].conditions, BoundOf(p, transition), p.id,
+                         View(), ws_, Pools(p.behavior, transition));
 }
 
 bool Kernel::Holds(const Process& p, std::size_t transition, bool counting_withdrawable) const {
   const Behavior& beh = *behaviors_[p.behavior].behavior;
-  return ConditionsHold(beh.transitions()[transition].conditions, p.bindings, p.id, View(), ws_,
-                        Pools(p.behavior, transition), counting_withdrawable);
+  return ConditionsHold(beh.transitions()[transition].conditions, BoundOf(p, transition), p.id,
+                        View(), ws_, Pools(p.behavior, transition), counting_withdrawable);
 }
 
 std::vector<ProcessId> Kernel::SpawnProcesses() {
@@ -355,13 +457,15 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
   dirty_list_.clear();
   std::sort(todo.begin(), todo.end());
   for (std::size_t b : todo) dirty_[b] = 0;
-  static const std::map<std::string, ResourceIndex> kNoBindings;
   static const std::vector<Condition> kNoConditions;
   for (std::size_t b : todo) {
     const Behavior& beh = *behaviors_[b].behavior;
     const std::optional<std::size_t> st = start_transition_[b];
     const auto& start = st ? beh.transitions()[*st].conditions : kNoConditions;
     const auto pools = st ? Pools(b, *st) : std::span<const ConditionPool>{};
+    const std::uint32_t* slots = st ? SlotsOf(transition_base_[b] + *st) : nullptr;
+    bound_.assign(start.size(), kUnassigned);  // a new process has no bindings
+    const BoundResources unbound(bound_.data(), start.size());
     // Objects a process of this behavior failed on look taken to it (a process id no live
     // process has), so it is not started on them again.
     constexpr ProcessId kMask = std::numeric_limits<ProcessId>::max();
@@ -373,8 +477,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       }
     }
     while (behaviors_[b].instance_limit < 0 || live_[b] < behaviors_[b].instance_limit) {
-      if (AssignConditions(start, kNoBindings, kNoProcess, View(), ws_, pools) ==
-          Verdict::kNeither) {
+      if (AssignConditions(start, unbound, kNoProcess, View(), ws_, pools) == Verdict::kNeither) {
         break;
       }
       const std::vector<ResourceIndex>& assignment = assign_ = ws_.assign;
@@ -392,6 +495,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       p.name = fmt::format("{}#{}", beh.name(), p.instance);
       p.state = beh.initial_state();
       p.status = ProcessStatus::kReady;
+      p.bindings = Bindings(RefsOf(b));
       held_.emplace_back();
       generation_.push_back(0);
       changed_.push_back(0);
@@ -399,7 +503,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
         const ResourceIndex r = assignment[c];
         if (resources_[r].preemptive) continue;
         Acquire(r, p.id);
-        if (!start[c].ref.empty()) p.bindings[start[c].ref] = r;
+        if (slots[c] != kNoSlot) p.bindings.Bind(slots[c], r);
       }
       ++live_[b];
       live_ids_.push_back(p.id);
@@ -477,7 +581,7 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
   const Behavior& beh = *behaviors_[p.behavior].behavior;
   // The transition Next chooses: the interrupted one, else the first that can run.
   auto can_run = [&](std::size_t t) {
-    return AssignConditions(beh.transitions()[t].conditions, p.bindings, p.id, View(), ws_,
+    return AssignConditions(beh.transitions()[t].conditions, BoundOf(p, t), p.id, View(), ws_,
                             Pools(p.behavior, t)) == Verdict::kCanRun;
   };
   std::optional<std::size_t> chosen;
@@ -494,11 +598,12 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
   Demand(chosen.has_value());
   assign_ = ws_.assign;
   const auto& conds = beh.transitions()[*chosen].conditions;
+  const std::uint32_t* slots = SlotsOf(transition_base_[p.behavior] + *chosen);
   for (std::size_t c = 0; c < conds.size(); ++c) {
     const ResourceIndex r = assign_[c];
     Demand(owners_[r] == kNoProcess || owners_[r] == id);
     if (owners_[r] != id) Acquire(r, id);
-    if (!conds[c].ref.empty()) p.bindings[conds[c].ref] = r;
+    if (slots[c] != kNoSlot) p.bindings.Bind(slots[c], r);
   }
   p.current_transition = chosen;
   MarkChanged(id);  // its watches stay (see Rewatch)
@@ -559,9 +664,10 @@ void Kernel::WithdrawPreemptive(ProcessId id) {
     Free(r);
     return true;
   });
-  // Preemptive refs are re-bound on the next acquisition.
-  for (auto it = p.bindings.begin(); it != p.bindings.end();) {
-    it = resources_[it->second].preemptive ? p.bindings.erase(it) : std::next(it);
+  // Preemptive refs are re-bound on the next acquisition (their slots stay, unbound).
+  for (std::size_t s = 0; s < p.bindings.slots(); ++s) {
+    const ResourceIndex r = p.bindings.slot(s);
+    if (r != kUnassigned && resources_[r].preemptive) p.bindings.Unbind(s);
   }
   MarkChanged(id);  // its watches stay (see Rewatch)
 }
@@ -591,7 +697,8 @@ std::vector<std::string> Kernel::DescribeWait(ProcessId id) const {
     std::vector<std::string> holders;
     bool any = false;
     for (ResourceIndex r = 0; r < resources_.size(); ++r) {
-      if (!cond.ref.empty() && p.bindings.count(cond.ref) && p.bindings.at(cond.ref) != r) continue;
+      const auto bound = cond.ref.empty() ? p.bindings.end() : p.bindings.find(cond.ref);
+      if (bound != p.bindings.end() && bound->second != r) continue;
       if (!Match(cond, resources_[r])) continue;
       any = true;
       if (owners_[r] != kNoProcess && owners_[r] != id) {

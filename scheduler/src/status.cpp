@@ -81,56 +81,70 @@ bool AppliedHolds(const Condition& c, const Resource& r) {
 
 namespace {
 
+// Calls f(r, availability) for each resource that may serve condition `c` (it matches and is
+// held, free or withdrawable), in increasing index order, until f returns false.
+template <class F>
+void ForEachCandidate(const Condition& cond, ResourceIndex bound, const ConditionPool* pool,
+                      ProcessId self, const ResourceView& view, F&& f) {
+  const std::size_t nr = view.resources.size();
+  const CandidatePool* members = pool != nullptr ? pool->pool : nullptr;
+  const bool exact = members != nullptr && pool->exact;
+  if (bound != kUnassigned) {
+    const bool matches =
+        bound < nr && (exact ? std::binary_search(members->begin(), members->end(), bound) &&
+                                   AppliedHolds(cond, view.resources[bound])
+                             : Match(cond, view.resources[bound]));
+    const Avail a = matches ? Availability(view, bound, self) : Avail::kNone;
+    if (a != Avail::kNone) f(bound, a);
+    return;
+  }
+  auto consider = [&](ResourceIndex r) {
+    const Avail a = Availability(view, r, self);
+    if (a == Avail::kNone) return true;
+    if (exact ? !AppliedHolds(cond, view.resources[r]) : !Match(cond, view.resources[r])) {
+      return true;
+    }
+    return f(r, a);
+  };
+  if (members != nullptr) {
+    for (ResourceIndex r : *members) {
+      if (!consider(r)) return;
+    }
+  } else {
+    for (ResourceIndex r = 0; r < nr; ++r) {
+      if (!consider(r)) return;
+    }
+  }
+}
+
 // The candidates and groups of one check, built once in the workspace; Evaluate then decides
 // Equation (1) (max_avail = kFree) or (2) (kWithdrawable) on them.
 class Check {
  public:
-  Check(std::span<const Condition> conditions, const std::map<std::string, ResourceIndex>& bindings,
-        ProcessId self, const ResourceView& view, StatusWorkspace& ws,
-        std::span<const ConditionPool> pools)
-      : conditions_(conditions), self_(self), view_(view), ws_(ws), n_(conditions.size()) {
+  Check(std::span<const Condition> conditions, BoundResources bound, ProcessId self,
+        const ResourceView& view, StatusWorkspace& ws, std::span<const ConditionPool> pools)
+      : self_(self), view_(view), ws_(ws), n_(conditions.size()) {
     const std::size_t nr = view.resources.size();
+    auto pool_of = [&](std::size_t c) { return c < pools.size() ? &pools[c] : nullptr; };
     if (ws.candidates.size() < n_) ws.candidates.resize(n_);
     if (ws.match_of_resource.size() < nr) {
       ws.match_of_resource.resize(nr, -1);
       ws.visit_mark.resize(nr, 0);
       ws.claimed_by_group.resize(nr, -1);
     }
-    ws.bound.assign(n_, 0);
     // Candidates per condition, in preference order: held, free, withdrawable; then index.
     for (std::size_t c = 0; c < n_; ++c) {
       auto& cand = ws.candidates[c];
       cand.clear();
-      const Condition& cond = conditions[c];
-      const CandidatePool* pool = c < pools.size() ? pools[c].pool : nullptr;
-      const bool exact = pool != nullptr && pools[c].exact;
-      auto bound = cond.ref.empty() || bindings.empty() ? bindings.end() : bindings.find(cond.ref);
-      if (bound != bindings.end()) {
-        ws.bound[c] = 1;
-        const ResourceIndex r = bound->second;
-        const bool matches = r < nr && (exact ? std::binary_search(pool->begin(), pool->end(), r) &&
-                                                    AppliedHolds(cond, view.resources[r])
-                                              : Match(cond, view.resources[r]));
-        if (matches && Availability(view, r, self) != Avail::kNone) cand.push_back(r);
-        continue;
-      }
       bool sorted = true;  // already in preference order (then index)
       Avail last = Avail::kHeld;
-      auto consider = [&](ResourceIndex r) {
-        const Avail a = Availability(view, r, self);
-        if (a == Avail::kNone) return;
-        if (exact ? !AppliedHolds(cond, view.resources[r]) : !Match(cond, view.resources[r])) {
-          return;
-        }
-        sorted = sorted && a >= last;
-        last = a;
-        cand.push_back(r);
-      };
-      if (pool != nullptr) {
-        for (ResourceIndex r : *pool) consider(r);
-      } else {
-        for (ResourceIndex r = 0; r < nr; ++r) consider(r);
-      }
+      ForEachCandidate(conditions[c], bound[c], pool_of(c), self, view,
+                       [&](ResourceIndex r, Avail a) {
+                         sorted = sorted && a >= last;
+                         last = a;
+                         cand.push_back(r);
+                         return true;
+                       });
       if (!sorted) {
         std::stable_sort(cand.begin(), cand.end(), [&](ResourceIndex a, ResourceIndex b) {
           return Availability(view, a, self) < Availability(view, b, self);
@@ -143,9 +157,9 @@ class Check {
     for (std::size_t c = 0; c < n_; ++c) {
       if (ws.group_of_condition[c] >= 0) continue;
       ws.group_of_condition[c] = groups_;
-      if (!ws.bound[c]) {
+      if (bound[c] == kUnassigned) {
         for (std::size_t d = c + 1; d < n_; ++d) {
-          if (!ws.bound[d] && ws.group_of_condition[d] < 0 &&
+          if (bound[d] == kUnassigned && ws.group_of_condition[d] < 0 &&
               conditions[c].SameRequirements(conditions[d])) {
             ws.group_of_condition[d] = groups_;
           }
@@ -176,10 +190,10 @@ class Check {
   // none is left).
   bool Evaluate(Avail max_avail, std::vector<ResourceIndex>& assign) {
     if (!disjoint_) return MaxMatching(n_, view_, self_, max_avail, ws_, assign) == n_;
-    // Equation (1)/(2) per group: m_g <= |H_g| + |V_g| (+ |W_g|); members take the
-    // group's candidates in preference order.
     assign.assign(n_, kUnassigned);
     bool ok = true;
+    // Equation (1)/(2) per group: m_g <= |H_g| + |V_g| (+ |W_g|); members take the
+    // group's candidates in preference order.
     for (int g = 0; g < groups_; ++g) {
       std::size_t next = 0;
       for (std::size_t c = 0; c < n_; ++c) {
@@ -197,7 +211,6 @@ class Check {
   }
 
  private:
-  std::span<const Condition> conditions_;
   ProcessId self_;
   const ResourceView& view_;
   StatusWorkspace& ws_;
@@ -206,13 +219,27 @@ class Check {
   bool disjoint_ = true;
 };
 
+// The bound resource of each condition from a map of bindings, in the workspace.
+BoundResources BoundOf(std::span<const Condition> conditions,
+                       const std::map<std::string, ResourceIndex>& bindings, StatusWorkspace& ws) {
+  ws.bound_of_condition.assign(conditions.size(), kUnassigned);
+  if (bindings.empty()) return ws.bound_of_condition;
+  for (std::size_t c = 0; c < conditions.size(); ++c) {
+    if (conditions[c].ref.empty()) continue;
+    const auto it = bindings.find(conditions[c].ref);
+    if (it == bindings.end()) continue;
+    // A binding to kUnassigned is still a binding (to no resource of the table).
+    ws.bound_of_condition[c] = it->second == kUnassigned ? kUnassigned - 1 : it->second;
+  }
+  return ws.bound_of_condition;
+}
+
 }  // namespace
 
-ConditionCheck CheckConditions(std::span<const Condition> conditions,
-                               const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
-                               const ResourceView& view, StatusWorkspace& ws,
+ConditionCheck CheckConditions(std::span<const Condition> conditions, BoundResources bound,
+                               ProcessId self, const ResourceView& view, StatusWorkspace& ws,
                                std::span<const ConditionPool> pools) {
-  Check check(conditions, bindings, self, view, ws, pools);
+  Check check(conditions, bound, self, view, ws, pools);
   ConditionCheck out;
   out.used_matching = !check.disjoint();
   out.can_run = check.Evaluate(Avail::kFree, out.assignment);
@@ -227,22 +254,42 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
   return out;
 }
 
+ConditionCheck CheckConditions(std::span<const Condition> conditions,
+                               const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
+                               const ResourceView& view, StatusWorkspace& ws,
+                               std::span<const ConditionPool> pools) {
+  return CheckConditions(conditions, BoundOf(conditions, bindings, ws), self, view, ws, pools);
+}
+
+Verdict AssignConditions(std::span<const Condition> conditions, BoundResources bound,
+                         ProcessId self, const ResourceView& view, StatusWorkspace& ws,
+                         std::span<const ConditionPool> pools) {
+  Check check(conditions, bound, self, view, ws, pools);
+  if (check.Evaluate(Avail::kFree, ws.assign)) return Verdict::kCanRun;
+  return check.Evaluate(Avail::kWithdrawable, ws.assign) ? Verdict::kReady : Verdict::kNeither;
+}
+
 Verdict AssignConditions(std::span<const Condition> conditions,
                          const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                          const ResourceView& view, StatusWorkspace& ws,
                          std::span<const ConditionPool> pools) {
-  Check check(conditions, bindings, self, view, ws, pools);
-  if (check.Evaluate(Avail::kFree, ws.assign)) return Verdict::kCanRun;
-  return check.Evaluate(Avail::kWithdrawable, ws.assign) ? Verdict::kReady : Verdict::kNeither;
+  return AssignConditions(conditions, BoundOf(conditions, bindings, ws), self, view, ws, pools);
+}
+
+bool ConditionsHold(std::span<const Condition> conditions, BoundResources bound, ProcessId self,
+                    const ResourceView& view, StatusWorkspace& ws,
+                    std::span<const ConditionPool> pools, bool counting_withdrawable) {
+  Check check(conditions, bound, self, view, ws, pools);
+  // Equation (1) implies (2): one evaluation decides either.
+  return check.Evaluate(counting_withdrawable ? Avail::kWithdrawable : Avail::kFree, ws.assign);
 }
 
 bool ConditionsHold(std::span<const Condition> conditions,
                     const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,
                     std::span<const ConditionPool> pools, bool counting_withdrawable) {
-  Check check(conditions, bindings, self, view, ws, pools);
-  // Equation (1) implies (2): one evaluation decides either.
-  return check.Evaluate(counting_withdrawable ? Avail::kWithdrawable : Avail::kFree, ws.assign);
+  return ConditionsHold(conditions, BoundOf(conditions, bindings, ws), self, view, ws, pools,
+                        counting_withdrawable);
 }
 
 }  // namespace robosched

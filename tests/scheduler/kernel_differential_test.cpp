@@ -169,7 +169,7 @@ void ExpectSame(const Kernel& k, const reference::ReferenceKernel& ref, const st
     EXPECT_EQ(k.resources()[r].applied, ref.resources()[r].applied) << where;
   }
   ASSERT_EQ(k.processes().size(), ref.processes().size()) << where;
-  for (const Process& p : ref.processes()) {
+  for (const reference::Process& p : ref.processes()) {
     const Process& q = k.process(p.id);
     const std::string at = where + " " + p.name;
     EXPECT_EQ(q.name, p.name) << at;
@@ -177,7 +177,7 @@ void ExpectSame(const Kernel& k, const reference::ReferenceKernel& ref, const st
     EXPECT_EQ(q.state, p.state) << at;
     EXPECT_EQ(q.status, p.status) << at;
     EXPECT_EQ(q.current_transition, p.current_transition) << at;
-    EXPECT_EQ(q.bindings, p.bindings) << at;
+    EXPECT_EQ(q.bindings.ToMap(), p.bindings) << at;
     EXPECT_EQ(q.failed, p.failed) << at;
     EXPECT_EQ(k.Held(p.id), ref.Held(p.id)) << at;
     EXPECT_EQ(k.EvaluateStatus(p.id), ref.EvaluateStatus(p.id)) << at;
@@ -191,20 +191,20 @@ void ExpectSame(const Kernel& k, const reference::ReferenceKernel& ref, const st
     EXPECT_EQ(k.LiveInstances(b), ref.LiveInstances(b)) << where;
   EXPECT_EQ(k.AllTerminated(), ref.AllTerminated()) << where;
   std::vector<ProcessId> live;
-  for (const Process& p : ref.processes())
+  for (const reference::Process& p : ref.processes())
     if (p.status != ProcessStatus::kTerminated) live.push_back(p.id);
   EXPECT_EQ(k.live(), live) << where;
 }
 
 std::vector<ProcessId> Live(const reference::ReferenceKernel& ref) {
   std::vector<ProcessId> out;
-  for (const Process& p : ref.processes())
+  for (const reference::Process& p : ref.processes())
     if (p.status != ProcessStatus::kTerminated) out.push_back(p.id);
   return out;
 }
 
 bool AnyActive(const reference::ReferenceKernel& ref) {
-  for (const Process& p : ref.processes())
+  for (const reference::Process& p : ref.processes())
     if (p.status == ProcessStatus::kActive) return true;
   return false;
 }
@@ -224,7 +224,7 @@ struct TrackedStatus {
     live_seen += k.live().size();
   }
   void ExpectMatches(const reference::ReferenceKernel& ref, const std::string& where) const {
-    for (const Process& p : ref.processes()) {
+    for (const reference::Process& p : ref.processes()) {
       if (p.status == ProcessStatus::kTerminated) continue;
       EXPECT_EQ(status.at(static_cast<std::size_t>(p.id)), ref.EvaluateStatus(p.id))
           << where << " " << p.name << ": a status change was not reported";
@@ -262,7 +262,7 @@ TEST(KernelDifferential, SameAnswersAsTheFromScratchReference) {
         }
         const ProcessId p =
             live[static_cast<std::size_t>(rng.UniformInt(0, static_cast<int>(live.size()) - 1))];
-        const Process& rp = ref.process(p);
+        const reference::Process& rp = ref.process(p);
         if (op <= 4) {
           if (rp.current_transition) {
             EXPECT_EQ(k.CompleteTransition(p), ref.CompleteTransition(p)) << where;

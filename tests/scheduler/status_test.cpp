@@ -233,5 +233,24 @@ TEST(Status, WorkspaceReuseAcrossDifferentSizes) {
   EXPECT_FALSE(CheckConditions(conds, none, kSelf, ResourceView{res, own}, ws).can_run);
 }
 
+// The map overload reads each condition's binding as the bound-resources overload does.
+TEST(Status, MapOfBindingsAgreesWithBoundResources) {
+  World w;
+  const ResourceIndex red = w.Add(Object("c1", "cube", "red"));
+  const ResourceIndex blue = w.Add(Object("c2", "cube", "blue"), kOther);
+  w.Add(Robot("arm"), kOther);
+  const std::vector<Condition> conds = {Cond("cube", "", "part"), Cond("arm", "", "arm"),
+                                        Cond("cube")};
+  w.bindings["part"] = blue;
+  const std::vector<ResourceIndex> bound = {blue, kUnassigned, kUnassigned};
+  const ConditionCheck a = w.Check(conds);
+  const ConditionCheck b =
+      CheckConditions(conds, bound, kSelf, ResourceView{w.resources, w.owners}, w.ws);
+  EXPECT_FALSE(a.ready);  // the bound cube is held by another process
+  EXPECT_EQ(a.assignment, b.assignment);
+  EXPECT_EQ(a.unmatched, b.unmatched);
+  EXPECT_EQ(a.assignment, (std::vector<ResourceIndex>{kUnassigned, 2, red}));
+}
+
 }  // namespace
 }  // namespace robosched

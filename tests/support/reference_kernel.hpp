@@ -187,6 +187,19 @@ inline ConditionCheck ReferenceCheckConditions(std::span<const Condition> condit
   return out;
 }
 
+/// A process as the reference keeps it: robosched::Process with its bindings as a plain map.
+struct Process {
+  ProcessId id = kNoProcess;
+  std::size_t behavior = 0;
+  int instance = 0;
+  std::string name;
+  std::size_t state = 0;
+  ProcessStatus status = ProcessStatus::kBlocked;
+  std::optional<std::size_t> current_transition;
+  std::map<std::string, ResourceIndex> bindings;  ///< Condition ref -> resource.
+  bool failed = false;
+};
+
 /// The process table and resource ownership. Not copyable (behaviors are referenced).
 class ReferenceKernel {
  public:

@@ -111,8 +111,8 @@ Pose TimedPath::PoseAt(std::int64_t t) const {
 
 TimedPath BuildTimedPath(const Transition& transition,
                          const std::function<Pose(const std::string&)>& resolve,
-                         const std::map<std::string, ResourceIndex>* refs,
-                         const MotionModel& motion, const RobotLimits& limits) {
+                         const Bindings* refs, const MotionModel& motion,
+                         const RobotLimits& limits) {
   TimedPath path;
   const Action& a = transition.action;
   if (a.IsAbstract()) {

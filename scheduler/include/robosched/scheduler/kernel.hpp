@@ -3,12 +3,17 @@
 /// The scheduler kernel: the process table, resource ownership and process status. Only the
 /// kernel changes them; the simulator and executors ask, the kernel decides.
 
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
+#include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "robosched/behaviors/behavior.hpp"
@@ -23,6 +28,93 @@ struct BehaviorEntry {
   int instance_limit = -1;             ///< Live processes at once; -1 = unlimited.
 };
 
+/// A process's condition refs and the resources they are bound to. The kernel numbers the
+/// distinct non-empty condition refs of each behavior in string order (the slots); each slot is
+/// bound to a resource or not. Reads like a std::map<std::string, ResourceIndex> of the bound
+/// refs (iteration as (ref, resource) pairs in ref order, find, count, at); binding and
+/// unbinding a slot never allocate. The table of ref names is its kernel's: a Bindings is read
+/// while that kernel lives.
+class Bindings {
+ public:
+  using value_type = std::pair<const std::string&, ResourceIndex>;
+  class const_iterator {
+   public:
+    using iterator_category = std::forward_iterator_tag;
+    using value_type = Bindings::value_type;
+    using difference_type = std::ptrdiff_t;
+    using reference = value_type;
+    struct pointer {
+      value_type entry;
+      const value_type* operator->() const { return &entry; }
+    };
+    const_iterator() = default;
+    value_type operator*() const { return {b_->ref(s_), b_->slot(s_)}; }
+    pointer operator->() const { return {**this}; }
+    const_iterator& operator++() {
+      s_ = b_->NextBound(s_ + 1);
+      return *this;
+    }
+    const_iterator operator++(int) {
+      const_iterator was = *this;
+      ++*this;
+      return was;
+    }
+    bool operator==(const const_iterator& o) const { return s_ == o.s_; }
+
+   private:
+    friend class Bindings;
+    const_iterator(const Bindings* b, std::size_t s) : b_(b), s_(s) {}
+    const Bindings* b_ = nullptr;
+    std::size_t s_ = 0;
+  };
+  using iterator = const_iterator;
+
+  Bindings() = default;
+  /// Every slot of `refs` (distinct, in increasing order; outlives this) unbound.
+  explicit Bindings(std::span<const std::string* const> refs);
+  Bindings(const Bindings& o);
+  Bindings(Bindings&& o) noexcept;  ///< Leaves `o` without slots.
+  Bindings& operator=(const Bindings& o);
+  Bindings& operator=(Bindings&& o) noexcept;
+
+  // ---- slots ----
+  std::size_t slots() const { return slots_; }
+  const std::string& ref(std::size_t slot) const { return *refs_[slot]; }
+  /// The resource of a slot; kUnassigned where it is unbound.
+  ResourceIndex slot(std::size_t slot) const { return data()[slot]; }
+  void Bind(std::size_t slot, ResourceIndex r) { data()[slot] = r; }
+  void Unbind(std::size_t slot) { data()[slot] = kUnassigned; }
+  /// The slot of `ref`, or slots() when it is none of them.
+  std::size_t SlotOf(const std::string& ref) const;
+
+  // ---- the bound refs, as a map ----
+  const_iterator begin() const { return {this, NextBound(0)}; }
+  const_iterator end() const { return {this, slots_}; }
+  const_iterator find(const std::string& ref) const;
+  std::size_t count(const std::string& ref) const { return find(ref) == end() ? 0 : 1; }
+  /// The resource bound to `ref`; throws std::out_of_range when it is unbound.
+  ResourceIndex at(const std::string& ref) const;
+  std::size_t size() const;
+  bool empty() const { return begin() == end(); }
+  std::map<std::string, ResourceIndex> ToMap() const { return {begin(), end()}; }
+  /// The same bound refs to the same resources.
+  friend bool operator==(const Bindings& a, const Bindings& b);
+
+ private:
+  static constexpr std::size_t kInline = 2;
+  std::size_t NextBound(std::size_t s) const {
+    while (s < slots_ && data()[s] == kUnassigned) ++s;
+    return s;
+  }
+  ResourceIndex* data() { return heap_ ? heap_.get() : inline_; }
+  const ResourceIndex* data() const { return heap_ ? heap_.get() : inline_; }
+
+  const std::string* const* refs_ = nullptr;
+  std::size_t slots_ = 0;
+  ResourceIndex inline_[kInline] = {kUnassigned, kUnassigned};  ///< The slots, when they fit.
+  std::unique_ptr<ResourceIndex[]> heap_;                       ///< The slots, otherwise.
+};
+
 /// A process: an instance of a behavior with its own logical state. Copyable value.
 struct Process {
   ProcessId id = kNoProcess;
@@ -33,7 +125,7 @@ struct Process {
   ProcessStatus status = ProcessStatus::kBlocked;
   /// The transition whose action has begun and is not complete (running or interrupted).
   std::optional<std::size_t> current_transition;
-  std::map<std::string, ResourceIndex> bindings;  ///< Condition ref -> resource.
+  Bindings bindings;    ///< Condition ref -> resource.
   bool failed = false;  ///< Terminated by FailProcess, not by reaching a final state.
 };
 
@@ -150,6 +242,13 @@ class Kernel {
   void WakeSpawners(ResourceIndex r);
   void MarkDirty(std::size_t behavior);
   void Terminate(Process& p);
+  /// The bound resource of each condition of a transition of `p`, in bound_ (until the next
+  /// call).
+  BoundResources BoundOf(const Process& p, std::size_t transition) const;
+  /// The slot of each condition of transition row `row` (kNoSlot: an empty ref).
+  const std::uint32_t* SlotsOf(std::size_t row) const {
+    return condition_slots_.data() + condition_at_[row];
+  }
   ConditionCheck Check(const Process& p, std::size_t transition) const;
   bool Holds(const Process& p, std::size_t transition, bool counting_withdrawable) const;
 
@@ -212,7 +311,16 @@ class Kernel {
   std::vector<std::size_t> condition_at_;
   std::vector<ConditionPool> condition_pools_;  ///< The pool of each condition.
   std::vector<PoolKey> condition_keys_;         ///< The pool key of each condition.
-  std::vector<char> condition_exact_;           ///< Construction's scratch: exact per condition.
+  static constexpr std::uint32_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> condition_slots_;  ///< The ref slot of each condition.
+  /// Per behavior, its refs (the slots of its processes' bindings) in increasing order:
+  /// ref_names_[ref_at_[b]] up to ref_names_[ref_at_[b + 1]], pointing into its conditions.
+  std::vector<std::size_t> ref_at_;
+  std::vector<const std::string*> ref_names_;
+  std::span<const std::string* const> RefsOf(std::size_t behavior) const {
+    return {ref_names_.data() + ref_at_[behavior], ref_at_[behavior + 1] - ref_at_[behavior]};
+  }
+  std::vector<char> condition_exact_;  ///< Construction's scratch: exact per condition.
   std::span<const ConditionPool> Pools(std::size_t behavior, std::size_t transition) const {
     const std::size_t t = transition_base_[behavior] + transition;
     return {condition_pools_.data() + condition_at_[t], condition_at_[t + 1] - condition_at_[t]};
@@ -235,6 +343,7 @@ class Kernel {
   std::vector<char> changed_;                          ///< Per process.
   std::vector<ProcessId> changed_list_;
   mutable StatusWorkspace ws_;
+  mutable std::vector<ResourceIndex> bound_;  ///< BoundOf's result.
 };
 
 }  // namespace robosched

@@ -53,10 +53,16 @@ struct StatusWorkspace {
   std::vector<int> visit_mark;
   std::vector<int> group_of_condition;
   std::vector<int> claimed_by_group;  ///< -1 everywhere between checks.
-  std::vector<char> bound;            ///< Per condition: its ref is bound.
+  /// Per condition, its bound resource, for the overloads that take a map of bindings.
+  std::vector<ResourceIndex> bound_of_condition;
   std::vector<ResourceIndex> assign;  ///< The assignment of a check that returns none.
   int visit_epoch = 0;
 };
+
+/// Per condition, the resource its ref is bound to; kUnassigned where the condition is unbound
+/// (an empty ref, or a ref without a binding). A bound index outside the resource table matches
+/// nothing. A bound condition is a group of its own.
+using BoundResources = std::span<const ResourceIndex>;
 
 /// The resources that may match one condition, in increasing index order: every resource of
 /// the condition's type, or of its type with the feature value it requires. A superset of the
@@ -74,8 +80,8 @@ struct ConditionPool {
 };
 
 /// Checks `conditions` for process `self` (which holds the resources whose owner is `self`).
-/// `bindings` restrict conditions with a bound ref to that resource. With `spawning` set, the
-/// check is for creating a process: non-preemptive resources must be free.
+/// `bindings` restrict conditions with a bound ref to that resource. A check for creating a
+/// process passes kNoProcess as `self` and no bindings.
 ///
 /// `pools`, when given, has one entry per condition: the candidate pool of that condition
 /// (a null pool: scan every resource). Without pools every resource is scanned.
@@ -83,10 +89,11 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
                                const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                                const ResourceView& view, StatusWorkspace& ws,
                                std::span<const ConditionPool> pools = {});
+/// The same with the bound resource of each condition (`bound` has one entry per condition).
+ConditionCheck CheckConditions(std::span<const Condition> conditions, BoundResources bound,
+                               ProcessId self, const ResourceView& view, StatusWorkspace& ws,
+                               std::span<const ConditionPool> pools = {});
 
-/// The verdict of CheckConditions alone, without the assignment: Equation (2) (ready) with
-/// `counting_withdrawable`, else Equation (1) (can run). Allocates nothing once the workspace
-/// has grown.
 /// What CheckConditions decides, without building its result.
 enum class Verdict { kNeither, kReady, kCanRun };
 /// CheckConditions' can_run and ready as one verdict, and its assignment in `ws.assign` (valid
@@ -95,9 +102,18 @@ Verdict AssignConditions(std::span<const Condition> conditions,
                          const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                          const ResourceView& view, StatusWorkspace& ws,
                          std::span<const ConditionPool> pools);
+Verdict AssignConditions(std::span<const Condition> conditions, BoundResources bound,
+                         ProcessId self, const ResourceView& view, StatusWorkspace& ws,
+                         std::span<const ConditionPool> pools);
 
+/// The verdict of CheckConditions alone, without the assignment: Equation (2) (ready) with
+/// `counting_withdrawable`, else Equation (1) (can run). Allocates nothing once the workspace
+/// has grown.
 bool ConditionsHold(std::span<const Condition> conditions,
                     const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
+                    const ResourceView& view, StatusWorkspace& ws,
+                    std::span<const ConditionPool> pools, bool counting_withdrawable);
+bool ConditionsHold(std::span<const Condition> conditions, BoundResources bound, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,
                     std::span<const ConditionPool> pools, bool counting_withdrawable);
 

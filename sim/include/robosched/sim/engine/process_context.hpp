@@ -62,8 +62,8 @@ struct TimedPath {
 /// (optional) names the object each tool command acts on.
 TimedPath BuildTimedPath(const Transition& transition,
                          const std::function<Pose(const std::string&)>& resolve,
-                         const std::map<std::string, ResourceIndex>* refs,
-                         const MotionModel& motion, const RobotLimits& limits);
+                         const Bindings* refs, const MotionModel& motion,
+                         const RobotLimits& limits);
 
 /// A halted action is resumed at `progress` ns: with a time law, the rest of the path is timed
 /// again from rest there (a sample is inserted at the halted pose); the times before `progress`
