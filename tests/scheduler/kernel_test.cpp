@@ -5,6 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "../support/resource_builders.hpp"
 
@@ -60,6 +65,49 @@ TEST(Kernel, SpawnsOneProcessPerMatchingObjectAndBindsIt) {
   EXPECT_FALSE(k.Bound(ids[0], "arm"));
   EXPECT_TRUE(k.SpawnProcesses().empty());  // nothing left to bind
   EXPECT_EQ(k.process(ids[0]).status, ProcessStatus::kReady);
+}
+
+TEST(Kernel, BindingsReadAsAMapOfTheBoundRefsInRefOrder) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, 1}}, Scene());
+  k.SpawnProcesses();
+  const ProcessId p = 0;
+  const Bindings& b = k.process(p).bindings;
+  // One slot per distinct ref of the behavior, in string order, bound or not.
+  ASSERT_EQ(b.slots(), 3u);
+  EXPECT_EQ(b.ref(0), "arm");
+  EXPECT_EQ(b.ref(1), "bin");
+  EXPECT_EQ(b.ref(2), "part");
+  EXPECT_EQ(b.SlotOf("part"), 2u);
+  EXPECT_EQ(b.SlotOf("nothing"), 3u);
+  const ResourceIndex part = *k.Bound(p, "part");
+  EXPECT_EQ(b.ToMap(), (std::map<std::string, ResourceIndex>{{"part", part}}));
+  EXPECT_EQ(b.size(), 1u);
+  EXPECT_EQ(b.count("arm"), 0u);
+  EXPECT_THROW((void)b.at("arm"), std::out_of_range);
+  k.SetStatus(p, ProcessStatus::kActive);
+  k.BeginTransition(p);
+  k.CompleteTransition(p);
+  k.BeginTransition(p);
+  std::vector<std::pair<std::string, ResourceIndex>> seen;
+  for (const auto& [ref, r] : b) seen.emplace_back(ref, r);
+  EXPECT_EQ(seen, (std::vector<std::pair<std::string, ResourceIndex>>{
+                      {"arm", 0}, {"bin", 3}, {"part", part}}));
+  EXPECT_EQ(b.find("bin")->second, 3u);
+  EXPECT_EQ(b.at("arm"), 0u);
+  // A copy is equal and independent; withdrawing the arm unbinds its slot only.
+  Bindings copy = b;
+  EXPECT_TRUE(copy == b);
+  k.WithdrawPreemptive(p);
+  EXPECT_EQ(b.slots(), 3u);
+  EXPECT_EQ(b.slot(0), kUnassigned);
+  EXPECT_EQ(b.ToMap(), (std::map<std::string, ResourceIndex>{{"bin", 3}, {"part", part}}));
+  EXPECT_FALSE(copy == b);
+  EXPECT_EQ(copy.at("arm"), 0u);
+  const Bindings moved = std::move(copy);
+  EXPECT_EQ(moved.size(), 3u);
+  EXPECT_TRUE(copy.empty());  // NOLINT(bugprone-use-after-move): documented to have no slots
+  EXPECT_EQ(copy.slots(), 0u);
 }
 
 TEST(Kernel, InstanceLimitDefersTheSecondProcess) {
