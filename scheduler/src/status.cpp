@@ -81,6 +81,20 @@ bool AppliedHolds(const Condition& c, const Resource& r) {
 
 namespace {
 
+// The structure is trivial (see BoundResources): each condition is a group of its own and no
+// resource is a candidate of two of them.
+bool Trivial(std::span<const Condition> conditions, BoundResources bound) {
+  const std::size_t n = conditions.size();
+  for (std::size_t c = 0; c + 1 < n; ++c) {
+    for (std::size_t d = c + 1; d < n; ++d) {
+      if (conditions[c].type != conditions[d].type) continue;
+      if (bound[c] != kUnassigned && bound[d] != kUnassigned && bound[c] != bound[d]) continue;
+      return false;
+    }
+  }
+  return true;
+}
+
 // Calls f(r, availability) for each resource that may serve condition `c` (it matches and is
 // held, free or withdrawable), in increasing index order, until f returns false.
 template <class F>
@@ -126,6 +140,26 @@ class Check {
       : self_(self), view_(view), ws_(ws), n_(conditions.size()) {
     const std::size_t nr = view.resources.size();
     auto pool_of = [&](std::size_t c) { return c < pools.size() ? &pools[c] : nullptr; };
+    if (!ws.general_path_only && Trivial(conditions, bound)) {
+      // Each condition alone: all that counts is its first candidate in preference order.
+      trivial_ = true;
+      ++ws.fast_checks;
+      ws.best.resize(n_);
+      for (std::size_t c = 0; c < n_; ++c) {
+        ResourceIndex best = kUnassigned;
+        Avail best_avail = Avail::kNone;
+        ForEachCandidate(conditions[c], bound[c], pool_of(c), self, view,
+                         [&](ResourceIndex r, Avail a) {
+                           if (a < best_avail) {
+                             best = r;
+                             best_avail = a;
+                           }
+                           return a != Avail::kHeld;  // nothing comes before a held one
+                         });
+        ws.best[c] = best;
+      }
+      return;
+    }
     if (ws.candidates.size() < n_) ws.candidates.resize(n_);
     if (ws.match_of_resource.size() < nr) {
       ws.match_of_resource.resize(nr, -1);
@@ -192,6 +226,19 @@ class Check {
     if (!disjoint_) return MaxMatching(n_, view_, self_, max_avail, ws_, assign) == n_;
     assign.assign(n_, kUnassigned);
     bool ok = true;
+    if (trivial_) {
+      // One group per condition: it takes its first candidate if that is available enough (a
+      // later one is no more available).
+      for (std::size_t c = 0; c < n_; ++c) {
+        const ResourceIndex r = ws_.best[c];
+        if (r != kUnassigned && Availability(view_, r, self_) <= max_avail) {
+          assign[c] = r;
+        } else {
+          ok = false;
+        }
+      }
+      return ok;
+    }
     // Equation (1)/(2) per group: m_g <= |H_g| + |V_g| (+ |W_g|); members take the
     // group's candidates in preference order.
     for (int g = 0; g < groups_; ++g) {
@@ -217,6 +264,7 @@ class Check {
   std::size_t n_;
   int groups_ = 0;
   bool disjoint_ = true;
+  bool trivial_ = false;
 };
 
 // The bound resource of each condition from a map of bindings, in the workspace.

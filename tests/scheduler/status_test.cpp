@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
 #include <set>
 
 #include "../support/resource_builders.hpp"
@@ -231,6 +233,91 @@ TEST(Status, WorkspaceReuseAcrossDifferentSizes) {
   res.resize(1);
   own.resize(1);
   EXPECT_FALSE(CheckConditions(conds, none, kSelf, ResourceView{res, own}, ws).can_run);
+}
+
+// The trivial-structure fast path (see BoundResources) against the general path on random
+// worlds: every answer is the same, and the fast path is taken where the structure allows.
+TEST(Status, FastPathAgreesWithTheGeneralPath) {
+  std::mt19937 rng(20261225);
+  auto below = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
+  const std::vector<std::string> types = {"cube", "bin", "arm"};
+  const std::vector<std::string> colors = {"red", "blue"};
+  const std::vector<std::string> refs = {"a", "b", "c"};
+  StatusWorkspace fast, general;
+  general.general_path_only = true;
+  std::size_t trivial = 0, can_run = 0, ready_only = 0, neither = 0;
+  for (int round = 0; round < 6000; ++round) {
+    std::vector<Resource> res;
+    std::vector<ProcessId> own;
+    const int nr = below(7);
+    for (int r = 0; r < nr; ++r) {
+      const std::string& type = types[static_cast<std::size_t>(below(3))];
+      Resource x = type == "arm" ? Robot("arm") : Object("o", type, colors[below(2)]);
+      x.id = "r";  // (in two steps: GCC 12 warns falsely on "r" + to_string)
+      x.id += std::to_string(r);
+      if (below(4) == 0) x.applied["done"] = 1;
+      res.push_back(std::move(x));
+      const int o = below(4);
+      own.push_back(o == 0 ? kSelf : o == 1 ? kOther : kNoProcess);
+    }
+    std::vector<Condition> conds;
+    std::vector<ResourceIndex> bound;
+    const int nc = below(4);
+    for (int c = 0; c < nc; ++c) {
+      Condition cond =
+          Cond(types[static_cast<std::size_t>(below(3))], below(2) == 0 ? "" : colors[below(2)],
+               refs[static_cast<std::size_t>(c)]);
+      if (below(3) == 0) cond.applied.push_back({"done", 0, 0});
+      conds.push_back(std::move(cond));
+      // Bound to a random resource (perhaps one another condition is bound to), or not.
+      bound.push_back(nr > 0 && below(2) == 0 ? static_cast<ResourceIndex>(below(nr))
+                                              : kUnassigned);
+    }
+    // Exact per-type pools on some rounds, a scan of everything on the others.
+    std::vector<CandidatePool> by_type(types.size());
+    for (ResourceIndex r = 0; r < res.size(); ++r) {
+      for (std::size_t t = 0; t < types.size(); ++t) {
+        if (res[r].type == types[t]) by_type[t].push_back(r);
+      }
+    }
+    std::vector<ConditionPool> pools;
+    if (below(2) == 0) {
+      for (const Condition& c : conds) {
+        const std::size_t t =
+            static_cast<std::size_t>(std::find(types.begin(), types.end(), c.type) - types.begin());
+        pools.push_back({&by_type[t], c.features.empty()});
+      }
+    }
+    const ResourceView view{res, own};
+    std::string at = "round ";
+    at += std::to_string(round);
+    const std::size_t fast_before = fast.fast_checks;
+    const ConditionCheck a = CheckConditions(conds, bound, kSelf, view, fast, pools);
+    const ConditionCheck b = CheckConditions(conds, bound, kSelf, view, general, pools);
+    EXPECT_EQ(a.can_run, b.can_run) << at;
+    EXPECT_EQ(a.ready, b.ready) << at;
+    EXPECT_EQ(a.assignment, b.assignment) << at;
+    EXPECT_EQ(a.unmatched, b.unmatched) << at;
+    EXPECT_EQ(a.used_matching, b.used_matching) << at;
+    EXPECT_EQ(general.fast_checks, 0u);
+    if (fast.fast_checks == fast_before) continue;
+    ++trivial;
+    (a.can_run ? can_run : a.ready ? ready_only : neither) += 1;
+    const Verdict va = AssignConditions(conds, bound, kSelf, view, fast, pools);
+    const Verdict vb = AssignConditions(conds, bound, kSelf, view, general, pools);
+    EXPECT_EQ(va, vb) << at;
+    EXPECT_EQ(fast.assign, general.assign) << at;
+    for (const bool withdrawable : {false, true}) {
+      EXPECT_EQ(ConditionsHold(conds, bound, kSelf, view, fast, pools, withdrawable),
+                ConditionsHold(conds, bound, kSelf, view, general, pools, withdrawable))
+          << at;
+    }
+  }
+  // The fast path was taken often, and decided every verdict.
+  EXPECT_GT(trivial, 4000u);
+  EXPECT_GT(can_run, 1000u);
+  EXPECT_GT(ready_only, 20u);
+  EXPECT_GT(neither, 1000u);
 }
 
 // The map overload reads each condition's binding as the bound-resources overload does.

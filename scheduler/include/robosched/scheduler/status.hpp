@@ -56,12 +56,23 @@ struct StatusWorkspace {
   /// Per condition, its bound resource, for the overloads that take a map of bindings.
   std::vector<ResourceIndex> bound_of_condition;
   std::vector<ResourceIndex> assign;  ///< The assignment of a check that returns none.
+  std::vector<ResourceIndex> best;    ///< The fast path's first candidate per condition.
   int visit_epoch = 0;
+  /// For tests: never take the trivial-structure fast path (see BoundResources).
+  bool general_path_only = false;
+  std::size_t fast_checks = 0;  ///< Checks that took the fast path (counts up; for tests).
 };
 
 /// Per condition, the resource its ref is bound to; kUnassigned where the condition is unbound
 /// (an empty ref, or a ref without a binding). A bound index outside the resource table matches
 /// nothing. A bound condition is a group of its own.
+///
+/// When the structure is trivial, a check builds no candidate lists, no groups and makes no
+/// disjointness pass: every two conditions have different types, or are both bound to different
+/// resources. Then no two unbound conditions have the same requirements (each is a group of its
+/// own), and no resource is a candidate of two conditions (a candidate has its condition's
+/// type), so each condition takes its own first candidate in preference order if that one is
+/// available enough; the answers are those of the general path.
 using BoundResources = std::span<const ResourceIndex>;
 
 /// The resources that may match one condition, in increasing index order: every resource of
