@@ -92,10 +92,16 @@ namespace {
 
 // Pool keys: a type, or a type with one feature value. Each string is written with its length
 // first, so that distinct (type, name, value) never make one key (a pool member then surely has
-// the key's type and value: see ConditionPool::exact).
+// the key's type and value: see ConditionPool::exact). The length is a varint (7 bits a byte,
+// the high bit set on all but the last) and a number is its 8 bytes: a job's key ("job", "id",
+// a short id) stays within std::string's inline buffer.
 void AppendPart(std::string& key, const std::string& part) {
-  key += std::to_string(part.size());
-  key += ':';
+  std::size_t n = part.size();
+  while (n >= 0x80) {
+    key += static_cast<char>(0x80 | (n & 0x7f));
+    n >>= 7;
+  }
+  key += static_cast<char>(n);
   key += part;
 }
 
@@ -119,7 +125,9 @@ void FeatureKey(const std::string& type, const std::string& name, const FeatureV
     // Exact: the bits of the number (-0 as +0, since they compare equal).
     const double d = std::get<double>(v);
     const double x = d == 0.0 ? 0.0 : d;
-    fmt::format_to(std::back_inserter(key), "d{:016x}", std::bit_cast<std::uint64_t>(x));
+    key += 'd';
+    const auto bits = std::bit_cast<std::uint64_t>(x);
+    for (int byte = 0; byte < 8; ++byte) key += static_cast<char>((bits >> (8 * byte)) & 0xff);
   }
 }
 
