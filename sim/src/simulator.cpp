@@ -158,7 +158,7 @@ RunResult RunEpisode(const Scenario& scenario, const SchedulingPolicy& policy, R
   // The observers this run asks for.
   ObserverList observers;
   MetricsRecorder metrics;
-  observers.Add(metrics);
+  observers.SetMetrics(metrics);
   std::optional<TraceRecorder> trace;
   if (options.record_trace) observers.Add(trace.emplace(options.on_trace));
   std::optional<MotionRecorder> motions;

@@ -30,10 +30,11 @@ Coordinator::Coordinator(const CoordinatorParts& parts)
 }
 
 void Coordinator::Run(RunResult& result) {
-  for (std::size_t i = 0; i < scenario.objects.size(); ++i) {
-    loop.Schedule(SimTime::Seconds(scenario.objects[i].arrival_s),
-                  Timer{Timer::Kind::kArrival, i, 0});
-  }
+  std::vector<SimTime> arrivals;
+  arrivals.reserve(scenario.objects.size());
+  for (const ScenarioObject& o : scenario.objects)
+    arrivals.push_back(SimTime::Seconds(o.arrival_s));
+  loop.ScheduleArrivals(arrivals);
   if (loop.Run(*this) == LoopEnd::kTimeLimit) outcome_ = RunOutcome::kTimeLimit;
   Finish(result);
 }
@@ -101,14 +102,14 @@ void Coordinator::Dequeue(ProcessId p) {
   }
 }
 
-ProcessId Coordinator::BestQueued() {
-  ProcessId best = kNoProcess;
+Coordinator::Queued Coordinator::BestQueued() {
+  Queued best{0, 0, kNoProcess, 0};
   skipped_.clear();
   while (!queue_.empty()) {
     const Queued top = queue_.front();
     const bool current = Current(top);
     if (current && !world.Buried(top.id)) {
-      best = top.id;
+      best = top;
       break;
     }
     std::pop_heap(queue_.begin(), queue_.end(), Later);
@@ -222,13 +223,19 @@ bool Coordinator::PreemptibleNow() {
   return !holds;
 }
 
-Candidate Coordinator::MakeCandidate(ProcessId p) {
+Candidate Coordinator::MakeCandidate(ProcessId p, const Queued* queued) {
   Candidate c;
   c.id = p;
   c.priority = kernel.behaviors()[kernel.process(p).behavior].priority;
-  const std::int64_t running =
-      p == active_ && mode_ == Mode::kRunning ? (now() - action_start_).ns() : 0;
-  c.remaining_ns = RemainingNominal(kernel, p, Ctx(p), running);
+  // Only a policy ranking by it or without a rank key reads remaining_ns (RankKey); a queued
+  // process's is its queue key (fixed while it waits, see RankValue).
+  if (rank_ == RankKey::kRemaining && queued != nullptr && p != active_) {
+    c.remaining_ns = queued->key;
+  } else if (rank_ == RankKey::kRemaining || rank_ == RankKey::kAll) {
+    const std::int64_t running =
+        p == active_ && mode_ == Mode::kRunning ? (now() - action_start_).ns() : 0;
+    c.remaining_ns = RemainingNominal(kernel, p, Ctx(p), running);
+  }
   c.queue_stamp = Ctx(p).stamp;
   return c;
 }
@@ -270,8 +277,8 @@ void Coordinator::Dispatch() {
   if (rank_ == RankKey::kAll) {
     AllQueued(scratch_);
     for (const ProcessId id : scratch_) cands_.push_back(MakeCandidate(id));
-  } else if (const ProcessId best = BestQueued(); best != kNoProcess) {
-    cands_.push_back(MakeCandidate(best));
+  } else if (const Queued best = BestQueued(); best.id != kNoProcess) {
+    cands_.push_back(MakeCandidate(best.id, &best));
   }
   bool active_can_continue = false;
   if (active_ != kNoProcess) {
@@ -471,10 +478,17 @@ void Coordinator::ApplyRegrasp(ProcessId p, ResourceIndex obj, const Pose& offse
 }
 
 void Coordinator::SwitchTo(ProcessId q) {
-  ContextSwitch sw;
+  if (!trajectories_ && world.deposit(q) == nullptr && !Ctx(q).grasp_back() &&
+      (!world.held() || world.held_by() == q)) {
+    SwitchRestoreOnly(q);
+    return;
+  }
+  // The record names the processes by id; their names are looked up only where needed.
+  SwitchRecord sw;
   sw.time = now();
-  sw.from = last_dispatched_ == kNoProcess ? "" : kernel.process(last_dispatched_).name;
-  sw.to = kernel.process(q).name;
+  sw.from = last_dispatched_;
+  sw.to = q;
+  const std::string& to_name = kernel.process(q).name;
   ProcessContext& c = Ctx(q);
   // What the switch must do: the deposit, the regrasp, the pose to restore.
   SwitchRequest req;
@@ -491,12 +505,12 @@ void Coordinator::SwitchTo(ProcessId q) {
       notes.emplace_back(
           own->object,
           fmt::format("{}: in deploy slot {}[{}] (its regrasp for {} was not done)",
-                      Id(own->object), scenario.deploy_areas[own->area].id, own->slot, sw.to));
+                      Id(own->object), scenario.deploy_areas[own->area].id, own->slot, to_name));
     }
   } else if (c.grasp_back()) {
     // Rolled back while suspended: grasp the object again where it came to rest.
     regrasp = c.grasp_back();
-    NoteGraspBack(regrasp->first, sw.to, notes);
+    NoteGraspBack(regrasp->first, to_name, notes);
   }
   if (regrasp) {
     req.regrasp = SwitchRequest::Regrasp{q, Id(regrasp->first),
@@ -570,21 +584,72 @@ void Coordinator::SwitchTo(ProcessId q) {
   c.saved_pose.reset();
   const SimTime total = plan.total();
   const bool counted = last_dispatched_ != kNoProcess && last_dispatched_ != q;
-  if (counted && tracing_)
+  if (counted && tracing_) {
+    const std::string& from = kernel.process(last_dispatched_).name;
     Trace(q, "switch",
           plan.overhead > SimTime::Zero()
-              ? fmt::format("from {} ({} s, overhead {} s)", sw.from, FormatSeconds(total),
+              ? fmt::format("from {} ({} s, overhead {} s)", from, FormatSeconds(total),
                             FormatSeconds(plan.overhead))
-              : fmt::format("from {} ({} s)", sw.from, FormatSeconds(total)));
+              : fmt::format("from {} ({} s)", from, FormatSeconds(total)));
+  }
   observer.OnSwitch(sw, total, counted);
   last_dispatched_ = q;
   EndSlice();
   if (total > SimTime::Zero()) {
     BeginPlan(plan,
-              trajectories_
-                  ? fmt::format("switch {} -> {}", sw.from.empty() ? "(none)" : sw.from, sw.to)
-                  : std::string(),
+              trajectories_ ? fmt::format("switch {} -> {}",
+                                          sw.from == kNoProcess
+                                              ? std::string_view("(none)")
+                                              : std::string_view(kernel.process(sw.from).name),
+                                          to_name)
+                            : std::string(),
               std::move(notes));
+  } else {
+    StartAction();
+  }
+}
+
+void Coordinator::SwitchRestoreOnly(ProcessId q) {
+  ProcessContext& c = Ctx(q);
+  SwitchRequest req;  // nothing to deposit or regrasp (PreparePath may anchor the arm by it)
+  req.tcp = world.tcp();
+  req.process = q;
+  PreparePath(q, req);
+  // The plan of such a request (ContextSwitchPlanner::Plan): no overhead, deploy or regrasp;
+  // the restore move to the saved pose, else the path's first pose, else none.
+  const Pose& tcp = req.tcp;
+  const Pose end = c.saved_pose ? *c.saved_pose : !c.path->abstract ? c.path->poses.front() : tcp;
+  const SimTime restore = motion.MoveDuration(tcp, end);
+  SetStatus(q, ProcessStatus::kActive);
+  active_ = q;
+  observer.OnActivated(q, now());
+  Trace(q, "active");
+  if (restore > SimTime::Zero()) {
+    observer.OnMove(
+        ContextSwitchPlanner::LastMove(tcp, end, q, MotionKind::kRestore, SimTime::Zero(), restore),
+        now());
+  }
+  world.set_tcp(end);
+  if (restore > SimTime::Zero() && tracing_)
+    Trace(q, "restore", fmt::format("{} s", FormatSeconds(restore)));
+  c.saved_pose.reset();
+  const bool counted = last_dispatched_ != kNoProcess && last_dispatched_ != q;
+  if (counted && tracing_) {
+    Trace(q, "switch",
+          fmt::format("from {} ({} s)", kernel.process(last_dispatched_).name,
+                      FormatSeconds(restore)));
+  }
+  SwitchRecord sw;
+  sw.time = now();
+  sw.from = last_dispatched_;
+  sw.to = q;
+  sw.restore = restore;
+  observer.OnSwitch(sw, restore, counted);
+  last_dispatched_ = q;
+  EndSlice();
+  if (restore > SimTime::Zero()) {
+    mode_ = Mode::kSwitching;
+    BeginCommand(NewCommand(restore));
   } else {
     StartAction();
   }

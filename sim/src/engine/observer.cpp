@@ -14,33 +14,43 @@ void ObserverList::OnTrace(const TraceEvent& event) {
 }
 void ObserverList::OnCreated(ProcessId p, const std::string& name, const std::string& behavior,
                              SimTime now) {
+  if (metrics_) metrics_->OnCreated(p, name, behavior, now);
   for (auto* o : all_) o->OnCreated(p, name, behavior, now);
 }
 void ObserverList::OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) {
+  if (metrics_) metrics_->OnStatusSpent(p, from, spent);
   for (auto* o : all_) o->OnStatusSpent(p, from, spent);
 }
 void ObserverList::OnActivated(ProcessId p, SimTime now) {
+  if (metrics_) metrics_->OnActivated(p, now);
   for (auto* o : all_) o->OnActivated(p, now);
 }
 void ObserverList::OnPreempted(ProcessId p) {
+  if (metrics_) metrics_->OnPreempted(p);
   for (auto* o : all_) o->OnPreempted(p);
 }
 void ObserverList::OnRetry(ProcessId p) {
+  if (metrics_) metrics_->OnRetry(p);
   for (auto* o : all_) o->OnRetry(p);
 }
 void ObserverList::OnTerminated(ProcessId p, SimTime now) {
+  if (metrics_) metrics_->OnTerminated(p, now);
   for (auto* o : all_) o->OnTerminated(p, now);
 }
 void ObserverList::OnFailed(ProcessId p, SimTime now, const std::string& why) {
+  if (metrics_) metrics_->OnFailed(p, now, why);
   for (auto* o : all_) o->OnFailed(p, now, why);
 }
 void ObserverList::OnTaskMotion(SimTime duration) {
+  if (metrics_) metrics_->OnTaskMotion(duration);
   for (auto* o : all_) o->OnTaskMotion(duration);
 }
-void ObserverList::OnSwitch(const ContextSwitch& sw, SimTime total, bool counted) {
+void ObserverList::OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) {
+  if (metrics_) metrics_->OnSwitch(sw, total, counted);
   for (auto* o : all_) o->OnSwitch(sw, total, counted);
 }
 void ObserverList::OnPlacement(const PlacementRecord& placement) {
+  if (metrics_) metrics_->OnPlacement(placement);
   for (auto* o : all_) o->OnPlacement(placement);
 }
 void ObserverList::OnMove(const PlannedMove& move, SimTime plan_start) {
@@ -121,7 +131,7 @@ void MetricsRecorder::OnFailed(ProcessId p, SimTime now, const std::string& why)
   m.failure = why;
 }
 
-void MetricsRecorder::OnSwitch(const ContextSwitch& sw, SimTime total, bool counted) {
+void MetricsRecorder::OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) {
   switch_motion_ += total;
   if (counted) switches_.push_back(sw);
 }
@@ -134,6 +144,18 @@ void MetricsRecorder::Finish(SimTime now, RunResult& result) {
   SimTime first_ready = SimTime::Nanoseconds(-1);
   SimTime last = SimTime::Zero();
   bool any = false;
+  // The switches first: they take the names of their processes.
+  result.switches.reserve(result.switches.size() + switches_.size());
+  for (const SwitchRecord& s : switches_) {
+    ContextSwitch& out = result.switches.emplace_back();
+    out.time = s.time;
+    if (s.from != kNoProcess) out.from = At(s.from).process;
+    out.to = At(s.to).process;
+    out.deploy = s.deploy;
+    out.regrasp = s.regrasp;
+    out.restore = s.restore;
+  }
+  std::vector<SwitchRecord>().swap(switches_);
   result.processes.reserve(result.processes.size() + processes_.size());
   for (auto& m : processes_) {
     if (!any || m.ready < first_ready) first_ready = m.ready;
@@ -144,7 +166,6 @@ void MetricsRecorder::Finish(SimTime now, RunResult& result) {
     result.processes.push_back(std::move(m));
   }
   result.total = any ? last - first_ready : SimTime::Zero();
-  result.switches = std::move(switches_);
   result.placements = std::move(placements_);
   result.task_motion = task_motion_;
   result.switch_motion = switch_motion_;

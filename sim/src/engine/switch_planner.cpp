@@ -88,15 +88,8 @@ SwitchPlan ContextSwitchPlanner::Plan(const SwitchRequest& request) const {
   plan.restore = motion_.MoveDuration(tcp, plan.end);
   const SimTime start = plan.overhead + plan.deploy + plan.regrasp;
   if (plan.restore > SimTime::Zero()) {
-    plan.moves.push_back({request.last_kind,
-                          request.process,
-                          tcp,
-                          plan.end,
-                          start,
-                          plan.restore,
-                          SimTime::Zero(),
-                          std::nullopt,
-                          {}});
+    plan.moves.push_back(
+        LastMove(tcp, plan.end, request.process, request.last_kind, start, plan.restore));
   }
   if (trajectories_) AppendMove(plan, start, plan.restore, tcp, plan.end);
   return plan;

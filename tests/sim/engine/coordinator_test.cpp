@@ -23,15 +23,16 @@ class Decisions final : public EngineObserver {
   void OnActivated(ProcessId p, SimTime) override { Log(p, "active"); }
   void OnPreempted(ProcessId p) override { Log(p, "preempted"); }
   void OnTerminated(ProcessId p, SimTime) override { Log(p, "terminated"); }
-  void OnSwitch(const ContextSwitch& sw, SimTime, bool counted) override {
-    if (counted) log.push_back(FormatSeconds(loop_.now()) + " switch " + sw.from + "->" + sw.to);
+  void OnSwitch(const SwitchRecord& sw, SimTime, bool counted) override {
+    if (counted)
+      log.push_back(FormatSeconds(loop_.now()) + " switch " + Name(sw.from) + "->" + Name(sw.to));
   }
   std::vector<std::string> log;
 
  private:
+  const std::string& Name(ProcessId p) const { return names_.at(static_cast<std::size_t>(p)); }
   void Log(ProcessId p, const char* what) {
-    log.push_back(FormatSeconds(loop_.now()) + " " + names_[static_cast<std::size_t>(p)] + " " +
-                  what);
+    log.push_back(FormatSeconds(loop_.now()) + " " + Name(p) + " " + what);
   }
   const EventLoop& loop_;
   std::vector<std::string> names_;

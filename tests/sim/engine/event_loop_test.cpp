@@ -52,6 +52,32 @@ TEST(EventLoop, PhasesInsideOneInstantAndTimeOrder) {
   EXPECT_EQ(loop.now(), S(5));
 }
 
+TEST(EventLoop, ScheduledArrivalsComeInTimeThenObjectOrderBeforeQueuedTimers) {
+  SimulatedRobot robot;
+  EventLoop loop(robot, S(100));
+  Recorder r(loop);
+  // Objects 0..3 out of time order, two at 5 s; a queued arrival and an expiry at 5 s too.
+  loop.ScheduleArrivals({S(5), S(2), S(5), S(8)});
+  loop.Schedule(S(5), Timer{Timer::Kind::kSliceExpiry, 0, 3});
+  loop.Schedule(S(5), Timer{Timer::Kind::kArrival, 9, 0});
+  loop.Schedule(S(6), Timer{Timer::Kind::kWake, 0, 0});
+  EXPECT_EQ(loop.Run(r), LoopEnd::kDrained);
+  EXPECT_EQ(r.log, (std::vector<std::string>{"2.000000000:arrival1", "2.000000000:decide",
+                                             "5.000000000:arrival0", "5.000000000:arrival2",
+                                             "5.000000000:arrival9", "5.000000000:expiry3",
+                                             "5.000000000:decide", "6.000000000:decide",
+                                             "8.000000000:arrival3", "8.000000000:decide"}));
+  EXPECT_EQ(loop.events(), 6u);  // a wake only ends its instant with a decision
+
+  // The time limit counts the scheduled arrivals as timers.
+  EventLoop limited(robot, S(10));
+  Recorder l(limited);
+  limited.ScheduleArrivals({S(2), S(20)});
+  EXPECT_EQ(limited.Run(l), LoopEnd::kTimeLimit);
+  EXPECT_EQ(l.log, (std::vector<std::string>{"2.000000000:arrival0", "2.000000000:decide"}));
+  EXPECT_EQ(limited.now(), S(2));
+}
+
 TEST(EventLoop, StopsAtTheTimeLimitAndOnRequest) {
   SimulatedRobot robot;
   EventLoop loop(robot, S(10));

@@ -47,6 +47,51 @@ TEST(ObserverList, ForwardsToEveryObserverAndTracesOnlyToTracers) {
   EXPECT_EQ(live, std::vector<std::string>{"ready"});
 }
 
+TEST(ObserverList, MetricsRecorderGetsEveryMetricsHookBeforeTheOthers) {
+  ObserverList list;
+  MetricsRecorder metrics;
+  list.SetMetrics(metrics);
+  // Another observer sees what the metrics recorder already counted.
+  class After final : public EngineObserver {
+   public:
+    explicit After(const MetricsRecorder& m) : m_(m) {}
+    void OnPreempted(ProcessId p) override { seen = m_.of(p).preemptions; }
+    int seen = -1;
+
+   private:
+    const MetricsRecorder& m_;
+  } after(metrics);
+  list.Add(after);
+  list.OnCreated(0, "A#1", "A", S(1));
+  list.OnStatusSpent(0, ProcessStatus::kReady, S(2));
+  list.OnActivated(0, S(3));
+  list.OnPreempted(0);
+  EXPECT_EQ(after.seen, 1);
+  list.OnRetry(0);
+  list.OnTaskMotion(S(4));
+  SwitchRecord sw;
+  sw.to = 0;
+  list.OnSwitch(sw, S(0.5), /*counted=*/false);
+  PlacementRecord placed;
+  placed.object = "cube";
+  list.OnPlacement(placed);
+  list.OnTerminated(0, S(9));
+  RunResult r;
+  metrics.Finish(S(10), r);
+  ASSERT_EQ(r.processes.size(), 1u);
+  EXPECT_EQ(r.processes[0].process, "A#1");
+  EXPECT_EQ(r.processes[0].ready_total, S(2));
+  EXPECT_EQ(r.processes[0].first_active, S(3));
+  EXPECT_EQ(r.processes[0].preemptions, 1);
+  EXPECT_EQ(r.processes[0].retries, 1);
+  EXPECT_TRUE(r.processes[0].finished);
+  EXPECT_EQ(r.processes[0].terminated, S(9));
+  EXPECT_EQ(r.task_motion, S(4));
+  EXPECT_EQ(r.switch_motion, S(0.5));
+  ASSERT_EQ(r.placements.size(), 1u);
+  EXPECT_EQ(r.placements[0].object, "cube");
+}
+
 TEST(TraceRecorder, TimeOrderAtTheEndKeepsWritingOrderOfEqualTimes) {
   TraceRecorder trace;
   trace.OnTrace(Line(2, "transition_done"));
@@ -70,9 +115,17 @@ TEST(MetricsRecorder, PerProcessTimesAndRunTotals) {
   m.OnPreempted(0);
   m.OnTerminated(0, S(7));
   m.OnTaskMotion(S(3));
-  ContextSwitch sw;
-  sw.to = "A#1";
-  m.OnSwitch(sw, S(0.25), /*counted=*/false);
+  SwitchRecord first;  // the first dispatch: from no process
+  first.time = S(1.5);
+  first.to = 0;
+  m.OnSwitch(first, S(0.25), /*counted=*/false);
+  SwitchRecord sw;
+  sw.time = S(4.5);
+  sw.from = 1;
+  sw.to = 0;
+  sw.deploy = S(0.5);
+  sw.regrasp = S(0.25);
+  sw.restore = S(0.125);
   m.OnSwitch(sw, S(1.0), /*counted=*/true);
   m.OnFailed(1, S(8), "unstable placement");
   RunResult r;
@@ -93,6 +146,14 @@ TEST(MetricsRecorder, PerProcessTimesAndRunTotals) {
   EXPECT_EQ(r.task_motion, S(3));
   EXPECT_EQ(r.switch_motion, S(1.25));
   EXPECT_EQ(r.context_switches(), 1);
+  // The counted switch, its processes named when the result is assembled.
+  ASSERT_EQ(r.switches.size(), 1u);
+  EXPECT_EQ(r.switches[0].time, S(4.5));
+  EXPECT_EQ(r.switches[0].from, "B#1");
+  EXPECT_EQ(r.switches[0].to, "A#1");
+  EXPECT_EQ(r.switches[0].deploy, S(0.5));
+  EXPECT_EQ(r.switches[0].regrasp, S(0.25));
+  EXPECT_EQ(r.switches[0].restore, S(0.125));
 }
 
 }  // namespace

@@ -90,8 +90,8 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   bool Current(const Queued& q) const {
     return ctx_[static_cast<std::size_t>(q.id)].queue_token == q.token;
   }
-  /// The first queued process that is not buried, or kNoProcess.
-  ProcessId BestQueued();
+  /// The entry of the first queued process that is not buried (id kNoProcess: none).
+  Queued BestQueued();
   /// Every queued process that is not buried, in id order (a policy without rank key).
   void AllQueued(std::vector<ProcessId>& out) const;
   /// The ready process's key for the policy's RankKey (its queue key while it waits).
@@ -104,9 +104,13 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   /// Whether the scenario's preempt_at lets the active process be preempted now; if not, and
   /// its gripper empties later in the running action, the loop wakes then.
   bool PreemptibleNow();
-  Candidate MakeCandidate(ProcessId p);
+  /// `queued`: p's ready-queue entry, when it is the best queued one.
+  Candidate MakeCandidate(ProcessId p, const Queued* queued = nullptr);
   void Suspend(ProcessId p, bool could_continue);
   void SwitchTo(ProcessId q);
+  /// SwitchTo when nothing is deposited or regrasped and the robot wants no trajectory: at
+  /// most the restore move, without a request to the planner (the same effects and records).
+  void SwitchRestoreOnly(ProcessId q);
   void BeginNext(ProcessId p);
   /// Begins (or resumes) `p`'s transition and realises its path; `req` is the robot work
   /// before it (connect_from current: the arm refs of a first transition are anchored where

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "robosched/sim/event_queue.hpp"
@@ -55,6 +56,11 @@ class EventLoop {
     if (t > now_) now_ = t;
   }
   void Schedule(SimTime at, Timer timer) { queue_.Push(at, timer); }
+  /// The arrival timers of a run, object i at `at[i]`; each comes out of the loop as a kArrival
+  /// timer scheduled before every other timer (same-time arrivals in object order). They are
+  /// kept in a sorted list beside the timer queue: they never move, and the queue stays as
+  /// small as the timers pending besides them (slice expiries, wakes). Call once, before Run.
+  void ScheduleArrivals(const std::vector<SimTime>& at);
   std::size_t events() const { return events_; }
 
   /// Runs instants until nothing is left to happen, the time limit, or a stop.
@@ -65,6 +71,10 @@ class EventLoop {
   SimTime limit_;
   std::size_t max_events_;
   EventQueue<Timer> queue_;
+  /// ScheduleArrivals: (time, object) by time, then object; next_arrival_ is the next one due.
+  std::vector<std::pair<SimTime, std::size_t>> arrivals_;
+  std::size_t next_arrival_ = 0;
+  std::vector<EventQueue<Timer>::Entry> batch_;  ///< Run's timers of one instant.
   SimTime now_;
   std::size_t events_ = 0;
 };

@@ -18,6 +18,15 @@
 
 namespace robosched::engine {
 
+/// A context switch as the engine reports it: the processes by id (MetricsRecorder names them
+/// when it assembles the result's ContextSwitch list). Copyable value.
+struct SwitchRecord {
+  SimTime time;
+  ProcessId from = kNoProcess;  ///< The process dispatched before (kNoProcess: none).
+  ProcessId to = kNoProcess;
+  SimTime deploy, regrasp, restore;  ///< As in ContextSwitch.
+};
+
 /// Every hook has a no-op default. Not copyable through the base.
 class EngineObserver {
  public:
@@ -41,7 +50,7 @@ class EngineObserver {
   // ---- robot time and the world -----------------------------------------------------------
   virtual void OnTaskMotion(SimTime /*duration*/) {}
   /// A context switch's robot work of `total`; `counted`: a change of the active process.
-  virtual void OnSwitch(const ContextSwitch& /*sw*/, SimTime /*total*/, bool /*counted*/) {}
+  virtual void OnSwitch(const SwitchRecord& /*sw*/, SimTime /*total*/, bool /*counted*/) {}
   virtual void OnPlacement(const PlacementRecord& /*placement*/) {}
 
   // ---- robot motions ----------------------------------------------------------------------
@@ -62,39 +71,6 @@ class EngineObserver {
   // ---- checks -----------------------------------------------------------------------------
   /// The instant is over (after the decision); `running`: the active process's action runs.
   virtual void OnInstantEnd(ProcessId /*active*/, bool /*running*/) {}
-};
-
-/// Forwards every hook to each observer in the order they were added. Not copyable.
-class ObserverList final : public EngineObserver {
- public:
-  ObserverList() = default;
-  ObserverList(const ObserverList&) = delete;
-  ObserverList& operator=(const ObserverList&) = delete;
-  void Add(EngineObserver& observer);
-
-  bool wants_trace() const override { return !tracers_.empty(); }
-  void OnTrace(const TraceEvent& event) override;
-  void OnCreated(ProcessId p, const std::string& name, const std::string& behavior,
-                 SimTime now) override;
-  void OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) override;
-  void OnActivated(ProcessId p, SimTime now) override;
-  void OnPreempted(ProcessId p) override;
-  void OnRetry(ProcessId p) override;
-  void OnTerminated(ProcessId p, SimTime now) override;
-  void OnFailed(ProcessId p, SimTime now, const std::string& why) override;
-  void OnTaskMotion(SimTime duration) override;
-  void OnSwitch(const ContextSwitch& sw, SimTime total, bool counted) override;
-  void OnPlacement(const PlacementRecord& placement) override;
-  void OnMove(const PlannedMove& move, SimTime plan_start) override;
-  void OnTaskBegin(ProcessId p, std::int64_t from_ns, SimTime start) override;
-  void OnTool(std::int64_t at_ns, bool close, const std::string& object) override;
-  void OnTaskEnd(ProcessId p, const TimedPath& path, std::int64_t to_ns, const Pose& tcp) override;
-  void OnRunEnd() override;
-  void OnInstantEnd(ProcessId active, bool running) override;
-
- private:
-  std::vector<EngineObserver*> all_;
-  std::vector<EngineObserver*> tracers_;
 };
 
 /// The event trace (SimOptions::record_trace), passed on live to `on_trace` when given.
@@ -129,7 +105,7 @@ class MetricsRecorder final : public EngineObserver {
   void OnRetry(ProcessId p) override;
   // Robot time (task motion, context switches) and where objects came to rest.
   void OnTaskMotion(SimTime duration) override { task_motion_ += duration; }
-  void OnSwitch(const ContextSwitch& sw, SimTime total, bool counted) override;
+  void OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) override;
   void OnPlacement(const PlacementRecord& placement) override;
 
   const ProcessMetrics& of(ProcessId p) const { return processes_.at(static_cast<size_t>(p)); }
@@ -140,9 +116,47 @@ class MetricsRecorder final : public EngineObserver {
  private:
   ProcessMetrics& At(ProcessId p) { return processes_.at(static_cast<std::size_t>(p)); }
   std::vector<ProcessMetrics> processes_;  ///< Per process id.
-  std::vector<ContextSwitch> switches_;
+  std::vector<SwitchRecord> switches_;     ///< The counted ones.
   std::vector<PlacementRecord> placements_;
   SimTime task_motion_, switch_motion_;
+};
+
+/// Forwards every hook to each observer: the metrics recorder first (SetMetrics; called
+/// directly, it is the one observer of most runs), then the others in the order they were
+/// added. Not copyable.
+class ObserverList final : public EngineObserver {
+ public:
+  ObserverList() = default;
+  ObserverList(const ObserverList&) = delete;
+  ObserverList& operator=(const ObserverList&) = delete;
+  /// The run's metrics recorder (at most one).
+  void SetMetrics(MetricsRecorder& metrics) { metrics_ = &metrics; }
+  void Add(EngineObserver& observer);
+
+  bool wants_trace() const override { return !tracers_.empty(); }
+  void OnTrace(const TraceEvent& event) override;
+  void OnCreated(ProcessId p, const std::string& name, const std::string& behavior,
+                 SimTime now) override;
+  void OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) override;
+  void OnActivated(ProcessId p, SimTime now) override;
+  void OnPreempted(ProcessId p) override;
+  void OnRetry(ProcessId p) override;
+  void OnTerminated(ProcessId p, SimTime now) override;
+  void OnFailed(ProcessId p, SimTime now, const std::string& why) override;
+  void OnTaskMotion(SimTime duration) override;
+  void OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) override;
+  void OnPlacement(const PlacementRecord& placement) override;
+  void OnMove(const PlannedMove& move, SimTime plan_start) override;
+  void OnTaskBegin(ProcessId p, std::int64_t from_ns, SimTime start) override;
+  void OnTool(std::int64_t at_ns, bool close, const std::string& object) override;
+  void OnTaskEnd(ProcessId p, const TimedPath& path, std::int64_t to_ns, const Pose& tcp) override;
+  void OnRunEnd() override;
+  void OnInstantEnd(ProcessId active, bool running) override;
+
+ private:
+  MetricsRecorder* metrics_ = nullptr;
+  std::vector<EngineObserver*> all_;  ///< Besides the metrics recorder.
+  std::vector<EngineObserver*> tracers_;
 };
 
 }  // namespace robosched::engine

@@ -84,6 +84,12 @@ class ContextSwitchPlanner {
       : motion_(motion), limits_(limits), trajectories_(trajectories) {}
 
   SwitchPlan Plan(const SwitchRequest& request) const;
+  /// The last move of a plan (restore or connect): from `tcp` to `end` for process `p`,
+  /// `start` into the plan, `duration` long (the motion model's time for it).
+  static PlannedMove LastMove(const Pose& tcp, const Pose& end, ProcessId p, MotionKind kind,
+                              SimTime start, SimTime duration) {
+    return {kind, p, tcp, end, start, duration, SimTime::Zero(), std::nullopt, {}};
+  }
 
  private:
   /// The command samples of a free move `start` into the plan, ending with the one at its end.
