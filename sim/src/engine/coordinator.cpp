@@ -21,6 +21,8 @@ Coordinator::Coordinator(const CoordinatorParts& parts)
     : CoordinatorParts(parts),
       trajectories_(parts.robot.wants_trajectories()),
       tracing_(parts.observer.wants_trace()),
+      needs_nominal_(parts.policy.rank_key() == RankKey::kRemaining ||
+                     parts.policy.rank_key() == RankKey::kAll),
       rank_(parts.policy.rank_key()) {
   ctx_.reserve(parts.kernel.behaviors().size());  // about one process per behavior
   if (scenario.rr_new_process == RrNewProcess::kHead && policy.quantum_ns()) {
@@ -39,8 +41,7 @@ void Coordinator::Run(RunResult& result) {
   Finish(result);
 }
 
-void Coordinator::Trace(ProcessId p, const char* event, std::string_view detail) {
-  if (!tracing_) return;
+void Coordinator::WriteTrace(ProcessId p, const char* event, std::string_view detail) {
   TraceEvent e;
   e.time = trace_at_ ? *trace_at_ : now();
   if (p != kNoProcess) {
@@ -89,7 +90,7 @@ void Coordinator::Enqueue(ProcessId p) {
   ProcessContext& c = Ctx(p);
   c.queue_token = next_token_++;
   queue_.push_back({RankValue(p), c.stamp, p, c.queue_token});
-  std::push_heap(queue_.begin(), queue_.end(), Later);
+  std::push_heap(queue_.begin(), queue_.end(), Later{});
   ++queued_;
 }
 
@@ -98,7 +99,7 @@ void Coordinator::Dequeue(ProcessId p) {
   --queued_;
   if (queue_.size() > 2 * queued_ + 64) {  // mostly entries that left: rebuild
     std::erase_if(queue_, [&](const Queued& q) { return !Current(q); });
-    std::make_heap(queue_.begin(), queue_.end(), Later);
+    std::make_heap(queue_.begin(), queue_.end(), Later{});
   }
 }
 
@@ -112,13 +113,13 @@ Coordinator::Queued Coordinator::BestQueued() {
       best = top;
       break;
     }
-    std::pop_heap(queue_.begin(), queue_.end(), Later);
+    std::pop_heap(queue_.begin(), queue_.end(), Later{});
     queue_.pop_back();
     if (current) skipped_.push_back(top);  // buried: it stays queued
   }
   for (const Queued& q : skipped_) {
     queue_.push_back(q);
-    std::push_heap(queue_.begin(), queue_.end(), Later);
+    std::push_heap(queue_.begin(), queue_.end(), Later{});
   }
   return best;
 }
@@ -172,7 +173,10 @@ void Coordinator::Spawn() {
     const auto& bindings = kernel.process(p).bindings;
     c.frame_poses.Reserve(bindings.size());
     for (const auto& [ref, r] : bindings) c.frame_poses.Set(ref, kernel.resources()[r].pose);
-    c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
+    // Every bound ref is in frame_poses already: it records nothing here, so a policy that
+    // never reads remaining_ns can do without it.
+    if (needs_nominal_)
+      c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
     if (head) {
       c.stamp = head_next++;
     } else {
@@ -406,6 +410,7 @@ void Coordinator::PreparePath(ProcessId p, const SwitchRequest& req) {
     // The first transition: the arm frame is where the TCP is once the robot work before it
     // (a deposit) is done, not home; the nominal durations follow.
     AnchorArm(kernel, p, c, planner.Plan(req).end);
+    // (Also without needs_nominal_: it records the poses of the refs bound now, as it did.)
     c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
   }
   const auto& tr = kernel.behavior_of(p).transitions()[t];

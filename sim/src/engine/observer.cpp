@@ -1,6 +1,7 @@
 #include "robosched/sim/engine/observer.hpp"
 
 #include <algorithm>
+#include <iterator>
 
 namespace robosched::engine {
 
@@ -94,28 +95,6 @@ void MetricsRecorder::OnCreated(ProcessId p, const std::string& name, const std:
   m.first_active = SimTime::Nanoseconds(-1);
 }
 
-void MetricsRecorder::OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) {
-  ProcessMetrics& m = At(p);
-  switch (from) {
-    case ProcessStatus::kReady:
-      m.ready_total += spent;
-      break;
-    case ProcessStatus::kActive:
-      m.active_total += spent;
-      break;
-    case ProcessStatus::kBlocked:
-      m.blocked_total += spent;
-      break;
-    case ProcessStatus::kTerminated:
-      break;
-  }
-}
-
-void MetricsRecorder::OnActivated(ProcessId p, SimTime now) {
-  ProcessMetrics& m = At(p);
-  if (m.first_active < SimTime::Zero()) m.first_active = now;
-}
-
 void MetricsRecorder::OnPreempted(ProcessId p) { ++At(p).preemptions; }
 void MetricsRecorder::OnRetry(ProcessId p) { ++At(p).retries; }
 
@@ -129,11 +108,6 @@ void MetricsRecorder::OnFailed(ProcessId p, SimTime now, const std::string& why)
   m.terminated = now;
   m.failed = true;
   m.failure = why;
-}
-
-void MetricsRecorder::OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) {
-  switch_motion_ += total;
-  if (counted) switches_.push_back(sw);
 }
 
 void MetricsRecorder::OnPlacement(const PlacementRecord& placement) {
@@ -156,14 +130,18 @@ void MetricsRecorder::Finish(SimTime now, RunResult& result) {
     out.restore = s.restore;
   }
   std::vector<SwitchRecord>().swap(switches_);
-  result.processes.reserve(result.processes.size() + processes_.size());
   for (auto& m : processes_) {
     if (!any || m.ready < first_ready) first_ready = m.ready;
     any = true;
     if (m.finished || m.failed) last = std::max(last, m.terminated);
     if (m.first_active < SimTime::Zero()) m.first_active = m.finished ? m.ready : now;
     if (!m.finished && !m.failed) m.terminated = now;
-    result.processes.push_back(std::move(m));
+  }
+  if (result.processes.empty()) {
+    result.processes = std::move(processes_);  // the usual case: no copy of each
+  } else {
+    result.processes.insert(result.processes.end(), std::make_move_iterator(processes_.begin()),
+                            std::make_move_iterator(processes_.end()));
   }
   result.total = any ? last - first_ready : SimTime::Zero();
   result.placements = std::move(placements_);

@@ -56,9 +56,11 @@ std::vector<Resource> Robot(const Scenario& sc) {
   return {arm, gripper};
 }
 
-/// Runs `text` under `policy` with the coordinator wired by hand.
-std::pair<RunResult, std::vector<std::string>> RunWired(const std::string& text,
-                                                        const SchedulingPolicy& policy) {
+/// Runs `text` under `policy` with the coordinator wired by hand; `nominal` (optional) gets
+/// each process context's nominal durations when the run ends.
+std::pair<RunResult, std::vector<std::string>> RunWired(
+    const std::string& text, const SchedulingPolicy& policy,
+    std::vector<std::vector<std::int64_t>>* nominal = nullptr) {
   const Scenario sc = testing::ScenarioFromText(text);
   const StraightLineMotionModel motion(sc.limits);
   Kernel kernel(Entries(sc), Robot(sc));
@@ -72,6 +74,9 @@ std::pair<RunResult, std::vector<std::string>> RunWired(const std::string& text,
       {sc, policy, motion, kernel, world, physics, planner, loop, robot, decisions});
   RunResult r;
   coordinator.Run(r);
+  if (nominal) {
+    for (const ProcessContext& c : coordinator.contexts()) nominal->push_back(c.nominal);
+  }
   return {r, decisions.log};
 }
 
@@ -101,6 +106,22 @@ TEST(Coordinator, NonPreemptiveKeepsTheActiveProcess) {
                           [](const std::string& l) { return l.find("preempted") != l.npos; }),
             0);
   EXPECT_EQ(log.back(), "4.000000000 B#1 terminated");
+}
+
+TEST(Coordinator, NominalDurationsOnlyForAPolicyThatReadsRemainingTime) {
+  // A live process (the run ends at its time limit) keeps its nominal durations: computed at
+  // creation under SRTF (it ranks by remaining_ns), not under FCFS or RR (they never read it).
+  const std::string text = "jobs:\n  - {id: A, burst_s: 1}\nmax_time_s: 0.5\n";
+  std::vector<std::vector<std::int64_t>> srtf, fcfs, rr;
+  RunWired(text, *MakePolicy("srtf"), &srtf);
+  RunWired(text, *MakePolicy("fcfs"), &fcfs);
+  RunWired(text, *MakePolicy("rr", 2.0), &rr);
+  ASSERT_EQ(srtf.size(), 1u);
+  EXPECT_EQ(srtf[0], (std::vector<std::int64_t>{1'000'000'000}));
+  ASSERT_EQ(fcfs.size(), 1u);
+  EXPECT_TRUE(fcfs[0].empty());
+  ASSERT_EQ(rr.size(), 1u);
+  EXPECT_TRUE(rr[0].empty());
 }
 
 TEST(Coordinator, ARunPastItsTimeLimitEndsWithAReport) {

@@ -156,5 +156,22 @@ TEST(MetricsRecorder, PerProcessTimesAndRunTotals) {
   EXPECT_EQ(r.switches[0].restore, S(0.125));
 }
 
+TEST(MetricsRecorder, FinishAppendsToTheProcessesAResultHasAlready) {
+  MetricsRecorder m;
+  m.OnCreated(0, "A#1", "A", S(1));
+  m.OnActivated(0, S(2));
+  m.OnTerminated(0, S(3));
+  RunResult r;
+  r.processes.emplace_back().process = "earlier";
+  m.Finish(S(4), r);
+  ASSERT_EQ(r.processes.size(), 2u);
+  EXPECT_EQ(r.processes[0].process, "earlier");
+  EXPECT_EQ(r.processes[1].process, "A#1");
+  EXPECT_EQ(r.processes[1].first_active, S(2));
+  EXPECT_EQ(r.processes[1].terminated, S(3));
+  EXPECT_TRUE(r.processes[1].finished);
+  EXPECT_EQ(r.total, S(2));
+}
+
 }  // namespace
 }  // namespace robosched::engine

@@ -69,8 +69,12 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   SimTime now() const { return loop.now(); }
   ProcessContext& Ctx(ProcessId p) { return ctx_[static_cast<std::size_t>(p)]; }
   const std::string& Id(ResourceIndex r) const { return kernel.resources()[r].id; }
-  /// A trace line. Callers that format its detail do so only when tracing_ is set.
-  void Trace(ProcessId p, const char* event, std::string_view detail = {});
+  /// A trace line. Callers that format its detail do so only when tracing_ is set; without
+  /// tracing the call is a test of it, inline.
+  void Trace(ProcessId p, const char* event, std::string_view detail = {}) {
+    if (tracing_) WriteTrace(p, event, detail);
+  }
+  void WriteTrace(ProcessId p, const char* event, std::string_view detail);
   void SetStatus(ProcessId p, ProcessStatus s);
   void Stamp(ProcessId p) { Ctx(p).stamp = next_stamp_++; }
 
@@ -82,9 +86,12 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
     ProcessId id;
     std::uint64_t token;  ///< Matches the process's queue_token while it is queued.
   };
-  static bool Later(const Queued& a, const Queued& b) {
-    return std::tie(a.key, a.stamp, a.id) > std::tie(b.key, b.stamp, b.id);
-  }
+  /// The heap's order, as a function object so that the heap algorithms inline it.
+  struct Later {
+    bool operator()(const Queued& a, const Queued& b) const {
+      return std::tie(a.key, a.stamp, a.id) > std::tie(b.key, b.stamp, b.id);
+    }
+  };
   void Enqueue(ProcessId p);
   void Dequeue(ProcessId p);
   bool Current(const Queued& q) const {
@@ -155,6 +162,9 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
 
   const bool trajectories_;  ///< The robot wants samples and gripper steps with commands.
   const bool tracing_;       ///< Someone wants trace lines.
+  /// The policy reads Candidate::remaining_ns (RankKey kRemaining or kAll): only then are the
+  /// nominal durations of a process's transitions computed.
+  const bool needs_nominal_;
 
   std::vector<ProcessContext> ctx_;  ///< Per process id.
   Mode mode_ = Mode::kIdle;

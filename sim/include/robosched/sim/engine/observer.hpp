@@ -96,8 +96,27 @@ class MetricsRecorder final : public EngineObserver {
   // The times of each process: created (ready from then), in each status, first active, end.
   void OnCreated(ProcessId p, const std::string& name, const std::string& behavior,
                  SimTime now) override;
-  void OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) override;
-  void OnActivated(ProcessId p, SimTime now) override;
+  // (The hooks of every slice are defined here: ObserverList calls them directly, inline.)
+  void OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) override {
+    ProcessMetrics& m = At(p);
+    switch (from) {
+      case ProcessStatus::kReady:
+        m.ready_total += spent;
+        break;
+      case ProcessStatus::kActive:
+        m.active_total += spent;
+        break;
+      case ProcessStatus::kBlocked:
+        m.blocked_total += spent;
+        break;
+      case ProcessStatus::kTerminated:
+        break;
+    }
+  }
+  void OnActivated(ProcessId p, SimTime now) override {
+    ProcessMetrics& m = At(p);
+    if (m.first_active < SimTime::Zero()) m.first_active = now;
+  }
   void OnTerminated(ProcessId p, SimTime now) override;
   void OnFailed(ProcessId p, SimTime now, const std::string& why) override;
   // What interrupted it.
@@ -105,7 +124,10 @@ class MetricsRecorder final : public EngineObserver {
   void OnRetry(ProcessId p) override;
   // Robot time (task motion, context switches) and where objects came to rest.
   void OnTaskMotion(SimTime duration) override { task_motion_ += duration; }
-  void OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) override;
+  void OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) override {
+    switch_motion_ += total;
+    if (counted) switches_.push_back(sw);
+  }
   void OnPlacement(const PlacementRecord& placement) override;
 
   const ProcessMetrics& of(ProcessId p) const { return processes_.at(static_cast<size_t>(p)); }

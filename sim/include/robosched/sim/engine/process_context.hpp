@@ -163,7 +163,8 @@ struct ProcessContext {
   std::size_t next_tool = 0;          ///< First tool command of the path not yet applied.
   Boxed<Rollback> rollback;           ///< Allocated on first use.
   FramePoses frame_poses;             ///< Pose of each bound ref when it was first bound.
-  std::vector<std::int64_t> nominal;  ///< Nominal duration of each transition (ns).
+  std::vector<std::int64_t> nominal;  ///< Nominal duration of each transition (ns); at creation
+                                      ///< only for a policy that reads remaining_ns.
   std::uint64_t stamp = 0;            ///< Ready-queue position (FIFO order).
   std::uint64_t queue_token = 0;      ///< In the coordinator's ready queue: nonzero.
   SimTime since;                      ///< When last_status began.
