@@ -604,11 +604,12 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
     }
   }
   Demand(chosen.has_value());
-  assign_ = ws_.assign;
+  // Acquire leaves the workspace alone: the assignment is read where it was made.
+  const ResourceIndex* assignment = ws_.assign.data();
   const auto& conds = beh.transitions()[*chosen].conditions;
   const std::uint32_t* slots = SlotsOf(transition_base_[p.behavior] + *chosen);
   for (std::size_t c = 0; c < conds.size(); ++c) {
-    const ResourceIndex r = assign_[c];
+    const ResourceIndex r = assignment[c];
     Demand(owners_[r] == kNoProcess || owners_[r] == id);
     if (owners_[r] != id) Acquire(r, id);
     if (slots[c] != kNoSlot) p.bindings.Bind(slots[c], r);

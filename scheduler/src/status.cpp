@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 
 namespace robosched {
 
@@ -87,7 +88,10 @@ bool Trivial(std::span<const Condition> conditions, BoundResources bound) {
   const std::size_t n = conditions.size();
   for (std::size_t c = 0; c + 1 < n; ++c) {
     for (std::size_t d = c + 1; d < n; ++d) {
-      if (conditions[c].type != conditions[d].type) continue;
+      const std::string& a = conditions[c].type;
+      const std::string& b = conditions[d].type;
+      // Most types differ in length or first letter: no call to compare them.
+      if (a.size() != b.size() || (!a.empty() && a[0] != b[0]) || a != b) continue;
       if (bound[c] != kUnassigned && bound[d] != kUnassigned && bound[c] != bound[d]) continue;
       return false;
     }
@@ -131,6 +135,23 @@ void ForEachCandidate(const Condition& cond, ResourceIndex bound, const Conditio
   }
 }
 
+// The first candidate of condition `c` in preference order (held, free, withdrawable; then
+// index) and its availability; kUnassigned and kNone when nothing may serve it.
+std::pair<ResourceIndex, Avail> BestCandidate(const Condition& cond, ResourceIndex bound,
+                                              const ConditionPool* pool, ProcessId self,
+                                              const ResourceView& view) {
+  ResourceIndex best = kUnassigned;
+  Avail best_avail = Avail::kNone;
+  ForEachCandidate(cond, bound, pool, self, view, [&](ResourceIndex r, Avail a) {
+    if (a < best_avail) {
+      best = r;
+      best_avail = a;
+    }
+    return a != Avail::kHeld;  // nothing comes before a held one
+  });
+  return {best, best_avail};
+}
+
 // The candidates and groups of one check, built once in the workspace; Evaluate then decides
 // Equation (1) (max_avail = kFree) or (2) (kWithdrawable) on them.
 class Check {
@@ -146,17 +167,7 @@ class Check {
       ++ws.fast_checks;
       ws.best.resize(n_);
       for (std::size_t c = 0; c < n_; ++c) {
-        ResourceIndex best = kUnassigned;
-        Avail best_avail = Avail::kNone;
-        ForEachCandidate(conditions[c], bound[c], pool_of(c), self, view,
-                         [&](ResourceIndex r, Avail a) {
-                           if (a < best_avail) {
-                             best = r;
-                             best_avail = a;
-                           }
-                           return a != Avail::kHeld;  // nothing comes before a held one
-                         });
-        ws.best[c] = best;
+        ws.best[c] = BestCandidate(conditions[c], bound[c], pool_of(c), self, view).first;
       }
       return;
     }
@@ -312,6 +323,24 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
 Verdict AssignConditions(std::span<const Condition> conditions, BoundResources bound,
                          ProcessId self, const ResourceView& view, StatusWorkspace& ws,
                          std::span<const ConditionPool> pools) {
+  if (!ws.general_path_only && Trivial(conditions, bound)) {
+    // Check's trivial path in one pass: each condition takes its first candidate; the least
+    // available of them decides Eq. (1) and (2), and the assignment of either is the same
+    // (Eq. 2's leaves unassigned only the conditions without any candidate).
+    ++ws.fast_checks;
+    const std::size_t n = conditions.size();
+    ws.assign.resize(n);
+    Avail worst = Avail::kHeld;
+    for (std::size_t c = 0; c < n; ++c) {
+      const auto [r, a] = BestCandidate(conditions[c], bound[c],
+                                        c < pools.size() ? &pools[c] : nullptr, self, view);
+      ws.assign[c] = r;
+      worst = std::max(worst, a);
+    }
+    return worst <= Avail::kFree           ? Verdict::kCanRun
+           : worst <= Avail::kWithdrawable ? Verdict::kReady
+                                           : Verdict::kNeither;
+  }
   Check check(conditions, bound, self, view, ws, pools);
   if (check.Evaluate(Avail::kFree, ws.assign)) return Verdict::kCanRun;
   return check.Evaluate(Avail::kWithdrawable, ws.assign) ? Verdict::kReady : Verdict::kNeither;
@@ -327,9 +356,22 @@ Verdict AssignConditions(std::span<const Condition> conditions,
 bool ConditionsHold(std::span<const Condition> conditions, BoundResources bound, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,
                     std::span<const ConditionPool> pools, bool counting_withdrawable) {
+  const Avail max_avail = counting_withdrawable ? Avail::kWithdrawable : Avail::kFree;
+  if (!ws.general_path_only && Trivial(conditions, bound)) {
+    // Check's trivial path, stopping at the first condition whose first candidate is not
+    // available enough.
+    ++ws.fast_checks;
+    for (std::size_t c = 0; c < conditions.size(); ++c) {
+      const Avail a =
+          BestCandidate(conditions[c], bound[c], c < pools.size() ? &pools[c] : nullptr, self, view)
+              .second;
+      if (a > max_avail) return false;
+    }
+    return true;
+  }
   Check check(conditions, bound, self, view, ws, pools);
   // Equation (1) implies (2): one evaluation decides either.
-  return check.Evaluate(counting_withdrawable ? Avail::kWithdrawable : Avail::kFree, ws.assign);
+  return check.Evaluate(max_avail, ws.assign);
 }
 
 bool ConditionsHold(std::span<const Condition> conditions,

@@ -303,14 +303,18 @@ TEST(Status, FastPathAgreesWithTheGeneralPath) {
     if (fast.fast_checks == fast_before) continue;
     ++trivial;
     (a.can_run ? can_run : a.ready ? ready_only : neither) += 1;
+    // AssignConditions and ConditionsHold take their own one-pass fast paths here.
+    std::size_t fast_checked = fast.fast_checks;
     const Verdict va = AssignConditions(conds, bound, kSelf, view, fast, pools);
     const Verdict vb = AssignConditions(conds, bound, kSelf, view, general, pools);
+    EXPECT_EQ(fast.fast_checks, ++fast_checked) << at;
     EXPECT_EQ(va, vb) << at;
     EXPECT_EQ(fast.assign, general.assign) << at;
     for (const bool withdrawable : {false, true}) {
       EXPECT_EQ(ConditionsHold(conds, bound, kSelf, view, fast, pools, withdrawable),
                 ConditionsHold(conds, bound, kSelf, view, general, pools, withdrawable))
           << at;
+      EXPECT_EQ(fast.fast_checks, ++fast_checked) << at;
     }
   }
   // The fast path was taken often, and decided every verdict.
