@@ -323,14 +323,14 @@ void Kernel::Acquire(ResourceIndex r, ProcessId id) {
   } else {
     held.insert(std::lower_bound(held.begin(), held.end(), r), r);
   }
-  if (!resources_[r].preemptive) Notify(r);
+  if (!preemptive_[r]) Notify(r);
 }
 
 void Kernel::Free(ResourceIndex r) {
   owners_[r] = kNoProcess;
   // A freed object may let a behavior start; the arm and gripper count as available to a
   // new process whoever holds them (Eq. 2), so freeing them changes nothing there.
-  if (!resources_[r].preemptive) {
+  if (!preemptive_[r]) {
     WakeSpawners(r);
     Notify(r);
   }
@@ -366,7 +366,7 @@ void Kernel::Rewatch(ProcessId id) {
     const std::uint32_t* slots = SlotsOf(row);
     for (std::size_t c = 0; c < condition_at_[row + 1] - condition_at_[row]; ++c) {
       const ResourceIndex bound = slots[c] == kNoSlot ? kUnassigned : p.bindings.slot(slots[c]);
-      if (bound < resources_.size() && !resources_[bound].preemptive) {
+      if (bound < resources_.size() && !preemptive_[bound]) {
         AddWatch(resource_watchers_[bound], id);
       } else {
         AddWatch(key_watchers_[condition_keys_[condition_at_[row] + c]], id);
@@ -418,6 +418,7 @@ void Kernel::Terminate(Process& p) {
 }
 
 ResourceIndex Kernel::AddResource(Resource r) {
+  preemptive_.push_back(r.preemptive ? 1 : 0);
   resources_.push_back(std::move(r));
   owners_.push_back(kNoProcess);
   resource_watchers_.emplace_back();
@@ -493,7 +494,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       // behavior that needs only robot components would spawn without end.
       bool binds_object = false;
       for (std::size_t c = 0; c < start.size(); ++c) {
-        binds_object = binds_object || !resources_[assignment[c]].preemptive;
+        binds_object = binds_object || !preemptive_[assignment[c]];
       }
       if (!binds_object && instances_created_[b] > 0) break;
       Process p;
@@ -509,7 +510,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       changed_.push_back(0);
       for (std::size_t c = 0; c < start.size(); ++c) {
         const ResourceIndex r = assignment[c];
-        if (resources_[r].preemptive) continue;
+        if (preemptive_[r]) continue;
         Acquire(r, p.id);
         if (slots[c] != kNoSlot) p.bindings.Bind(slots[c], r);
       }
@@ -632,7 +633,7 @@ bool Kernel::CompleteTransition(ProcessId id) {
   std::vector<ResourceIndex> held = std::move(held_[static_cast<std::size_t>(id)]);
   held_[static_cast<std::size_t>(id)].clear();
   for (ResourceIndex r : held) {
-    if (!resources_[r].preemptive) {
+    if (!preemptive_[r]) {
       ++resources_[r].applied[beh.name()];
       PruneDead(r);
     }
@@ -654,7 +655,7 @@ void Kernel::FailProcess(ProcessId id, const std::vector<ResourceIndex>& not_aga
   Demand(p.status != ProcessStatus::kTerminated);
   auto& failed = failed_on_[p.behavior];
   for (ResourceIndex r : not_again) {
-    if (r >= resources_.size() || resources_[r].preemptive) continue;
+    if (r >= resources_.size() || preemptive_[r]) continue;
     auto it = std::lower_bound(failed.begin(), failed.end(), r);
     if (it == failed.end() || *it != r) failed.insert(it, r);
   }
@@ -669,14 +670,14 @@ void Kernel::WithdrawPreemptive(ProcessId id) {
   Process& p = processes_.at(static_cast<std::size_t>(id));
   auto& held = held_[static_cast<std::size_t>(id)];
   std::erase_if(held, [&](ResourceIndex r) {
-    if (!resources_[r].preemptive) return false;
+    if (!preemptive_[r]) return false;
     Free(r);
     return true;
   });
   // Preemptive refs are re-bound on the next acquisition (their slots stay, unbound).
   for (std::size_t s = 0; s < p.bindings.slots(); ++s) {
     const ResourceIndex r = p.bindings.slot(s);
-    if (r != kUnassigned && resources_[r].preemptive) p.bindings.Unbind(s);
+    if (r != kUnassigned && preemptive_[r]) p.bindings.Unbind(s);
   }
   MarkChanged(id);  // its watches stay (see Rewatch)
 }

@@ -272,6 +272,9 @@ class Kernel {
   std::vector<BehaviorEntry> behaviors_;
   std::vector<Resource> resources_;
   std::vector<ProcessId> owners_;
+  /// Per resource, Resource::preemptive (fixed at arrival): the per-slice paths read it here,
+  /// not from the resource table's wide entries.
+  std::vector<char> preemptive_;
   std::vector<Process> processes_;
   std::vector<int> instances_created_;
   std::vector<int> live_;            ///< Live processes per behavior.
