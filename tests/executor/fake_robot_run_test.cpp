@@ -83,7 +83,7 @@ TEST(FakeRobotRun, SameEventsAsSimulationAt50x) {
   ASSERT_EQ(real.outcome, RunOutcome::kCompleted);
   ASSERT_EQ(Keys(sim.trace).size(), Keys(real.trace).size());
   EXPECT_TRUE(Keys(sim.trace) == Keys(real.trace));
-  const double tolerance = 0.02 * sim.total.seconds();
+  const double tolerance = 0.02 * testing::TimingSlack() * sim.total.seconds();
   double worst = 0.0;
   for (std::size_t i = 0; i < sim.trace.size(); ++i) {
     const double d = real.trace[i].time.seconds() - sim.trace[i].time.seconds();

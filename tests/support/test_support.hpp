@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -61,6 +62,16 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// How much wider a tolerance against wall-clock time may be in this run:
+/// ROBOSCHED_TEST_TIMING_SLACK (a number >= 1; `./robosched sanitize` sets 3, since the
+/// sanitizers slow every command a real-time run sends), else 1.
+inline double TimingSlack() {
+  const char* v = std::getenv("ROBOSCHED_TEST_TIMING_SLACK");
+  if (v == nullptr) return 1.0;
+  const double slack = std::strtod(v, nullptr);
+  return slack >= 1.0 ? slack : 1.0;
+}
 
 /// Runs the shell command `command`; returns what it wrote on stdout and its exit status (-1
 /// when it could not be started or did not exit normally).
