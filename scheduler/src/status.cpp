@@ -152,6 +152,24 @@ std::pair<ResourceIndex, Avail> BestCandidate(const Condition& cond, ResourceInd
   return {best, best_avail};
 }
 
+// The trivial structure's answer: each condition's first candidate into `best`; returns the
+// least availability among them (kNone when one has no candidate at all).
+[[gnu::always_inline]] inline Avail TrivialAssign(std::span<const Condition> conditions,
+                                                  BoundResources bound,
+                                                  std::span<const ConditionPool> pools,
+                                                  ProcessId self, const ResourceView& view,
+                                                  std::vector<ResourceIndex>& best) {
+  best.resize(conditions.size());
+  Avail worst = Avail::kHeld;
+  for (std::size_t c = 0; c < conditions.size(); ++c) {
+    const auto [r, a] =
+        BestCandidate(conditions[c], bound[c], c < pools.size() ? &pools[c] : nullptr, self, view);
+    best[c] = r;
+    worst = std::max(worst, a);
+  }
+  return worst;
+}
+
 // The candidates and groups of one check, built once in the workspace; Evaluate then decides
 // Equation (1) (max_avail = kFree) or (2) (kWithdrawable) on them.
 class Check {
@@ -165,10 +183,7 @@ class Check {
       // Each condition alone: all that counts is its first candidate in preference order.
       trivial_ = true;
       ++ws.fast_checks;
-      ws.best.resize(n_);
-      for (std::size_t c = 0; c < n_; ++c) {
-        ws.best[c] = BestCandidate(conditions[c], bound[c], pool_of(c), self, view).first;
-      }
+      TrivialAssign(conditions, bound, pools, self, view, ws.best);
       return;
     }
     if (ws.candidates.size() < n_) ws.candidates.resize(n_);
@@ -328,15 +343,7 @@ Verdict AssignConditions(std::span<const Condition> conditions, BoundResources b
     // available of them decides Eq. (1) and (2), and the assignment of either is the same
     // (Eq. 2's leaves unassigned only the conditions without any candidate).
     ++ws.fast_checks;
-    const std::size_t n = conditions.size();
-    ws.assign.resize(n);
-    Avail worst = Avail::kHeld;
-    for (std::size_t c = 0; c < n; ++c) {
-      const auto [r, a] = BestCandidate(conditions[c], bound[c],
-                                        c < pools.size() ? &pools[c] : nullptr, self, view);
-      ws.assign[c] = r;
-      worst = std::max(worst, a);
-    }
+    const Avail worst = TrivialAssign(conditions, bound, pools, self, view, ws.assign);
     return worst <= Avail::kFree           ? Verdict::kCanRun
            : worst <= Avail::kWithdrawable ? Verdict::kReady
                                            : Verdict::kNeither;
