@@ -345,8 +345,9 @@ ValidationReport ValidateWithProgress(const std::string& label, const Scenario& 
                                       ValidationOptions options) {
   sweep::Progress progress = StartProgress(label, "motions", run.motions.size());
   options.progress = [&](std::size_t done, std::size_t) { progress.Update(done); };
+  // The time of the previous motion's line; it outlives the callback that updates it.
+  double last = progress.Elapsed();
   if (Verbose()) {
-    double last = progress.Elapsed();
     options.on_motion = [&](const MotionCheck& m) {
       const double now = progress.Elapsed();
       progress.Note(fmt::format(
