@@ -163,9 +163,15 @@ TEST(VerbosityCli, QuietSilencesNotesAndProgress) {
 TEST(VerbosityCli, LongValidateGivesPeriodicPlainLinesAndTheSameStdout) {
   const std::string args = "validate " + Paper() + " --scheduler rr --quantum 5";
   // Exit code 1: some motions of this schedule fail; the report is complete all the same.
+  const auto plain_start = std::chrono::steady_clock::now();
   const CliRun plain = Cli(args);  // the default period (10 s) is longer than this run
+  const double plain_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - plain_start).count();
   ASSERT_EQ(plain.code, 1) << plain.err;
-  EXPECT_EQ(plain.err, "");
+  // (Under the sanitizers the run can take longer than the period: then it reports progress.)
+  if (plain_seconds < 10.0) {
+    EXPECT_EQ(plain.err, "");
+  }
   constexpr double kPeriod = 0.02;
   const auto start = std::chrono::steady_clock::now();
   const CliRun progress = Cli(args, fmt::format("ROBOSCHED_PROGRESS_INTERVAL={}", kPeriod));

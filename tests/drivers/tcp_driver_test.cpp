@@ -9,6 +9,7 @@
 #include "drivers/driver_test_support.hpp"
 #include "robosched/drivers/fake_robot.hpp"
 #include "robosched/drivers/open_driver.hpp"
+#include "support/test_support.hpp"
 
 namespace robosched::drivers {
 namespace {
@@ -384,7 +385,9 @@ TEST(DriversTcp, FakeRobotDropsAClientThatDoesNotRead) {
   for (int i = 0; i < 160000; ++i) bad += "x\n";
   s.non_blocking(true);
   std::size_t sent = 0;
-  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            10s * robosched::testing::TimingSlack());
   bool dropped = false;
   while (sent < bad.size() && std::chrono::steady_clock::now() < deadline) {
     asio::error_code ec;

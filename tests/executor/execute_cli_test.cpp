@@ -180,7 +180,8 @@ TEST(ExecuteCli, KilledMidRunContinuesFromTheJournalExactlyOnce) {
   const pid_t first =
       Spawn(args, (dir.path() / "first.out").string(), (dir.path() / "first.err").string());
   // Wait until the robot has done a few grasps, then kill robosched outright.
-  for (int i = 0; i < 400; ++i) {
+  const int polls = static_cast<int>(400 * testing::TimingSlack());  // 4 s, slower under sanitizers
+  for (int i = 0; i < polls; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     int grasps = 0;
     for (const auto& [k, n] : testing::RobotSteps(log)) grasps += k.second ? n : 0;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "drivers/driver_test_support.hpp"
@@ -436,15 +438,20 @@ TEST(RealTimeRobot, APerceptionEventPendingAtAHaltIsKeptForLater) {
   };
   std::vector<std::string> notes;
   RealTimeOptions o = Options(&notes);
-  o.time_scale = 1000.0;  // the 30 ms delay is 30 s of schedule, after the 1 s deadline
+  // The 1 s deadline is 10 ms of wall time and the event comes after 30 ms (3 s of schedule),
+  // both wider under the sanitizers: the robot must still be waiting for the deadline when
+  // the coordinator asks, or it never polls before the halt.
+  const double slack = testing::TimingSlack();
+  o.time_scale = 100.0 / slack;
+  const std::chrono::milliseconds delay(std::llround(30.0 * slack));
   {
-    SeenWhileMovingDriver driver(30ms);
+    SeenWhileMovingDriver driver(delay);
     JournalWriter journal(path, JournalHeader{1, "run", "test"}, false);
     RealTimeRobot robot(driver, o, &journal);
     drive(robot);
     EXPECT_EQ(driver.stops, 1);
   }
-  SeenWhileMovingDriver unused(30ms);
+  SeenWhileMovingDriver unused(delay);
   RealTimeRobot replay(unused, o, nullptr, ReadJournal(path).entries);
   drive(replay);
   EXPECT_EQ(replay.replay_left(), 0u);
