@@ -80,8 +80,10 @@ class JournalFit : public ::testing::Test {
     dir_ = new testing::TempDir();
     for (std::size_t i = 0; i < std::size(kRuns); ++i) {
       const JournaledRun& run = kRuns[i];
+      // Slower under the sanitizers: the wall clock's latency per command is what biases the fit.
+      const double time_scale = run.time_scale / testing::TimingSlack();
       drivers::FakeRobotOptions fo;
-      fo.time_scale = run.time_scale;
+      fo.time_scale = time_scale;
       drivers::ApplyTimeSetting(fo.time_model, "all.angular_speed_rad_per_s=0.5");
       for (const auto& [key, value] : Hidden())
         drivers::ApplyTimeSetting(fo.time_model, fmt::format("{}={}", key, value));
@@ -93,7 +95,7 @@ class JournalFit : public ::testing::Test {
           Cli(dir_->path(), fmt::format("execute {} --driver {} --scheduler {} --quantum {} "
                                         "--time-scale {} --motion line --quiet --journal {}",
                                         Paper(), robot.spec(), run.scheduler, run.quantum,
-                                        run.time_scale, Journal(i)));
+                                        time_scale, Journal(i)));
       if (r.code != 0) {
         code_ = r.code;
         err_ = r.err;
