@@ -71,8 +71,9 @@ std::size_t MaxMatching(std::size_t n, const ResourceView& v, ProcessId self, Av
 
 // The applied-behavior counts of Match: all an exact pool's member still has to satisfy.
 bool AppliedHolds(const Condition& c, const Resource& r) {
+  const bool never_applied = r.applied.empty();  // every count is 0: no lookup by name
   for (const auto& a : c.applied) {
-    const int n = r.AppliedCount(a.behavior);
+    const int n = never_applied ? 0 : r.AppliedCount(a.behavior);
     if (n < a.at_least || (a.at_most && n > *a.at_most)) return false;
   }
   return true;
@@ -82,16 +83,18 @@ bool AppliedHolds(const Condition& c, const Resource& r) {
 
 namespace {
 
+bool TypesDiffer(const std::string& a, const std::string& b) {
+  // Most types differ in length or first letter: no call to compare them.
+  return a.size() != b.size() || (!a.empty() && a[0] != b[0]) || a != b;
+}
+
 // The structure is trivial (see BoundResources): each condition is a group of its own and no
 // resource is a candidate of two of them.
 bool Trivial(std::span<const Condition> conditions, BoundResources bound) {
   const std::size_t n = conditions.size();
   for (std::size_t c = 0; c + 1 < n; ++c) {
     for (std::size_t d = c + 1; d < n; ++d) {
-      const std::string& a = conditions[c].type;
-      const std::string& b = conditions[d].type;
-      // Most types differ in length or first letter: no call to compare them.
-      if (a.size() != b.size() || (!a.empty() && a[0] != b[0]) || a != b) continue;
+      if (TypesDiffer(conditions[c].type, conditions[d].type)) continue;
       if (bound[c] != kUnassigned && bound[d] != kUnassigned && bound[c] != bound[d]) continue;
       return false;
     }
@@ -136,19 +139,44 @@ void ForEachCandidate(const Condition& cond, ResourceIndex bound, const Conditio
 }
 
 // The first candidate of condition `c` in preference order (held, free, withdrawable; then
-// index) and its availability; kUnassigned and kNone when nothing may serve it.
-std::pair<ResourceIndex, Avail> BestCandidate(const Condition& cond, ResourceIndex bound,
-                                              const ConditionPool* pool, ProcessId self,
-                                              const ResourceView& view) {
+// index) and its availability; kUnassigned and kNone when nothing may serve it. ForEachCandidate
+// keeping the best, written out: a candidate no more available than the best so far is not
+// matched at all, and a held one ends the scan (nothing comes before it).
+[[gnu::always_inline]] inline std::pair<ResourceIndex, Avail> BestCandidate(
+    const Condition& cond, ResourceIndex bound, const ConditionPool* pool, ProcessId self,
+    const ResourceView& view) {
+  const CandidatePool* members = pool != nullptr ? pool->pool : nullptr;
+  const bool exact = members != nullptr && pool->exact;
+  auto matches = [&](ResourceIndex r) {
+    return exact ? AppliedHolds(cond, view.resources[r]) : Match(cond, view.resources[r]);
+  };
+  if (bound != kUnassigned) {
+    if (bound >= view.resources.size()) return {kUnassigned, Avail::kNone};
+    const Avail a = Availability(view, bound, self);
+    if (a == Avail::kNone || !matches(bound) ||
+        (exact && !std::binary_search(members->begin(), members->end(), bound))) {
+      return {kUnassigned, Avail::kNone};
+    }
+    return {bound, a};
+  }
   ResourceIndex best = kUnassigned;
   Avail best_avail = Avail::kNone;
-  ForEachCandidate(cond, bound, pool, self, view, [&](ResourceIndex r, Avail a) {
-    if (a < best_avail) {
-      best = r;
-      best_avail = a;
+  auto consider = [&](ResourceIndex r) {  // true: stop
+    const Avail a = Availability(view, r, self);
+    if (a >= best_avail || !matches(r)) return false;
+    best = r;
+    best_avail = a;
+    return a == Avail::kHeld;
+  };
+  if (members != nullptr) {
+    for (ResourceIndex r : *members) {
+      if (consider(r)) break;
     }
-    return a != Avail::kHeld;  // nothing comes before a held one
-  });
+  } else {
+    for (ResourceIndex r = 0; r < view.resources.size(); ++r) {
+      if (consider(r)) break;
+    }
+  }
   return {best, best_avail};
 }
 
@@ -335,10 +363,19 @@ ConditionCheck CheckConditions(std::span<const Condition> conditions,
   return CheckConditions(conditions, BoundOf(conditions, bindings, ws), self, view, ws, pools);
 }
 
+bool DistinctTypes(std::span<const Condition> conditions) {
+  for (std::size_t c = 0; c + 1 < conditions.size(); ++c) {
+    for (std::size_t d = c + 1; d < conditions.size(); ++d) {
+      if (!TypesDiffer(conditions[c].type, conditions[d].type)) return false;
+    }
+  }
+  return true;
+}
+
 Verdict AssignConditions(std::span<const Condition> conditions, BoundResources bound,
                          ProcessId self, const ResourceView& view, StatusWorkspace& ws,
-                         std::span<const ConditionPool> pools) {
-  if (!ws.general_path_only && Trivial(conditions, bound)) {
+                         std::span<const ConditionPool> pools, bool distinct_types) {
+  if (!ws.general_path_only && (distinct_types || Trivial(conditions, bound))) {
     // Check's trivial path in one pass: each condition takes its first candidate; the least
     // available of them decides Eq. (1) and (2), and the assignment of either is the same
     // (Eq. 2's leaves unassigned only the conditions without any candidate).
@@ -362,9 +399,10 @@ Verdict AssignConditions(std::span<const Condition> conditions,
 
 bool ConditionsHold(std::span<const Condition> conditions, BoundResources bound, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,
-                    std::span<const ConditionPool> pools, bool counting_withdrawable) {
+                    std::span<const ConditionPool> pools, bool counting_withdrawable,
+                    bool distinct_types) {
   const Avail max_avail = counting_withdrawable ? Avail::kWithdrawable : Avail::kFree;
-  if (!ws.general_path_only && Trivial(conditions, bound)) {
+  if (!ws.general_path_only && (distinct_types || Trivial(conditions, bound))) {
     // Check's trivial path, stopping at the first condition whose first candidate is not
     // available enough.
     ++ws.fast_checks;

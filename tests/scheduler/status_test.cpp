@@ -245,7 +245,7 @@ TEST(Status, FastPathAgreesWithTheGeneralPath) {
   const std::vector<std::string> refs = {"a", "b", "c"};
   StatusWorkspace fast, general;
   general.general_path_only = true;
-  std::size_t trivial = 0, can_run = 0, ready_only = 0, neither = 0;
+  std::size_t trivial = 0, can_run = 0, ready_only = 0, neither = 0, distinct_rounds = 0;
   for (int round = 0; round < 6000; ++round) {
     std::vector<Resource> res;
     std::vector<ProcessId> own;
@@ -253,7 +253,7 @@ TEST(Status, FastPathAgreesWithTheGeneralPath) {
     for (int r = 0; r < nr; ++r) {
       const std::string& type = types[static_cast<std::size_t>(below(3))];
       Resource x = type == "arm" ? Robot("arm") : Object("o", type, colors[below(2)]);
-      x.id = "r";  // (in two steps: GCC 12 warns falsely on "r" + to_string)
+      x.id.assign(1, 'r');  // (in two steps: GCC 12 warns falsely on "r" + to_string or = "r")
       x.id += std::to_string(r);
       if (below(4) == 0) x.applied["done"] = 1;
       res.push_back(std::move(x));
@@ -300,6 +300,11 @@ TEST(Status, FastPathAgreesWithTheGeneralPath) {
     EXPECT_EQ(a.unmatched, b.unmatched) << at;
     EXPECT_EQ(a.used_matching, b.used_matching) << at;
     EXPECT_EQ(general.fast_checks, 0u);
+    // Pairwise different types make the structure trivial whatever the bindings.
+    const bool distinct = DistinctTypes(conds);
+    if (distinct) {
+      EXPECT_EQ(fast.fast_checks, fast_before + 1) << at;
+    }
     if (fast.fast_checks == fast_before) continue;
     ++trivial;
     (a.can_run ? can_run : a.ready ? ready_only : neither) += 1;
@@ -316,12 +321,42 @@ TEST(Status, FastPathAgreesWithTheGeneralPath) {
           << at;
       EXPECT_EQ(fast.fast_checks, ++fast_checked) << at;
     }
+    if (!distinct) continue;
+    // Told that the types differ, the checks skip the structure test and answer the same; the
+    // general-path workspace ignores the hint.
+    ++distinct_rounds;
+    EXPECT_EQ(AssignConditions(conds, bound, kSelf, view, general, pools, true), vb) << at;
+    EXPECT_EQ(AssignConditions(conds, bound, kSelf, view, fast, pools, true), vb) << at;
+    EXPECT_EQ(fast.assign, general.assign) << at;
+    EXPECT_EQ(fast.fast_checks, ++fast_checked) << at;
+    for (const bool withdrawable : {false, true}) {
+      EXPECT_EQ(ConditionsHold(conds, bound, kSelf, view, fast, pools, withdrawable, true),
+                ConditionsHold(conds, bound, kSelf, view, general, pools, withdrawable, true))
+          << at;
+      EXPECT_EQ(fast.fast_checks, ++fast_checked) << at;
+    }
+    EXPECT_EQ(general.fast_checks, 0u);
   }
+  EXPECT_GT(distinct_rounds, 2000u);
   // The fast path was taken often, and decided every verdict.
   EXPECT_GT(trivial, 4000u);
   EXPECT_GT(can_run, 1000u);
   EXPECT_GT(ready_only, 20u);
   EXPECT_GT(neither, 1000u);
+}
+
+// DistinctTypes: no two conditions of one type, whatever their refs, features and counts.
+TEST(Status, DistinctTypesComparesTypesOnly) {
+  EXPECT_TRUE(DistinctTypes({}));
+  EXPECT_TRUE(DistinctTypes(std::vector<Condition>{Cond("cube")}));
+  EXPECT_TRUE(DistinctTypes(std::vector<Condition>{Cond("cube", "red", "a"), Cond("arm"),
+                                                   Cond("bin", "red", "a"), Cond("cub")}));
+  // The same type with different features or refs still shares candidates.
+  EXPECT_FALSE(DistinctTypes(
+      std::vector<Condition>{Cond("cube", "red", "a"), Cond("arm"), Cond("cube", "blue", "b")}));
+  EXPECT_FALSE(DistinctTypes(std::vector<Condition>{Cond("arm"), Cond("arm")}));
+  // Same length and first letter, different types.
+  EXPECT_TRUE(DistinctTypes(std::vector<Condition>{Cond("cube"), Cond("cubs")}));
 }
 
 // The map overload reads each condition's binding as the bound-resources overload does.

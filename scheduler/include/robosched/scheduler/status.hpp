@@ -75,6 +75,12 @@ struct StatusWorkspace {
 /// available enough; the answers are those of the general path.
 using BoundResources = std::span<const ResourceIndex>;
 
+/// True when no two of `conditions` have the same type: then the structure is trivial whatever
+/// the bindings (see BoundResources). A caller that checks the same conditions many times (the
+/// kernel, once per transition) computes it once and passes it as `distinct_types` to
+/// AssignConditions and ConditionsHold, which then do not test the structure per check.
+bool DistinctTypes(std::span<const Condition> conditions);
+
 /// The resources that may match one condition, in increasing index order: every resource of
 /// the condition's type, or of its type with the feature value it requires. A superset of the
 /// matches (each candidate is still checked with Match).
@@ -113,9 +119,10 @@ Verdict AssignConditions(std::span<const Condition> conditions,
                          const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                          const ResourceView& view, StatusWorkspace& ws,
                          std::span<const ConditionPool> pools);
+/// `distinct_types`: DistinctTypes(conditions) is known to hold (false: not known).
 Verdict AssignConditions(std::span<const Condition> conditions, BoundResources bound,
                          ProcessId self, const ResourceView& view, StatusWorkspace& ws,
-                         std::span<const ConditionPool> pools);
+                         std::span<const ConditionPool> pools, bool distinct_types = false);
 
 /// The verdict of CheckConditions alone, without the assignment: Equation (2) (ready) with
 /// `counting_withdrawable`, else Equation (1) (can run). Allocates nothing once the workspace
@@ -124,8 +131,10 @@ bool ConditionsHold(std::span<const Condition> conditions,
                     const std::map<std::string, ResourceIndex>& bindings, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,
                     std::span<const ConditionPool> pools, bool counting_withdrawable);
+/// `distinct_types`: as for AssignConditions.
 bool ConditionsHold(std::span<const Condition> conditions, BoundResources bound, ProcessId self,
                     const ResourceView& view, StatusWorkspace& ws,
-                    std::span<const ConditionPool> pools, bool counting_withdrawable);
+                    std::span<const ConditionPool> pools, bool counting_withdrawable,
+                    bool distinct_types = false);
 
 }  // namespace robosched
