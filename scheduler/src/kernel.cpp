@@ -95,29 +95,34 @@ namespace {
 // the key's type and value: see ConditionPool::exact). The length is a varint (7 bits a byte,
 // the high bit set on all but the last) and a number is its 8 bytes: a job's key ("job", "id",
 // a short id) stays within std::string's inline buffer.
-void AppendPart(std::string& key, const std::string& part) {
+//
+// AppendPart appends `prefix` (if not 0), the varint length of `part` and `part`: two appends, not
+// one per byte.
+void AppendPart(std::string& key, char prefix, const std::string& part) {
+  char head[1 + 10];
+  std::size_t k = 0;
+  if (prefix != 0) head[k++] = prefix;
   std::size_t n = part.size();
   while (n >= 0x80) {
-    key += static_cast<char>(0x80 | (n & 0x7f));
+    head[k++] = static_cast<char>(0x80 | (n & 0x7f));
     n >>= 7;
   }
-  key += static_cast<char>(n);
-  key += part;
+  head[k++] = static_cast<char>(n);
+  key.append(head, k);
+  key.append(part);
 }
 
 // The keys are written into `key` (cleared first), so that a caller can reuse one buffer.
 void TypeKey(const std::string& type, std::string& key) {
   key.clear();
-  key += 't';
-  AppendPart(key, type);
+  AppendPart(key, 't', type);
 }
 
 void FeatureKey(const std::string& type, const std::string& name, const FeatureValue& v,
                 std::string& key) {
   key.clear();
-  key += 'f';
-  AppendPart(key, type);
-  AppendPart(key, name);
+  AppendPart(key, 'f', type);
+  AppendPart(key, 0, name);
   if (const std::string* text = std::get_if<std::string>(&v)) {
     key += 's';
     key += *text;
@@ -125,9 +130,52 @@ void FeatureKey(const std::string& type, const std::string& name, const FeatureV
     // Exact: the bits of the number (-0 as +0, since they compare equal).
     const double d = std::get<double>(v);
     const double x = d == 0.0 ? 0.0 : d;
-    key += 'd';
     const auto bits = std::bit_cast<std::uint64_t>(x);
-    for (int byte = 0; byte < 8; ++byte) key += static_cast<char>((bits >> (8 * byte)) & 0xff);
+    char tail[1 + 8];
+    tail[0] = 'd';
+    for (int byte = 0; byte < 8; ++byte)
+      tail[1 + byte] = static_cast<char>((bits >> (8 * byte)) & 0xff);
+    key.append(tail, sizeof tail);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Kernel's members are not inlined into one another (the library is position-independent, so
+// each could be interposed): the per-switch paths use these file-local bodies instead.
+constexpr std::uint32_t kNoSlotHere = std::numeric_limits<std::uint32_t>::max();
+
+// Kernel::BoundOf: per condition (`n` of them, their ref slots `slots`), the resource its slot
+// is bound to in `bound`, kUnassigned for a condition without a ref; into `out`.
+[[gnu::always_inline]] inline BoundResources FillBound(const std::uint32_t* slots, std::size_t n,
+                                                       const ResourceIndex* bound,
+                                                       std::vector<ResourceIndex>& out) {
+  if (out.size() < n) out.resize(n);  // only grows: the span says how much is meant
+  ResourceIndex* o = out.data();
+  for (std::size_t c = 0; c < n; ++c)
+    o[c] = slots[c] == kNoSlotHere ? kUnassigned : bound[slots[c]];
+  return {o, n};
+}
+
+// Kernel::Acquire's bookkeeping: `r` into the increasing list `held` (it is not there yet),
+// from the back: a process holds a few resources, and the arm (index 0 in most workcells)
+// comes before its objects.
+[[gnu::always_inline]] inline void InsertHeld(std::vector<ResourceIndex>& held, ResourceIndex r) {
+  held.push_back(r);
+  std::size_t i = held.size() - 1;
+  for (; i > 0 && held[i - 1] > r; --i) held[i] = held[i - 1];
+  held[i] = r;
+}
+
+// Kernel::MarkChanged.
+[[gnu::always_inline]] inline void MarkIn(std::vector<char>& changed, std::vector<ProcessId>& list,
+                                          ProcessId id) {
+  char& c = changed[static_cast<std::size_t>(id)];
+  if (!c) {
+    c = 1;
+    list.push_back(id);
   }
 }
 
@@ -149,7 +197,8 @@ Kernel::PoolKey Kernel::KeyOf(const Condition& c, bool& exact) {
     const double* d = std::get_if<double>(&eq->value);
     exact = c.features.size() == 1 && (d == nullptr || *d == *d);
   }
-  return key_ids_.emplace(std::move(key), key_ids_.size()).first->second;
+  // try_emplace: a key met before (the arm's, of every job) makes no node.
+  return key_ids_.try_emplace(std::move(key), key_ids_.size()).first->second;
 }
 
 Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resources)
@@ -167,6 +216,13 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
   held_.reserve(nb);
   generation_.reserve(nb);
   changed_.reserve(nb);
+  // Likewise about one object per behavior arrives (a job's token): the resource table grows
+  // without moving its entries.
+  const std::size_t nr = resources.size() + nb;
+  resources_.reserve(nr);
+  owners_.reserve(nr);
+  preemptive_.reserve(nr);
+  resource_watchers_.reserve(nr);
   state_base_.reserve(nb + 1);
   transition_base_.reserve(nb + 1);
   ref_at_.reserve(nb + 1);
@@ -215,6 +271,7 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
         condition_exact_.push_back(exact ? 1 : 0);
       }
       condition_at_.push_back(condition_keys_.size());
+      distinct_types_.push_back(DistinctTypes(ts[t].conditions) ? 1 : 0);
       if (!start_transition_[b] && ts[t].from == beh.initial_state()) start_transition_[b] = t;
     }
   }
@@ -317,12 +374,7 @@ void Kernel::WakeSpawners(ResourceIndex r) {
 
 void Kernel::Acquire(ResourceIndex r, ProcessId id) {
   owners_[r] = id;
-  auto& held = held_[static_cast<std::size_t>(id)];
-  if (held.empty() || held.back() < r) {
-    held.push_back(r);
-  } else {
-    held.insert(std::lower_bound(held.begin(), held.end(), r), r);
-  }
+  InsertHeld(held_[static_cast<std::size_t>(id)], r);
   if (!preemptive_[r]) Notify(r);
 }
 
@@ -379,7 +431,7 @@ void Kernel::NotifyList(std::vector<Watch>& list) {
   std::size_t keep = 0;
   for (const Watch& w : list) {
     if (!Current(w)) continue;
-    MarkChanged(w.process);
+    MarkIn(changed_, changed_list_, w.process);
     list[keep++] = w;
   }
   list.resize(keep);
@@ -390,13 +442,7 @@ void Kernel::Notify(ResourceIndex r) {
   for (PoolKey k : keys_of_resource_[r]) NotifyList(key_watchers_[k]);
 }
 
-void Kernel::MarkChanged(ProcessId id) {
-  char& c = changed_[static_cast<std::size_t>(id)];
-  if (!c) {
-    c = 1;
-    changed_list_.push_back(id);
-  }
-}
+void Kernel::MarkChanged(ProcessId id) { MarkIn(changed_, changed_list_, id); }
 
 void Kernel::TakeStatusChanges(std::vector<ProcessId>& out) {
   for (ProcessId id : changed_list_) {
@@ -433,26 +479,27 @@ void Kernel::SetResourcePose(ResourceIndex r, const Pose& pose) { resources_.at(
 
 int Kernel::LiveInstances(std::size_t behavior) const { return live_.at(behavior); }
 
-BoundResources Kernel::BoundOf(const Process& p, std::size_t transition) const {
-  const std::size_t row = transition_base_[p.behavior] + transition;
-  const std::size_t n = condition_at_[row + 1] - condition_at_[row];
-  const std::uint32_t* slots = SlotsOf(row);
-  bound_.resize(n);
-  for (std::size_t c = 0; c < n; ++c)
-    bound_[c] = slots[c] == kNoSlot ? kUnassigned : p.bindings.slot(slots[c]);
-  return {bound_.data(), n};
+BoundResources Kernel::BoundOf(const Process& p, std::size_t row) const {
+  static_assert(kNoSlot == kNoSlotHere);
+  return FillBound(SlotsOf(row), condition_at_[row + 1] - condition_at_[row], p.bindings.data(),
+                   bound_);
 }
 
 ConditionCheck Kernel::Check(const Process& p, std::size_t transition) const {
   const Behavior& beh = *behaviors_[p.behavior].behavior;
-  return CheckConditions(beh.transitions()[transition].conditions, BoundOf(p, transition), p.id,
-                         View(), ws_, Pools(p.behavior, transition));
+  const std::size_t row = transition_base_[p.behavior] + transition;
+  return CheckConditions(beh.transitions()[transition].conditions, BoundOf(p, row), p.id, View(),
+                         ws_, PoolsAt(row));
 }
 
 bool Kernel::Holds(const Process& p, std::size_t transition, bool counting_withdrawable) const {
   const Behavior& beh = *behaviors_[p.behavior].behavior;
-  return ConditionsHold(beh.transitions()[transition].conditions, BoundOf(p, transition), p.id,
-                        View(), ws_, Pools(p.behavior, transition), counting_withdrawable);
+  const std::size_t row = transition_base_[p.behavior] + transition;
+  const auto& conditions = beh.transitions()[transition].conditions;
+  const BoundResources bound =
+      FillBound(SlotsOf(row), conditions.size(), p.bindings.data(), bound_);
+  return ConditionsHold(conditions, bound, p.id, View(), ws_, PoolsAt(row), counting_withdrawable,
+                        distinct_types_[row] != 0);
 }
 
 std::vector<ProcessId> Kernel::SpawnProcesses() {
@@ -473,6 +520,7 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
     const auto& start = st ? beh.transitions()[*st].conditions : kNoConditions;
     const auto pools = st ? Pools(b, *st) : std::span<const ConditionPool>{};
     const std::uint32_t* slots = st ? SlotsOf(transition_base_[b] + *st) : nullptr;
+    const bool distinct = st && distinct_types_[transition_base_[b] + *st] != 0;
     bound_.assign(start.size(), kUnassigned);  // a new process has no bindings
     const BoundResources unbound(bound_.data(), start.size());
     // Objects a process of this behavior failed on look taken to it (a process id no live
@@ -486,7 +534,8 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       }
     }
     while (behaviors_[b].instance_limit < 0 || live_[b] < behaviors_[b].instance_limit) {
-      if (AssignConditions(start, unbound, kNoProcess, View(), ws_, pools) == Verdict::kNeither) {
+      if (AssignConditions(start, unbound, kNoProcess, View(), ws_, pools, distinct) ==
+          Verdict::kNeither) {
         break;
       }
       const std::vector<ResourceIndex>& assignment = assign_ = ws_.assign;
@@ -501,11 +550,16 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       p.id = static_cast<ProcessId>(processes_.size());
       p.behavior = b;
       p.instance = ++instances_created_[b];
-      p.name = fmt::format("{}#{}", beh.name(), p.instance);
+      // "<behavior>#<instance>", as fmt::format("{}#{}") writes it, in one allocation at most.
+      const fmt::format_int instance(p.instance);
+      p.name.reserve(beh.name().size() + 1 + instance.size());
+      p.name.append(beh.name()).append(1, '#').append(instance.data(), instance.size());
       p.state = beh.initial_state();
       p.status = ProcessStatus::kReady;
       p.bindings = Bindings(RefsOf(b));
-      held_.emplace_back();
+      // Room for one resource per start condition (an object and the arm, say): the first
+      // transitions' acquisitions then do not grow the list step by step.
+      held_.emplace_back().reserve(start.size());
       generation_.push_back(0);
       changed_.push_back(0);
       for (std::size_t c = 0; c < start.size(); ++c) {
@@ -590,8 +644,12 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
   const Behavior& beh = *behaviors_[p.behavior].behavior;
   // The transition Next chooses: the interrupted one, else the first that can run.
   auto can_run = [&](std::size_t t) {
-    return AssignConditions(beh.transitions()[t].conditions, BoundOf(p, t), p.id, View(), ws_,
-                            Pools(p.behavior, t)) == Verdict::kCanRun;
+    const std::size_t row = transition_base_[p.behavior] + t;
+    const auto& conditions = beh.transitions()[t].conditions;
+    const BoundResources bound =
+        FillBound(SlotsOf(row), conditions.size(), p.bindings.data(), bound_);
+    return AssignConditions(conditions, bound, p.id, View(), ws_, PoolsAt(row),
+                            distinct_types_[row] != 0) == Verdict::kCanRun;
   };
   std::optional<std::size_t> chosen;
   if (p.current_transition) {
@@ -612,11 +670,17 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
   for (std::size_t c = 0; c < conds.size(); ++c) {
     const ResourceIndex r = assignment[c];
     Demand(owners_[r] == kNoProcess || owners_[r] == id);
-    if (owners_[r] != id) Acquire(r, id);
+    if (owners_[r] != id && preemptive_[r]) {
+      // Acquire, written out for the arm taken again at each resume (nothing to notify).
+      owners_[r] = id;
+      InsertHeld(held_[static_cast<std::size_t>(id)], r);
+    } else if (owners_[r] != id) {
+      Acquire(r, id);
+    }
     if (slots[c] != kNoSlot) p.bindings.Bind(slots[c], r);
   }
   p.current_transition = chosen;
-  MarkChanged(id);  // its watches stay (see Rewatch)
+  MarkIn(changed_, changed_list_, id);  // its watches stay (see Rewatch)
   return *chosen;
 }
 
@@ -679,7 +743,7 @@ void Kernel::WithdrawPreemptive(ProcessId id) {
     const ResourceIndex r = p.bindings.slot(s);
     if (r != kUnassigned && preemptive_[r]) p.bindings.Unbind(s);
   }
-  MarkChanged(id);  // its watches stay (see Rewatch)
+  MarkIn(changed_, changed_list_, id);  // its watches stay (see Rewatch)
 }
 
 std::vector<ResourceIndex> Kernel::Held(ProcessId id) const {

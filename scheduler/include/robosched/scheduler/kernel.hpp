@@ -101,6 +101,7 @@ class Bindings {
   friend bool operator==(const Bindings& a, const Bindings& b);
 
  private:
+  friend class Kernel;  // reads the slots in one pass (Kernel::BoundOf)
   static constexpr std::size_t kInline = 2;
   std::size_t NextBound(std::size_t s) const {
     while (s < slots_ && data()[s] == kUnassigned) ++s;
@@ -242,9 +243,9 @@ class Kernel {
   void WakeSpawners(ResourceIndex r);
   void MarkDirty(std::size_t behavior);
   void Terminate(Process& p);
-  /// The bound resource of each condition of a transition of `p`, in bound_ (until the next
-  /// call).
-  BoundResources BoundOf(const Process& p, std::size_t transition) const;
+  /// The bound resource of each condition of transition row `row` of `p`, in bound_ (until
+  /// the next call).
+  BoundResources BoundOf(const Process& p, std::size_t row) const;
   /// The slot of each condition of transition row `row` (kNoSlot: an empty ref).
   const std::uint32_t* SlotsOf(std::size_t row) const {
     return condition_slots_.data() + condition_at_[row];
@@ -316,6 +317,8 @@ class Kernel {
   std::vector<PoolKey> condition_keys_;         ///< The pool key of each condition.
   static constexpr std::uint32_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> condition_slots_;  ///< The ref slot of each condition.
+  /// Per transition row, DistinctTypes of its conditions (the checks skip the structure test).
+  std::vector<char> distinct_types_;
   /// Per behavior, its refs (the slots of its processes' bindings) in increasing order:
   /// ref_names_[ref_at_[b]] up to ref_names_[ref_at_[b + 1]], pointing into its conditions.
   std::vector<std::size_t> ref_at_;
@@ -324,9 +327,12 @@ class Kernel {
     return {ref_names_.data() + ref_at_[behavior], ref_at_[behavior + 1] - ref_at_[behavior]};
   }
   std::vector<char> condition_exact_;  ///< Construction's scratch: exact per condition.
+  std::span<const ConditionPool> PoolsAt(std::size_t row) const {
+    return {condition_pools_.data() + condition_at_[row],
+            condition_at_[row + 1] - condition_at_[row]};
+  }
   std::span<const ConditionPool> Pools(std::size_t behavior, std::size_t transition) const {
-    const std::size_t t = transition_base_[behavior] + transition;
-    return {condition_pools_.data() + condition_at_[t], condition_at_[t + 1] - condition_at_[t]};
+    return PoolsAt(transition_base_[behavior] + transition);
   }
   /// Per behavior, the transition its processes start with (its conditions are the start
   /// conditions), or none.
