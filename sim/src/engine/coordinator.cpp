@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdlib>
 
 namespace robosched::engine {
@@ -23,7 +24,8 @@ Coordinator::Coordinator(const CoordinatorParts& parts)
       tracing_(parts.observer.wants_trace()),
       needs_nominal_(parts.policy.rank_key() == RankKey::kRemaining ||
                      parts.policy.rank_key() == RankKey::kAll),
-      rank_(parts.policy.rank_key()) {
+      rank_(parts.policy.rank_key()),
+      stamp_order_(rank_ == RankKey::kStamp) {
   ctx_.reserve(parts.kernel.behaviors().size());  // about one process per behavior
   if (scenario.rr_new_process == RrNewProcess::kHead && policy.quantum_ns()) {
     // Room below the tail's stamps for the newcomers queued at the head.
@@ -89,22 +91,49 @@ std::int64_t Coordinator::RankValue(ProcessId p) {
 void Coordinator::Enqueue(ProcessId p) {
   ProcessContext& c = Ctx(p);
   c.queue_token = next_token_++;
+  ++queued_;
+  if (stamp_order_) {
+    // Stamps mostly grow: the entry goes at the back (rr_new_process head: the front).
+    const Queued e{0, c.stamp, p, c.queue_token};
+    if (stamped_.empty() || Later{}(e, stamped_.back())) {
+      stamped_.push_back(e);
+    } else if (Later{}(stamped_.front(), e)) {
+      stamped_.push_front(e);
+    } else {
+      stamped_.insert(
+          std::upper_bound(stamped_.begin(), stamped_.end(), e,
+                           [](const Queued& a, const Queued& b) { return Later{}(b, a); }),
+          e);
+    }
+    return;
+  }
   queue_.push_back({RankValue(p), c.stamp, p, c.queue_token});
   std::push_heap(queue_.begin(), queue_.end(), Later{});
-  ++queued_;
 }
 
 void Coordinator::Dequeue(ProcessId p) {
   Ctx(p).queue_token = 0;
   --queued_;
+  const auto stale = [&](const Queued& q) { return !Current(q); };
+  if (stamp_order_) {
+    if (stamped_.size() > 2 * queued_ + 64) std::erase_if(stamped_, stale);  // keeps the order
+    return;
+  }
   if (queue_.size() > 2 * queued_ + 64) {  // mostly entries that left: rebuild
-    std::erase_if(queue_, [&](const Queued& q) { return !Current(q); });
+    std::erase_if(queue_, stale);
     std::make_heap(queue_.begin(), queue_.end(), Later{});
   }
 }
 
 Coordinator::Queued Coordinator::BestQueued() {
   Queued best{0, 0, kNoProcess, 0};
+  if (stamp_order_) {
+    while (!stamped_.empty() && !Current(stamped_.front())) stamped_.pop_front();
+    for (const Queued& q : stamped_) {
+      if (Current(q) && !world.Buried(q.id)) return q;  // (buried: it stays queued)
+    }
+    return best;
+  }
   skipped_.clear();
   while (!queue_.empty()) {
     const Queued top = queue_.front();
@@ -258,9 +287,12 @@ void Coordinator::Dispatch() {
   visit_.swap(pending_);
   pending_.clear();
   kernel.TakeStatusChanges(visit_);
-  visit_.insert(visit_.end(), world.depositors().begin(), world.depositors().end());
-  std::sort(visit_.begin(), visit_.end());
-  visit_.erase(std::unique(visit_.begin(), visit_.end()), visit_.end());
+  const auto& depositors = world.depositors();
+  if (!depositors.empty()) visit_.insert(visit_.end(), depositors.begin(), depositors.end());
+  if (visit_.size() > 1) {  // (the usual instant reports at most one)
+    std::sort(visit_.begin(), visit_.end());
+    visit_.erase(std::unique(visit_.begin(), visit_.end()), visit_.end());
+  }
   for (const ProcessId id : visit_) {
     if (kernel.process(id).status == ProcessStatus::kTerminated) continue;
     if (id == active_) {
@@ -289,8 +321,13 @@ void Coordinator::Dispatch() {
     active_can_continue = mode_ == Mode::kRunning || kernel.CanRun(active_);
     if (active_can_continue) cands_.push_back(MakeCandidate(active_));
   }
-  std::sort(cands_.begin(), cands_.end(),
-            [](const Candidate& a, const Candidate& b) { return a.id < b.id; });
+  // In id order: with a rank key there are at most two (the best queued one, the active one).
+  if (cands_.size() == 2) {
+    if (cands_[1].id < cands_[0].id) std::swap(cands_[0], cands_[1]);
+  } else if (cands_.size() > 2) {
+    std::sort(cands_.begin(), cands_.end(),
+              [](const Candidate& a, const Candidate& b) { return a.id < b.id; });
+  }
   SchedulingInput in{cands_, active_can_continue ? active_ : kNoProcess, slice_expired_};
   ProcessId chosen = policy.Select(in);
   const bool expired = slice_expired_;
@@ -471,7 +508,7 @@ void Coordinator::BeginPlan(const SwitchPlan& plan, std::string label, Notes not
     cmd.samples = plan.samples;
     cmd.gripper = plan.steps;
   }
-  BeginCommand(std::move(cmd), std::move(notes));
+  BeginCommand(cmd, &notes);
 }
 
 void Coordinator::ApplyRegrasp(ProcessId p, ResourceIndex obj, const Pose& offset,
@@ -614,6 +651,30 @@ void Coordinator::SwitchTo(ProcessId q) {
   }
 }
 
+namespace {
+/// Bitwise the same pose (a motion model is a function of the bits it is given).
+bool SamePose(const Pose& a, const Pose& b) {
+  const auto same = [](double x, double y) {
+    return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
+  };
+  for (int i = 0; i < 3; ++i) {
+    if (!same(a.position[i], b.position[i])) return false;
+  }
+  for (int i = 0; i < 4; ++i) {
+    if (!same(a.orientation.coeffs()[i], b.orientation.coeffs()[i])) return false;
+  }
+  return true;
+}
+}  // namespace
+
+SimTime Coordinator::RestoreDuration(const Pose& from, const Pose& to) {
+  if (restore_memo_ && SamePose(restore_memo_->from, from) && SamePose(restore_memo_->to, to))
+    return restore_memo_->duration;
+  const SimTime d = motion.MoveDuration(from, to);
+  restore_memo_ = RestoreMemo{from, to, d};
+  return d;
+}
+
 void Coordinator::SwitchRestoreOnly(ProcessId q) {
   ProcessContext& c = Ctx(q);
   SwitchRequest req;  // nothing to deposit or regrasp (PreparePath may anchor the arm by it)
@@ -624,7 +685,7 @@ void Coordinator::SwitchRestoreOnly(ProcessId q) {
   // the restore move to the saved pose, else the path's first pose, else none.
   const Pose& tcp = req.tcp;
   const Pose end = c.saved_pose ? *c.saved_pose : !c.path->abstract ? c.path->poses.front() : tcp;
-  const SimTime restore = motion.MoveDuration(tcp, end);
+  const SimTime restore = RestoreDuration(tcp, end);
   SetStatus(q, ProcessStatus::kActive);
   active_ = q;
   observer.OnActivated(q, now());

@@ -18,9 +18,13 @@ RobotCommand Coordinator::NewCommand(SimTime duration) {
   return cmd;
 }
 
-void Coordinator::BeginCommand(RobotCommand cmd, Notes notes) {
+void Coordinator::BeginCommand(const RobotCommand& cmd, Notes* notes) {
   robot_cmd_ = cmd.id;
-  switch_notes_ = std::move(notes);
+  if (notes != nullptr) {
+    switch_notes_ = std::move(*notes);
+  } else {
+    switch_notes_.clear();
+  }
   robot.Begin(cmd, now());
 }
 
@@ -32,7 +36,7 @@ void Coordinator::StartAction() {
   mode_ = Mode::kRunning;
   action_start_ = now();
   run_from_ = c.progress;
-  if (c.progress > 0) RestartFromRest(*c.path, c.progress);  // resumes from rest
+  if (c.progress > 0 && c.path->law) RestartFromRest(*c.path, c.progress);  // resumes from rest
   if (c.progress == 0) {
     if (c.rollback) c.rollback->held_at_start.reset();
     if (world.Holds(active_))
@@ -56,7 +60,7 @@ void Coordinator::StartAction() {
     FillTaskCommand(cmd, *c.path, c.progress, c.next_tool, world.tcp(), holding,
                     kernel.resources());
   }
-  BeginCommand(std::move(cmd));
+  BeginCommand(cmd);
   if (policy.quantum_ns() && !slice_running_) NewSlice();
 }
 

@@ -74,11 +74,6 @@ ResourceIndex WorkcellState::Release() {
   return obj;
 }
 
-const Deposit* WorkcellState::deposit(ProcessId p) const {
-  const auto i = static_cast<std::size_t>(p);
-  return p != kNoProcess && i < deposits_.size() && deposits_[i] ? &*deposits_[i] : nullptr;
-}
-
 void WorkcellState::DepositHeld(SlotKey slot) {
   const ProcessId owner = held_by_;
   const auto i = static_cast<std::size_t>(owner);
@@ -170,7 +165,7 @@ std::vector<SlotKey> WorkcellState::DepositOrder(ProcessId for_process, const Mo
   return order;
 }
 
-bool WorkcellState::Buried(ProcessId p) const {
+bool WorkcellState::BuriedDeposit(ProcessId p) const {
   const Deposit* d = deposit(p);
   if (d == nullptr) return false;
   const auto& s = stack({d->area, d->slot});

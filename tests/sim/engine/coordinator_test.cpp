@@ -96,6 +96,32 @@ TEST(Coordinator, RoundRobinDispatchAndPreemption) {
                                      "4.000000000 switch B#1->A#1", "5.000000000 A#1 terminated"}));
 }
 
+/// The "active" lines of a log, as "t name".
+std::vector<std::string> Activations(const std::vector<std::string>& log) {
+  std::vector<std::string> out;
+  for (const std::string& l : log) {
+    if (l.ends_with(" active")) out.push_back(l.substr(0, l.size() - 7));
+  }
+  return out;
+}
+
+TEST(Coordinator, RoundRobinQueueTakesStampsOutOfOrder) {
+  // RR ranks by queue stamp alone: the ready queue is kept in stamp order. A (0, 4), B (1, 4),
+  // C (4, 1), RR(2). At 4 B's slice expires as C arrives, with A waiting since 2.
+  const std::string jobs =
+      "jobs:\n  - {id: A, burst_s: 4}\n  - {id: B, arrival_s: 1, burst_s: 4}\n"
+      "  - {id: C, arrival_s: 4, burst_s: 1}\n";
+  const auto policy = MakePolicy("rr", 2.0);
+  // after_preempted: B is stamped before C is created, after A: it goes between them.
+  EXPECT_EQ(Activations(RunWired(jobs + "rr_arrival_order: after_preempted\n", *policy).second),
+            (std::vector<std::string>{"0.000000000 A#1", "2.000000000 B#1", "4.000000000 A#1",
+                                      "6.000000000 B#1", "8.000000000 C#1"}));
+  // rr_new_process head: C goes to the front, ahead of A (and of B, stamped at the tail).
+  EXPECT_EQ(Activations(RunWired(jobs + "rr_new_process: head\n", *policy).second),
+            (std::vector<std::string>{"0.000000000 A#1", "2.000000000 B#1", "4.000000000 C#1",
+                                      "5.000000000 A#1", "7.000000000 B#1"}));
+}
+
 TEST(Coordinator, NonPreemptiveKeepsTheActiveProcess) {
   // Under FCFS B waits for A however long A takes.
   const auto policy = MakePolicy("fcfs");

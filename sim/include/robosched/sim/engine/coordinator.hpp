@@ -10,6 +10,7 @@
 /// (docs/architecture.md).
 
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -79,7 +80,8 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void Stamp(ProcessId p) { Ctx(p).stamp = next_stamp_++; }
 
   // ---- the ready queue: the processes whose status is ready, ordered by the policy's rank
-  // key, queue stamp and id (a binary heap; entries of processes that left it are skipped)
+  // key, queue stamp and id (a binary heap; ranked by the stamp alone, a sorted deque, as
+  // stamps mostly grow; entries of processes that left it are skipped)
   struct Queued {
     std::int64_t key;
     std::uint64_t stamp;
@@ -118,6 +120,9 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   /// SwitchTo when nothing is deposited or regrasped and the robot wants no trajectory: at
   /// most the restore move, without a request to the planner (the same effects and records).
   void SwitchRestoreOnly(ProcessId q);
+  /// motion.MoveDuration(from, to), remembered for the last poses asked (the motion model is
+  /// immutable; a restore often repeats the one before, e.g. abstract jobs: home to home).
+  SimTime RestoreDuration(const Pose& from, const Pose& to);
   void BeginNext(ProcessId p);
   /// Begins (or resumes) `p`'s transition and realises its path; `req` is the robot work
   /// before it (connect_from current: the arm refs of a first transition are anchored where
@@ -142,7 +147,9 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void Finish(RunResult& result);
 
   // ---- the robot's side (coordinator_actions.cpp) -----------------------------------------
-  void BeginCommand(RobotCommand cmd, Notes notes = {});
+  /// Begins `cmd` on the robot; `notes` (moved from): what each of its gripper steps means if
+  /// not done (none: a command without such notes).
+  void BeginCommand(const RobotCommand& cmd, Notes* notes = nullptr);
   RobotCommand NewCommand(SimTime duration);
   void StartAction();
   void FinishAction();
@@ -187,8 +194,15 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   bool slice_expired_ = false;
   std::optional<SimTime> trace_at_;  ///< Time of the trace events being written, if not now.
   const RankKey rank_;
+  const bool stamp_order_;     ///< rank_ is kStamp: the queue is stamped_, not queue_.
   std::vector<Queued> queue_;  ///< A min-heap by Later.
-  std::size_t queued_ = 0;     ///< Processes queued (entries with a current token).
+  struct RestoreMemo {
+    Pose from, to;
+    SimTime duration;
+  };
+  std::optional<RestoreMemo> restore_memo_;  ///< RestoreDuration's last answer.
+  std::deque<Queued> stamped_;               ///< Sorted by Later, least first (stamp_order_).
+  std::size_t queued_ = 0;                   ///< Processes queued (entries with a current token).
   std::uint64_t next_token_ = 1;
   /// Dispatch's lists; pending_: the processes the next decision refreshes besides the kernel's
   /// new reports (an active process reported, the reports taken at a suspension).

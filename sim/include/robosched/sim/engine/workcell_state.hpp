@@ -69,7 +69,10 @@ class WorkcellState {
   std::size_t area_count() const { return slots_.size(); }
   std::size_t slot_count(std::size_t area) const { return slots_[area].size(); }
   /// The deposit of process `p`, nullptr when it has none.
-  const Deposit* deposit(ProcessId p) const;
+  const Deposit* deposit(ProcessId p) const {
+    const auto i = static_cast<std::size_t>(p);
+    return p != kNoProcess && i < deposits_.size() && deposits_[i] ? &*deposits_[i] : nullptr;
+  }
   /// The processes that have a deposit, increasing.
   const std::vector<ProcessId>& depositors() const { return depositors_; }
   /// Sets the held object down in `slot` for its holder: the gripper is empty afterwards.
@@ -98,7 +101,7 @@ class WorkcellState {
                                     const std::optional<Pose>& onward,
                                     const SurfaceOf& surface) const;
   /// True when p's deposit has others on top of it (it cannot be regrasped yet).
-  bool Buried(ProcessId p) const;
+  bool Buried(ProcessId p) const { return !depositors_.empty() && BuriedDeposit(p); }
   /// "X waits for its cube in deploy[0] under cube_b (deployed by Y)".
   std::string DescribeBuried(ProcessId p) const;
   /// Without physics: where an object deposited in `slot` rests. Empty slot: the slot pose, or
@@ -107,6 +110,9 @@ class WorkcellState {
   Pose GeometricTarget(ResourceIndex obj, SlotKey slot, std::optional<double> surface) const;
 
  private:
+  /// Buried, once some process has a deposit.
+  bool BuriedDeposit(ProcessId p) const;
+
   const Scenario& sc_;
   const Kernel& kernel_;
   std::vector<Place> place_ = {Place::kScene, Place::kScene};
