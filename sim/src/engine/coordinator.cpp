@@ -25,7 +25,8 @@ Coordinator::Coordinator(const CoordinatorParts& parts)
       needs_nominal_(parts.policy.rank_key() == RankKey::kRemaining ||
                      parts.policy.rank_key() == RankKey::kAll),
       rank_(parts.policy.rank_key()),
-      stamp_order_(rank_ == RankKey::kStamp) {
+      stamp_order_(rank_ == RankKey::kStamp),
+      quantum_(parts.policy.quantum_ns()) {
   ctx_.reserve(parts.kernel.behaviors().size());  // about one process per behavior
   if (scenario.rr_new_process == RrNewProcess::kHead && policy.quantum_ns()) {
     // Room below the tail's stamps for the newcomers queued at the head.
@@ -402,7 +403,7 @@ void Coordinator::Dispatch() {
 
 void Coordinator::NewSlice() {
   slice_running_ = true;
-  loop.Schedule(now() + SimTime::Nanoseconds(*policy.quantum_ns()),
+  loop.Schedule(now() + SimTime::Nanoseconds(*quantum_),
                 Timer{Timer::Kind::kSliceExpiry, 0, ++slice_gen_});
 }
 
@@ -435,7 +436,7 @@ void Coordinator::Suspend(ProcessId p, bool could_continue) {
   SetStatus(p, kernel.EvaluateStatus(p));
 }
 
-void Coordinator::PreparePath(ProcessId p, const SwitchRequest& req) {
+void Coordinator::PreparePath(ProcessId p, const SwitchRequest* req) {
   ProcessContext& c = Ctx(p);
   if (kernel.process(p).current_transition && c.path) {
     // Interrupted: resume it, re-acquiring the preemptive resources withdrawn at suspension.
@@ -446,7 +447,7 @@ void Coordinator::PreparePath(ProcessId p, const SwitchRequest& req) {
   if (scenario.connect_from == ConnectFrom::kCurrent && !c.arm_anchored) {
     // The first transition: the arm frame is where the TCP is once the robot work before it
     // (a deposit) is done, not home; the nominal durations follow.
-    AnchorArm(kernel, p, c, planner.Plan(req).end);
+    AnchorArm(kernel, p, c, req != nullptr ? planner.Plan(*req).end : world.tcp());
     // (Also without needs_nominal_: it records the poses of the refs bound now, as it did.)
     c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
   }
@@ -583,7 +584,7 @@ void Coordinator::SwitchTo(ProcessId q) {
   const bool anchored_here = scenario.connect_from == ConnectFrom::kCurrent && !c.arm_anchored &&
                              !(kernel.process(q).current_transition && c.path);
   if (anchored_here) choose_deposit(std::nullopt);
-  PreparePath(q, req);
+  PreparePath(q, &req);
   if (c.saved_pose) {
     req.target = *c.saved_pose;
   } else if (!c.path->abstract) {
@@ -677,13 +678,10 @@ SimTime Coordinator::RestoreDuration(const Pose& from, const Pose& to) {
 
 void Coordinator::SwitchRestoreOnly(ProcessId q) {
   ProcessContext& c = Ctx(q);
-  SwitchRequest req;  // nothing to deposit or regrasp (PreparePath may anchor the arm by it)
-  req.tcp = world.tcp();
-  req.process = q;
-  PreparePath(q, req);
+  PreparePath(q, nullptr);  // nothing to deposit or regrasp before it
   // The plan of such a request (ContextSwitchPlanner::Plan): no overhead, deploy or regrasp;
   // the restore move to the saved pose, else the path's first pose, else none.
-  const Pose& tcp = req.tcp;
+  const Pose& tcp = world.tcp();  // (not used once set below)
   const Pose end = c.saved_pose ? *c.saved_pose : !c.path->abstract ? c.path->poses.front() : tcp;
   const SimTime restore = RestoreDuration(tcp, end);
   SetStatus(q, ProcessStatus::kActive);
@@ -736,7 +734,7 @@ void Coordinator::BeginNext(ProcessId p) {
     NoteGraspBack(obj, kernel.process(p).name, notes);
     req.regrasp = SwitchRequest::Regrasp{p, Id(obj), kernel.resources()[obj].pose, offset};
   }
-  PreparePath(p, req);
+  PreparePath(p, &req);
   if (!c.path->abstract) req.target = c.path->poses.front();
   const SwitchPlan plan = planner.Plan(req);
   if (grasp_back) ApplyGraspBack(p, *grasp_back, plan);

@@ -61,7 +61,7 @@ void Coordinator::StartAction() {
                     kernel.resources());
   }
   BeginCommand(cmd);
-  if (policy.quantum_ns() && !slice_running_) NewSlice();
+  if (quantum_ && !slice_running_) NewSlice();
 }
 
 void Coordinator::FinishAction() {
@@ -116,9 +116,8 @@ void Coordinator::HaltRunning(ProcessId p) {
 }
 
 // ---- the gripper ----------------------------------------------------------------------------
-void Coordinator::ApplyTools(ProcessId p, std::int64_t upto) {
+void Coordinator::ApplyToolsUpTo(ProcessId p, std::int64_t upto) {
   ProcessContext& c = Ctx(p);
-  if (!c.path) return;
   while (c.next_tool < c.path->tools.size() && c.path->tools[c.next_tool].at <= upto) ApplyTool(p);
 }
 

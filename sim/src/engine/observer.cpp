@@ -123,8 +123,9 @@ void MetricsRecorder::Finish(SimTime now, RunResult& result) {
   for (const SwitchRecord& s : switches_) {
     ContextSwitch& out = result.switches.emplace_back();
     out.time = s.time;
-    if (s.from != kNoProcess) out.from = At(s.from).process;
-    out.to = At(s.to).process;
+    // (Ids of switches are ids of created processes: no bounds checks.)
+    if (s.from != kNoProcess) out.from = processes_[static_cast<std::size_t>(s.from)].process;
+    out.to = processes_[static_cast<std::size_t>(s.to)].process;
     out.deploy = s.deploy;
     out.regrasp = s.regrasp;
     out.restore = s.restore;

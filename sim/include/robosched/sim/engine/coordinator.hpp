@@ -126,8 +126,8 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void BeginNext(ProcessId p);
   /// Begins (or resumes) `p`'s transition and realises its path; `req` is the robot work
   /// before it (connect_from current: the arm refs of a first transition are anchored where
-  /// that work leaves the TCP).
-  void PreparePath(ProcessId p, const SwitchRequest& req);
+  /// that work leaves the TCP; nullptr: none, the TCP stays where it is).
+  void PreparePath(ProcessId p, const SwitchRequest* req);
   /// The deposit of the held object for a switch to `q`: where it goes, after the scenario's
   /// `deploy`; `onward` is where the switch moves after the deposit (nullopt: it stays there).
   DeployTarget ChooseDeposit(ProcessId q, const std::optional<Pose>& onward) const;
@@ -154,7 +154,13 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void StartAction();
   void FinishAction();
   void HaltRunning(ProcessId p);
-  void ApplyTools(ProcessId p, std::int64_t upto);
+  /// Applies the tool commands of p's path up to `upto` ns into it (inline: most paths have
+  /// none left).
+  void ApplyTools(ProcessId p, std::int64_t upto) {
+    const ProcessContext& c = Ctx(p);
+    if (c.path && c.next_tool < c.path->tools.size()) ApplyToolsUpTo(p, upto);
+  }
+  void ApplyToolsUpTo(ProcessId p, std::int64_t upto);
   void ApplyToolSteps(ProcessId p, std::size_t done);
   void ApplyTool(ProcessId p);
   void Fault(const RobotEvent& e);
@@ -194,7 +200,10 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   bool slice_expired_ = false;
   std::optional<SimTime> trace_at_;  ///< Time of the trace events being written, if not now.
   const RankKey rank_;
-  const bool stamp_order_;     ///< rank_ is kStamp: the queue is stamped_, not queue_.
+  const bool stamp_order_;
+  const std::optional<std::int64_t>
+      quantum_;  ///< policy.quantum_ns() (a policy is immutable).     ///< rank_ is kStamp: the
+                 ///< queue is stamped_, not queue_.
   std::vector<Queued> queue_;  ///< A min-heap by Later.
   struct RestoreMemo {
     Pose from, to;
