@@ -20,6 +20,7 @@ void Coordinator::Demand(bool ok, const char* what) {
 
 Coordinator::Coordinator(const CoordinatorParts& parts)
     : CoordinatorParts(parts),
+      list_(dynamic_cast<ObserverList*>(&parts.observer)),
       trajectories_(parts.robot.wants_trajectories()),
       tracing_(parts.observer.wants_trace()),
       needs_nominal_(parts.policy.rank_key() == RankKey::kRemaining ||
@@ -58,7 +59,7 @@ void Coordinator::WriteTrace(ProcessId p, const char* event, std::string_view de
 
 void Coordinator::SetStatus(ProcessId p, ProcessStatus s) {
   ProcessContext& c = Ctx(p);
-  observer.OnStatusSpent(p, c.last_status, now() - c.since);
+  Observe([&](auto& o) { o.OnStatusSpent(p, c.last_status, now() - c.since); });
   c.since = now();
   if (s != c.last_status && s != ProcessStatus::kActive && s != ProcessStatus::kTerminated) {
     Trace(p, s == ProcessStatus::kReady ? "ready" : "blocked");
@@ -184,7 +185,7 @@ bool Coordinator::Decide() {
   // suspension in Dispatch did not stamp it again.
   if (restamped_ != kNoProcess) Ctx(restamped_).restamped = false;
   restamped_ = kNoProcess;
-  observer.OnInstantEnd(active_, mode_ == Mode::kRunning);
+  Observe([&](auto& o) { o.OnInstantEnd(active_, mode_ == Mode::kRunning); });
   return true;
 }
 
@@ -416,7 +417,7 @@ void Coordinator::Suspend(ProcessId p, bool could_continue) {
   ProcessContext& c = Ctx(p);
   if (mode_ == Mode::kRunning) HaltRunning(p);
   if (could_continue) {
-    observer.OnPreempted(p);
+    Observe([&](auto& o) { o.OnPreempted(p); });
     if (tracing_) {
       Trace(p, "preempted",
             fmt::format("at {} s of the action", FormatSeconds(SimTime::Nanoseconds(c.progress))));
@@ -604,7 +605,7 @@ void Coordinator::SwitchTo(ProcessId q) {
   if (deposit) ApplyDeposit(*deposit, plan);
   SetStatus(q, ProcessStatus::kActive);
   active_ = q;
-  observer.OnActivated(q, now());
+  Observe([&](auto& o) { o.OnActivated(q, now()); });
   Trace(q, "active");
   if (from_slot) {
     const Deposit d = world.TakeDeposit(q);
@@ -635,7 +636,7 @@ void Coordinator::SwitchTo(ProcessId q) {
                             FormatSeconds(plan.overhead))
               : fmt::format("from {} ({} s)", from, FormatSeconds(total)));
   }
-  observer.OnSwitch(sw, total, counted);
+  Observe([&](auto& o) { o.OnSwitch(sw, total, counted); });
   last_dispatched_ = q;
   EndSlice();
   if (total > SimTime::Zero()) {
@@ -686,7 +687,7 @@ void Coordinator::SwitchRestoreOnly(ProcessId q) {
   const SimTime restore = RestoreDuration(tcp, end);
   SetStatus(q, ProcessStatus::kActive);
   active_ = q;
-  observer.OnActivated(q, now());
+  Observe([&](auto& o) { o.OnActivated(q, now()); });
   Trace(q, "active");
   if (restore > SimTime::Zero()) {
     observer.OnMove(
@@ -708,7 +709,7 @@ void Coordinator::SwitchRestoreOnly(ProcessId q) {
   sw.from = last_dispatched_;
   sw.to = q;
   sw.restore = restore;
-  observer.OnSwitch(sw, restore, counted);
+  Observe([&](auto& o) { o.OnSwitch(sw, restore, counted); });
   last_dispatched_ = q;
   EndSlice();
   if (restore > SimTime::Zero()) {
@@ -743,7 +744,7 @@ void Coordinator::BeginNext(ProcessId p) {
   const SimTime total = plan.total();
   if (total > SimTime::Zero()) {
     // A gap between consecutive segments (and a grasp after a rollback) is task motion.
-    observer.OnTaskMotion(total);
+    Observe([&](auto& o) { o.OnTaskMotion(total); });
     BeginPlan(plan,
               trajectories_ ? fmt::format("connect {}", kernel.process(p).name) : std::string(),
               std::move(notes));

@@ -43,7 +43,7 @@ void Coordinator::StartAction() {
       c.rollback.get_or_create().held_at_start =
           std::make_pair(*world.held(), world.grasp_offset());
   }
-  observer.OnTaskBegin(active_, c.progress, action_start_);
+  Observe([&](auto& o) { o.OnTaskBegin(active_, c.progress, action_start_); });
   const std::size_t transition = *kernel.process(active_).current_transition;
   if (tracing_) {
     Trace(active_, c.progress > 0 ? "resume" : "transition_start",
@@ -68,9 +68,9 @@ void Coordinator::FinishAction() {
   const ProcessId p = active_;
   ProcessContext& c = Ctx(p);
   ApplyTools(p, c.path->duration);
-  observer.OnTaskEnd(p, *c.path, c.path->duration, world.tcp());
+  Observe([&](auto& o) { o.OnTaskEnd(p, *c.path, c.path->duration, world.tcp()); });
   if (!c.path->abstract) world.set_tcp(c.path->poses.back());
-  observer.OnTaskMotion(now() - action_start_);
+  Observe([&](auto& o) { o.OnTaskMotion(now() - action_start_); });
   c.ClearAction();
   mode_ = Mode::kIdle;
   const std::size_t t = *kernel.process(p).current_transition;
@@ -109,9 +109,9 @@ void Coordinator::HaltRunning(ProcessId p) {
   } else {
     ApplyTools(p, c.progress);
   }
-  observer.OnTaskEnd(p, *c.path, c.progress, world.tcp());
+  Observe([&](auto& o) { o.OnTaskEnd(p, *c.path, c.progress, world.tcp()); });
   if (!c.path->abstract) world.set_tcp(c.path->PoseAt(c.progress));
-  observer.OnTaskMotion(now() - action_start_);
+  Observe([&](auto& o) { o.OnTaskMotion(now() - action_start_); });
   mode_ = Mode::kIdle;
 }
 

@@ -18,18 +18,6 @@ void ObserverList::OnCreated(ProcessId p, const std::string& name, const std::st
   if (metrics_) metrics_->OnCreated(p, name, behavior, now);
   for (auto* o : all_) o->OnCreated(p, name, behavior, now);
 }
-void ObserverList::OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) {
-  if (metrics_) metrics_->OnStatusSpent(p, from, spent);
-  for (auto* o : all_) o->OnStatusSpent(p, from, spent);
-}
-void ObserverList::OnActivated(ProcessId p, SimTime now) {
-  if (metrics_) metrics_->OnActivated(p, now);
-  for (auto* o : all_) o->OnActivated(p, now);
-}
-void ObserverList::OnPreempted(ProcessId p) {
-  if (metrics_) metrics_->OnPreempted(p);
-  for (auto* o : all_) o->OnPreempted(p);
-}
 void ObserverList::OnRetry(ProcessId p) {
   if (metrics_) metrics_->OnRetry(p);
   for (auto* o : all_) o->OnRetry(p);
@@ -42,14 +30,6 @@ void ObserverList::OnFailed(ProcessId p, SimTime now, const std::string& why) {
   if (metrics_) metrics_->OnFailed(p, now, why);
   for (auto* o : all_) o->OnFailed(p, now, why);
 }
-void ObserverList::OnTaskMotion(SimTime duration) {
-  if (metrics_) metrics_->OnTaskMotion(duration);
-  for (auto* o : all_) o->OnTaskMotion(duration);
-}
-void ObserverList::OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) {
-  if (metrics_) metrics_->OnSwitch(sw, total, counted);
-  for (auto* o : all_) o->OnSwitch(sw, total, counted);
-}
 void ObserverList::OnPlacement(const PlacementRecord& placement) {
   if (metrics_) metrics_->OnPlacement(placement);
   for (auto* o : all_) o->OnPlacement(placement);
@@ -57,21 +37,11 @@ void ObserverList::OnPlacement(const PlacementRecord& placement) {
 void ObserverList::OnMove(const PlannedMove& move, SimTime plan_start) {
   for (auto* o : all_) o->OnMove(move, plan_start);
 }
-void ObserverList::OnTaskBegin(ProcessId p, std::int64_t from_ns, SimTime start) {
-  for (auto* o : all_) o->OnTaskBegin(p, from_ns, start);
-}
 void ObserverList::OnTool(std::int64_t at_ns, bool close, const std::string& object) {
   for (auto* o : all_) o->OnTool(at_ns, close, object);
 }
-void ObserverList::OnTaskEnd(ProcessId p, const TimedPath& path, std::int64_t to_ns,
-                             const Pose& tcp) {
-  for (auto* o : all_) o->OnTaskEnd(p, path, to_ns, tcp);
-}
 void ObserverList::OnRunEnd() {
   for (auto* o : all_) o->OnRunEnd();
-}
-void ObserverList::OnInstantEnd(ProcessId active, bool running) {
-  for (auto* o : all_) o->OnInstantEnd(active, running);
 }
 
 void TraceRecorder::OnTrace(const TraceEvent& event) {
@@ -95,7 +65,6 @@ void MetricsRecorder::OnCreated(ProcessId p, const std::string& name, const std:
   m.first_active = SimTime::Nanoseconds(-1);
 }
 
-void MetricsRecorder::OnPreempted(ProcessId p) { ++At(p).preemptions; }
 void MetricsRecorder::OnRetry(ProcessId p) { ++At(p).retries; }
 
 void MetricsRecorder::OnTerminated(ProcessId p, SimTime now) {

@@ -65,6 +65,16 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   enum class Mode { kIdle, kSwitching, kRunning };
   using Notes = std::vector<std::pair<ResourceIndex, std::string>>;
 
+  /// Calls `hook(o)` with o the observer: as the ObserverList it is in a simulation run (its
+  /// class is final, so the per-slice hooks inline), else through the base.
+  template <typename Hook>
+  void Observe(const Hook& hook) {
+    if (list_ != nullptr) {
+      hook(*list_);
+    } else {
+      hook(observer);
+    }
+  }
   /// Aborts on a broken invariant, saying which.
   static void Demand(bool ok, const char* what);
   SimTime now() const { return loop.now(); }
@@ -173,8 +183,9 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
               std::optional<PlacementResult> known, bool deploy,
               std::optional<SimTime> at = std::nullopt);
 
-  const bool trajectories_;  ///< The robot wants samples and gripper steps with commands.
-  const bool tracing_;       ///< Someone wants trace lines.
+  ObserverList* const list_;  ///< The observer, when it is an ObserverList (else nullptr).
+  const bool trajectories_;   ///< The robot wants samples and gripper steps with commands.
+  const bool tracing_;        ///< Someone wants trace lines.
   /// The policy reads Candidate::remaining_ns (RankKey kRemaining or kAll): only then are the
   /// nominal durations of a process's transitions computed.
   const bool needs_nominal_;

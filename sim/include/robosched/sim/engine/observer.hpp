@@ -120,7 +120,7 @@ class MetricsRecorder final : public EngineObserver {
   void OnTerminated(ProcessId p, SimTime now) override;
   void OnFailed(ProcessId p, SimTime now, const std::string& why) override;
   // What interrupted it.
-  void OnPreempted(ProcessId p) override;
+  void OnPreempted(ProcessId p) override { ++At(p).preemptions; }
   void OnRetry(ProcessId p) override;
   // Robot time (task motion, context switches) and where objects came to rest.
   void OnTaskMotion(SimTime duration) override { task_motion_ += duration; }
@@ -159,21 +159,43 @@ class ObserverList final : public EngineObserver {
   void OnTrace(const TraceEvent& event) override;
   void OnCreated(ProcessId p, const std::string& name, const std::string& behavior,
                  SimTime now) override;
-  void OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) override;
-  void OnActivated(ProcessId p, SimTime now) override;
-  void OnPreempted(ProcessId p) override;
+  // (The hooks of every slice are inline: the coordinator calls them on the list directly.)
+  void OnStatusSpent(ProcessId p, ProcessStatus from, SimTime spent) override {
+    if (metrics_) metrics_->OnStatusSpent(p, from, spent);
+    for (auto* o : all_) o->OnStatusSpent(p, from, spent);
+  }
+  void OnActivated(ProcessId p, SimTime now) override {
+    if (metrics_) metrics_->OnActivated(p, now);
+    for (auto* o : all_) o->OnActivated(p, now);
+  }
+  void OnPreempted(ProcessId p) override {
+    if (metrics_) metrics_->OnPreempted(p);
+    for (auto* o : all_) o->OnPreempted(p);
+  }
   void OnRetry(ProcessId p) override;
   void OnTerminated(ProcessId p, SimTime now) override;
   void OnFailed(ProcessId p, SimTime now, const std::string& why) override;
-  void OnTaskMotion(SimTime duration) override;
-  void OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) override;
+  void OnTaskMotion(SimTime duration) override {
+    if (metrics_) metrics_->OnTaskMotion(duration);
+    for (auto* o : all_) o->OnTaskMotion(duration);
+  }
+  void OnSwitch(const SwitchRecord& sw, SimTime total, bool counted) override {
+    if (metrics_) metrics_->OnSwitch(sw, total, counted);
+    for (auto* o : all_) o->OnSwitch(sw, total, counted);
+  }
   void OnPlacement(const PlacementRecord& placement) override;
   void OnMove(const PlannedMove& move, SimTime plan_start) override;
-  void OnTaskBegin(ProcessId p, std::int64_t from_ns, SimTime start) override;
+  void OnTaskBegin(ProcessId p, std::int64_t from_ns, SimTime start) override {
+    for (auto* o : all_) o->OnTaskBegin(p, from_ns, start);
+  }
   void OnTool(std::int64_t at_ns, bool close, const std::string& object) override;
-  void OnTaskEnd(ProcessId p, const TimedPath& path, std::int64_t to_ns, const Pose& tcp) override;
+  void OnTaskEnd(ProcessId p, const TimedPath& path, std::int64_t to_ns, const Pose& tcp) override {
+    for (auto* o : all_) o->OnTaskEnd(p, path, to_ns, tcp);
+  }
   void OnRunEnd() override;
-  void OnInstantEnd(ProcessId active, bool running) override;
+  void OnInstantEnd(ProcessId active, bool running) override {
+    for (auto* o : all_) o->OnInstantEnd(active, running);
+  }
 
  private:
   MetricsRecorder* metrics_ = nullptr;
