@@ -28,6 +28,7 @@ Coordinator::Coordinator(const CoordinatorParts& parts)
       rank_(parts.policy.rank_key()),
       stamp_order_(rank_ == RankKey::kStamp),
       quantum_(parts.policy.quantum_ns()) {
+  if (stamp_order_) stamped_.emplace();
   ctx_.reserve(parts.kernel.behaviors().size());  // about one process per behavior
   if (scenario.rr_new_process == RrNewProcess::kHead && policy.quantum_ns()) {
     // Room below the tail's stamps for the newcomers queued at the head.
@@ -96,14 +97,15 @@ void Coordinator::Enqueue(ProcessId p) {
   ++queued_;
   if (stamp_order_) {
     // Stamps mostly grow: the entry goes at the back (rr_new_process head: the front).
+    auto& stamped = *stamped_;
     const Queued e{0, c.stamp, p, c.queue_token};
-    if (stamped_.empty() || Later{}(e, stamped_.back())) {
-      stamped_.push_back(e);
-    } else if (Later{}(stamped_.front(), e)) {
-      stamped_.push_front(e);
+    if (stamped.empty() || Later{}(e, stamped.back())) {
+      stamped.push_back(e);
+    } else if (Later{}(stamped.front(), e)) {
+      stamped.push_front(e);
     } else {
-      stamped_.insert(
-          std::upper_bound(stamped_.begin(), stamped_.end(), e,
+      stamped.insert(
+          std::upper_bound(stamped.begin(), stamped.end(), e,
                            [](const Queued& a, const Queued& b) { return Later{}(b, a); }),
           e);
     }
@@ -118,7 +120,7 @@ void Coordinator::Dequeue(ProcessId p) {
   --queued_;
   const auto stale = [&](const Queued& q) { return !Current(q); };
   if (stamp_order_) {
-    if (stamped_.size() > 2 * queued_ + 64) std::erase_if(stamped_, stale);  // keeps the order
+    if (stamped_->size() > 2 * queued_ + 64) std::erase_if(*stamped_, stale);  // keeps the order
     return;
   }
   if (queue_.size() > 2 * queued_ + 64) {  // mostly entries that left: rebuild
@@ -130,8 +132,9 @@ void Coordinator::Dequeue(ProcessId p) {
 Coordinator::Queued Coordinator::BestQueued() {
   Queued best{0, 0, kNoProcess, 0};
   if (stamp_order_) {
-    while (!stamped_.empty() && !Current(stamped_.front())) stamped_.pop_front();
-    for (const Queued& q : stamped_) {
+    auto& stamped = *stamped_;
+    while (!stamped.empty() && !Current(stamped.front())) stamped.pop_front();
+    for (const Queued& q : stamped) {
       if (Current(q) && !world.Buried(q.id)) return q;  // (buried: it stays queued)
     }
     return best;

@@ -211,18 +211,17 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   bool slice_expired_ = false;
   std::optional<SimTime> trace_at_;  ///< Time of the trace events being written, if not now.
   const RankKey rank_;
-  const bool stamp_order_;
-  const std::optional<std::int64_t>
-      quantum_;  ///< policy.quantum_ns() (a policy is immutable).     ///< rank_ is kStamp: the
-                 ///< queue is stamped_, not queue_.
-  std::vector<Queued> queue_;  ///< A min-heap by Later.
+  const bool stamp_order_;  ///< rank_ is kStamp: the queue is stamped_, not queue_.
+  const std::optional<std::int64_t> quantum_;  ///< policy.quantum_ns() (a policy is immutable).
+  std::vector<Queued> queue_;                  ///< A min-heap by Later.
   struct RestoreMemo {
     Pose from, to;
     SimTime duration;
   };
   std::optional<RestoreMemo> restore_memo_;  ///< RestoreDuration's last answer.
-  std::deque<Queued> stamped_;               ///< Sorted by Later, least first (stamp_order_).
-  std::size_t queued_ = 0;                   ///< Processes queued (entries with a current token).
+  /// Sorted by Later, least first (only with stamp_order_: a deque allocates when made).
+  std::optional<std::deque<Queued>> stamped_;
+  std::size_t queued_ = 0;  ///< Processes queued (entries with a current token).
   std::uint64_t next_token_ = 1;
   /// Dispatch's lists; pending_: the processes the next decision refreshes besides the kernel's
   /// new reports (an active process reported, the reports taken at a suspension).
