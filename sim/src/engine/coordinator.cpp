@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdlib>
 
 namespace robosched::engine {
@@ -19,11 +20,15 @@ void Coordinator::Demand(bool ok, const char* what) {
 
 Coordinator::Coordinator(const CoordinatorParts& parts)
     : CoordinatorParts(parts),
+      list_(dynamic_cast<ObserverList*>(&parts.observer)),
       trajectories_(parts.robot.wants_trajectories()),
       tracing_(parts.observer.wants_trace()),
       needs_nominal_(parts.policy.rank_key() == RankKey::kRemaining ||
                      parts.policy.rank_key() == RankKey::kAll),
-      rank_(parts.policy.rank_key()) {
+      rank_(parts.policy.rank_key()),
+      stamp_order_(rank_ == RankKey::kStamp),
+      quantum_(parts.policy.quantum_ns()) {
+  if (stamp_order_) stamped_.emplace();
   ctx_.reserve(parts.kernel.behaviors().size());  // about one process per behavior
   if (scenario.rr_new_process == RrNewProcess::kHead && policy.quantum_ns()) {
     // Room below the tail's stamps for the newcomers queued at the head.
@@ -55,7 +60,7 @@ void Coordinator::WriteTrace(ProcessId p, const char* event, std::string_view de
 
 void Coordinator::SetStatus(ProcessId p, ProcessStatus s) {
   ProcessContext& c = Ctx(p);
-  observer.OnStatusSpent(p, c.last_status, now() - c.since);
+  Observe([&](auto& o) { o.OnStatusSpent(p, c.last_status, now() - c.since); });
   c.since = now();
   if (s != c.last_status && s != ProcessStatus::kActive && s != ProcessStatus::kTerminated) {
     Trace(p, s == ProcessStatus::kReady ? "ready" : "blocked");
@@ -89,22 +94,51 @@ std::int64_t Coordinator::RankValue(ProcessId p) {
 void Coordinator::Enqueue(ProcessId p) {
   ProcessContext& c = Ctx(p);
   c.queue_token = next_token_++;
+  ++queued_;
+  if (stamp_order_) {
+    // Stamps mostly grow: the entry goes at the back (rr_new_process head: the front).
+    auto& stamped = *stamped_;
+    const Queued e{0, c.stamp, p, c.queue_token};
+    if (stamped.empty() || Later{}(e, stamped.back())) {
+      stamped.push_back(e);
+    } else if (Later{}(stamped.front(), e)) {
+      stamped.push_front(e);
+    } else {
+      stamped.insert(
+          std::upper_bound(stamped.begin(), stamped.end(), e,
+                           [](const Queued& a, const Queued& b) { return Later{}(b, a); }),
+          e);
+    }
+    return;
+  }
   queue_.push_back({RankValue(p), c.stamp, p, c.queue_token});
   std::push_heap(queue_.begin(), queue_.end(), Later{});
-  ++queued_;
 }
 
 void Coordinator::Dequeue(ProcessId p) {
   Ctx(p).queue_token = 0;
   --queued_;
+  const auto stale = [&](const Queued& q) { return !Current(q); };
+  if (stamp_order_) {
+    if (stamped_->size() > 2 * queued_ + 64) std::erase_if(*stamped_, stale);  // keeps the order
+    return;
+  }
   if (queue_.size() > 2 * queued_ + 64) {  // mostly entries that left: rebuild
-    std::erase_if(queue_, [&](const Queued& q) { return !Current(q); });
+    std::erase_if(queue_, stale);
     std::make_heap(queue_.begin(), queue_.end(), Later{});
   }
 }
 
 Coordinator::Queued Coordinator::BestQueued() {
   Queued best{0, 0, kNoProcess, 0};
+  if (stamp_order_) {
+    auto& stamped = *stamped_;
+    while (!stamped.empty() && !Current(stamped.front())) stamped.pop_front();
+    for (const Queued& q : stamped) {
+      if (Current(q) && !world.Buried(q.id)) return q;  // (buried: it stays queued)
+    }
+    return best;
+  }
   skipped_.clear();
   while (!queue_.empty()) {
     const Queued top = queue_.front();
@@ -154,7 +188,7 @@ bool Coordinator::Decide() {
   // suspension in Dispatch did not stamp it again.
   if (restamped_ != kNoProcess) Ctx(restamped_).restamped = false;
   restamped_ = kNoProcess;
-  observer.OnInstantEnd(active_, mode_ == Mode::kRunning);
+  Observe([&](auto& o) { o.OnInstantEnd(active_, mode_ == Mode::kRunning); });
   return true;
 }
 
@@ -258,9 +292,12 @@ void Coordinator::Dispatch() {
   visit_.swap(pending_);
   pending_.clear();
   kernel.TakeStatusChanges(visit_);
-  visit_.insert(visit_.end(), world.depositors().begin(), world.depositors().end());
-  std::sort(visit_.begin(), visit_.end());
-  visit_.erase(std::unique(visit_.begin(), visit_.end()), visit_.end());
+  const auto& depositors = world.depositors();
+  if (!depositors.empty()) visit_.insert(visit_.end(), depositors.begin(), depositors.end());
+  if (visit_.size() > 1) {  // (the usual instant reports at most one)
+    std::sort(visit_.begin(), visit_.end());
+    visit_.erase(std::unique(visit_.begin(), visit_.end()), visit_.end());
+  }
   for (const ProcessId id : visit_) {
     if (kernel.process(id).status == ProcessStatus::kTerminated) continue;
     if (id == active_) {
@@ -289,8 +326,13 @@ void Coordinator::Dispatch() {
     active_can_continue = mode_ == Mode::kRunning || kernel.CanRun(active_);
     if (active_can_continue) cands_.push_back(MakeCandidate(active_));
   }
-  std::sort(cands_.begin(), cands_.end(),
-            [](const Candidate& a, const Candidate& b) { return a.id < b.id; });
+  // In id order: with a rank key there are at most two (the best queued one, the active one).
+  if (cands_.size() == 2) {
+    if (cands_[1].id < cands_[0].id) std::swap(cands_[0], cands_[1]);
+  } else if (cands_.size() > 2) {
+    std::sort(cands_.begin(), cands_.end(),
+              [](const Candidate& a, const Candidate& b) { return a.id < b.id; });
+  }
   SchedulingInput in{cands_, active_can_continue ? active_ : kNoProcess, slice_expired_};
   ProcessId chosen = policy.Select(in);
   const bool expired = slice_expired_;
@@ -365,7 +407,7 @@ void Coordinator::Dispatch() {
 
 void Coordinator::NewSlice() {
   slice_running_ = true;
-  loop.Schedule(now() + SimTime::Nanoseconds(*policy.quantum_ns()),
+  loop.Schedule(now() + SimTime::Nanoseconds(*quantum_),
                 Timer{Timer::Kind::kSliceExpiry, 0, ++slice_gen_});
 }
 
@@ -378,7 +420,7 @@ void Coordinator::Suspend(ProcessId p, bool could_continue) {
   ProcessContext& c = Ctx(p);
   if (mode_ == Mode::kRunning) HaltRunning(p);
   if (could_continue) {
-    observer.OnPreempted(p);
+    Observe([&](auto& o) { o.OnPreempted(p); });
     if (tracing_) {
       Trace(p, "preempted",
             fmt::format("at {} s of the action", FormatSeconds(SimTime::Nanoseconds(c.progress))));
@@ -398,7 +440,7 @@ void Coordinator::Suspend(ProcessId p, bool could_continue) {
   SetStatus(p, kernel.EvaluateStatus(p));
 }
 
-void Coordinator::PreparePath(ProcessId p, const SwitchRequest& req) {
+void Coordinator::PreparePath(ProcessId p, const SwitchRequest* req) {
   ProcessContext& c = Ctx(p);
   if (kernel.process(p).current_transition && c.path) {
     // Interrupted: resume it, re-acquiring the preemptive resources withdrawn at suspension.
@@ -409,7 +451,7 @@ void Coordinator::PreparePath(ProcessId p, const SwitchRequest& req) {
   if (scenario.connect_from == ConnectFrom::kCurrent && !c.arm_anchored) {
     // The first transition: the arm frame is where the TCP is once the robot work before it
     // (a deposit) is done, not home; the nominal durations follow.
-    AnchorArm(kernel, p, c, planner.Plan(req).end);
+    AnchorArm(kernel, p, c, req != nullptr ? planner.Plan(*req).end : world.tcp());
     // (Also without needs_nominal_: it records the poses of the refs bound now, as it did.)
     c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
   }
@@ -471,7 +513,7 @@ void Coordinator::BeginPlan(const SwitchPlan& plan, std::string label, Notes not
     cmd.samples = plan.samples;
     cmd.gripper = plan.steps;
   }
-  BeginCommand(std::move(cmd), std::move(notes));
+  BeginCommand(cmd, &notes);
 }
 
 void Coordinator::ApplyRegrasp(ProcessId p, ResourceIndex obj, const Pose& offset,
@@ -546,7 +588,7 @@ void Coordinator::SwitchTo(ProcessId q) {
   const bool anchored_here = scenario.connect_from == ConnectFrom::kCurrent && !c.arm_anchored &&
                              !(kernel.process(q).current_transition && c.path);
   if (anchored_here) choose_deposit(std::nullopt);
-  PreparePath(q, req);
+  PreparePath(q, &req);
   if (c.saved_pose) {
     req.target = *c.saved_pose;
   } else if (!c.path->abstract) {
@@ -566,7 +608,7 @@ void Coordinator::SwitchTo(ProcessId q) {
   if (deposit) ApplyDeposit(*deposit, plan);
   SetStatus(q, ProcessStatus::kActive);
   active_ = q;
-  observer.OnActivated(q, now());
+  Observe([&](auto& o) { o.OnActivated(q, now()); });
   Trace(q, "active");
   if (from_slot) {
     const Deposit d = world.TakeDeposit(q);
@@ -597,7 +639,7 @@ void Coordinator::SwitchTo(ProcessId q) {
                             FormatSeconds(plan.overhead))
               : fmt::format("from {} ({} s)", from, FormatSeconds(total)));
   }
-  observer.OnSwitch(sw, total, counted);
+  Observe([&](auto& o) { o.OnSwitch(sw, total, counted); });
   last_dispatched_ = q;
   EndSlice();
   if (total > SimTime::Zero()) {
@@ -614,20 +656,41 @@ void Coordinator::SwitchTo(ProcessId q) {
   }
 }
 
+namespace {
+/// Bitwise the same pose (a motion model is a function of the bits it is given).
+bool SamePose(const Pose& a, const Pose& b) {
+  const auto same = [](double x, double y) {
+    return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
+  };
+  for (int i = 0; i < 3; ++i) {
+    if (!same(a.position[i], b.position[i])) return false;
+  }
+  for (int i = 0; i < 4; ++i) {
+    if (!same(a.orientation.coeffs()[i], b.orientation.coeffs()[i])) return false;
+  }
+  return true;
+}
+}  // namespace
+
+SimTime Coordinator::RestoreDuration(const Pose& from, const Pose& to) {
+  if (restore_memo_ && SamePose(restore_memo_->from, from) && SamePose(restore_memo_->to, to))
+    return restore_memo_->duration;
+  const SimTime d = motion.MoveDuration(from, to);
+  restore_memo_ = RestoreMemo{from, to, d};
+  return d;
+}
+
 void Coordinator::SwitchRestoreOnly(ProcessId q) {
   ProcessContext& c = Ctx(q);
-  SwitchRequest req;  // nothing to deposit or regrasp (PreparePath may anchor the arm by it)
-  req.tcp = world.tcp();
-  req.process = q;
-  PreparePath(q, req);
+  PreparePath(q, nullptr);  // nothing to deposit or regrasp before it
   // The plan of such a request (ContextSwitchPlanner::Plan): no overhead, deploy or regrasp;
   // the restore move to the saved pose, else the path's first pose, else none.
-  const Pose& tcp = req.tcp;
+  const Pose& tcp = world.tcp();  // (not used once set below)
   const Pose end = c.saved_pose ? *c.saved_pose : !c.path->abstract ? c.path->poses.front() : tcp;
-  const SimTime restore = motion.MoveDuration(tcp, end);
+  const SimTime restore = RestoreDuration(tcp, end);
   SetStatus(q, ProcessStatus::kActive);
   active_ = q;
-  observer.OnActivated(q, now());
+  Observe([&](auto& o) { o.OnActivated(q, now()); });
   Trace(q, "active");
   if (restore > SimTime::Zero()) {
     observer.OnMove(
@@ -649,7 +712,7 @@ void Coordinator::SwitchRestoreOnly(ProcessId q) {
   sw.from = last_dispatched_;
   sw.to = q;
   sw.restore = restore;
-  observer.OnSwitch(sw, restore, counted);
+  Observe([&](auto& o) { o.OnSwitch(sw, restore, counted); });
   last_dispatched_ = q;
   EndSlice();
   if (restore > SimTime::Zero()) {
@@ -675,7 +738,7 @@ void Coordinator::BeginNext(ProcessId p) {
     NoteGraspBack(obj, kernel.process(p).name, notes);
     req.regrasp = SwitchRequest::Regrasp{p, Id(obj), kernel.resources()[obj].pose, offset};
   }
-  PreparePath(p, req);
+  PreparePath(p, &req);
   if (!c.path->abstract) req.target = c.path->poses.front();
   const SwitchPlan plan = planner.Plan(req);
   if (grasp_back) ApplyGraspBack(p, *grasp_back, plan);
@@ -684,7 +747,7 @@ void Coordinator::BeginNext(ProcessId p) {
   const SimTime total = plan.total();
   if (total > SimTime::Zero()) {
     // A gap between consecutive segments (and a grasp after a rollback) is task motion.
-    observer.OnTaskMotion(total);
+    Observe([&](auto& o) { o.OnTaskMotion(total); });
     BeginPlan(plan,
               trajectories_ ? fmt::format("connect {}", kernel.process(p).name) : std::string(),
               std::move(notes));

@@ -18,9 +18,13 @@ RobotCommand Coordinator::NewCommand(SimTime duration) {
   return cmd;
 }
 
-void Coordinator::BeginCommand(RobotCommand cmd, Notes notes) {
+void Coordinator::BeginCommand(const RobotCommand& cmd, Notes* notes) {
   robot_cmd_ = cmd.id;
-  switch_notes_ = std::move(notes);
+  if (notes != nullptr) {
+    switch_notes_ = std::move(*notes);
+  } else {
+    switch_notes_.clear();
+  }
   robot.Begin(cmd, now());
 }
 
@@ -32,14 +36,14 @@ void Coordinator::StartAction() {
   mode_ = Mode::kRunning;
   action_start_ = now();
   run_from_ = c.progress;
-  if (c.progress > 0) RestartFromRest(*c.path, c.progress);  // resumes from rest
+  if (c.progress > 0 && c.path->law) RestartFromRest(*c.path, c.progress);  // resumes from rest
   if (c.progress == 0) {
     if (c.rollback) c.rollback->held_at_start.reset();
     if (world.Holds(active_))
       c.rollback.get_or_create().held_at_start =
           std::make_pair(*world.held(), world.grasp_offset());
   }
-  observer.OnTaskBegin(active_, c.progress, action_start_);
+  Observe([&](auto& o) { o.OnTaskBegin(active_, c.progress, action_start_); });
   const std::size_t transition = *kernel.process(active_).current_transition;
   if (tracing_) {
     Trace(active_, c.progress > 0 ? "resume" : "transition_start",
@@ -56,17 +60,17 @@ void Coordinator::StartAction() {
     FillTaskCommand(cmd, *c.path, c.progress, c.next_tool, world.tcp(), holding,
                     kernel.resources());
   }
-  BeginCommand(std::move(cmd));
-  if (policy.quantum_ns() && !slice_running_) NewSlice();
+  BeginCommand(cmd);
+  if (quantum_ && !slice_running_) NewSlice();
 }
 
 void Coordinator::FinishAction() {
   const ProcessId p = active_;
   ProcessContext& c = Ctx(p);
   ApplyTools(p, c.path->duration);
-  observer.OnTaskEnd(p, *c.path, c.path->duration, world.tcp());
+  Observe([&](auto& o) { o.OnTaskEnd(p, *c.path, c.path->duration, world.tcp()); });
   if (!c.path->abstract) world.set_tcp(c.path->poses.back());
-  observer.OnTaskMotion(now() - action_start_);
+  Observe([&](auto& o) { o.OnTaskMotion(now() - action_start_); });
   c.ClearAction();
   mode_ = Mode::kIdle;
   const std::size_t t = *kernel.process(p).current_transition;
@@ -105,16 +109,15 @@ void Coordinator::HaltRunning(ProcessId p) {
   } else {
     ApplyTools(p, c.progress);
   }
-  observer.OnTaskEnd(p, *c.path, c.progress, world.tcp());
+  Observe([&](auto& o) { o.OnTaskEnd(p, *c.path, c.progress, world.tcp()); });
   if (!c.path->abstract) world.set_tcp(c.path->PoseAt(c.progress));
-  observer.OnTaskMotion(now() - action_start_);
+  Observe([&](auto& o) { o.OnTaskMotion(now() - action_start_); });
   mode_ = Mode::kIdle;
 }
 
 // ---- the gripper ----------------------------------------------------------------------------
-void Coordinator::ApplyTools(ProcessId p, std::int64_t upto) {
+void Coordinator::ApplyToolsUpTo(ProcessId p, std::int64_t upto) {
   ProcessContext& c = Ctx(p);
-  if (!c.path) return;
   while (c.next_tool < c.path->tools.size() && c.path->tools[c.next_tool].at <= upto) ApplyTool(p);
 }
 

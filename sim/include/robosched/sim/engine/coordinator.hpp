@@ -10,6 +10,7 @@
 /// (docs/architecture.md).
 
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -64,6 +65,16 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   enum class Mode { kIdle, kSwitching, kRunning };
   using Notes = std::vector<std::pair<ResourceIndex, std::string>>;
 
+  /// Calls `hook(o)` with o the observer: as the ObserverList it is in a simulation run (its
+  /// class is final, so the per-slice hooks inline), else through the base.
+  template <typename Hook>
+  void Observe(const Hook& hook) {
+    if (list_ != nullptr) {
+      hook(*list_);
+    } else {
+      hook(observer);
+    }
+  }
   /// Aborts on a broken invariant, saying which.
   static void Demand(bool ok, const char* what);
   SimTime now() const { return loop.now(); }
@@ -79,7 +90,8 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void Stamp(ProcessId p) { Ctx(p).stamp = next_stamp_++; }
 
   // ---- the ready queue: the processes whose status is ready, ordered by the policy's rank
-  // key, queue stamp and id (a binary heap; entries of processes that left it are skipped)
+  // key, queue stamp and id (a binary heap; ranked by the stamp alone, a sorted deque, as
+  // stamps mostly grow; entries of processes that left it are skipped)
   struct Queued {
     std::int64_t key;
     std::uint64_t stamp;
@@ -118,11 +130,14 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   /// SwitchTo when nothing is deposited or regrasped and the robot wants no trajectory: at
   /// most the restore move, without a request to the planner (the same effects and records).
   void SwitchRestoreOnly(ProcessId q);
+  /// motion.MoveDuration(from, to), remembered for the last poses asked (the motion model is
+  /// immutable; a restore often repeats the one before, e.g. abstract jobs: home to home).
+  SimTime RestoreDuration(const Pose& from, const Pose& to);
   void BeginNext(ProcessId p);
   /// Begins (or resumes) `p`'s transition and realises its path; `req` is the robot work
   /// before it (connect_from current: the arm refs of a first transition are anchored where
-  /// that work leaves the TCP).
-  void PreparePath(ProcessId p, const SwitchRequest& req);
+  /// that work leaves the TCP; nullptr: none, the TCP stays where it is).
+  void PreparePath(ProcessId p, const SwitchRequest* req);
   /// The deposit of the held object for a switch to `q`: where it goes, after the scenario's
   /// `deploy`; `onward` is where the switch moves after the deposit (nullopt: it stays there).
   DeployTarget ChooseDeposit(ProcessId q, const std::optional<Pose>& onward) const;
@@ -142,12 +157,20 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void Finish(RunResult& result);
 
   // ---- the robot's side (coordinator_actions.cpp) -----------------------------------------
-  void BeginCommand(RobotCommand cmd, Notes notes = {});
+  /// Begins `cmd` on the robot; `notes` (moved from): what each of its gripper steps means if
+  /// not done (none: a command without such notes).
+  void BeginCommand(const RobotCommand& cmd, Notes* notes = nullptr);
   RobotCommand NewCommand(SimTime duration);
   void StartAction();
   void FinishAction();
   void HaltRunning(ProcessId p);
-  void ApplyTools(ProcessId p, std::int64_t upto);
+  /// Applies the tool commands of p's path up to `upto` ns into it (inline: most paths have
+  /// none left).
+  void ApplyTools(ProcessId p, std::int64_t upto) {
+    const ProcessContext& c = Ctx(p);
+    if (c.path && c.next_tool < c.path->tools.size()) ApplyToolsUpTo(p, upto);
+  }
+  void ApplyToolsUpTo(ProcessId p, std::int64_t upto);
   void ApplyToolSteps(ProcessId p, std::size_t done);
   void ApplyTool(ProcessId p);
   void Fault(const RobotEvent& e);
@@ -160,8 +183,9 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
               std::optional<PlacementResult> known, bool deploy,
               std::optional<SimTime> at = std::nullopt);
 
-  const bool trajectories_;  ///< The robot wants samples and gripper steps with commands.
-  const bool tracing_;       ///< Someone wants trace lines.
+  ObserverList* const list_;  ///< The observer, when it is an ObserverList (else nullptr).
+  const bool trajectories_;   ///< The robot wants samples and gripper steps with commands.
+  const bool tracing_;        ///< Someone wants trace lines.
   /// The policy reads Candidate::remaining_ns (RankKey kRemaining or kAll): only then are the
   /// nominal durations of a process's transitions computed.
   const bool needs_nominal_;
@@ -187,8 +211,17 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   bool slice_expired_ = false;
   std::optional<SimTime> trace_at_;  ///< Time of the trace events being written, if not now.
   const RankKey rank_;
-  std::vector<Queued> queue_;  ///< A min-heap by Later.
-  std::size_t queued_ = 0;     ///< Processes queued (entries with a current token).
+  const bool stamp_order_;  ///< rank_ is kStamp: the queue is stamped_, not queue_.
+  const std::optional<std::int64_t> quantum_;  ///< policy.quantum_ns() (a policy is immutable).
+  std::vector<Queued> queue_;                  ///< A min-heap by Later.
+  struct RestoreMemo {
+    Pose from, to;
+    SimTime duration;
+  };
+  std::optional<RestoreMemo> restore_memo_;  ///< RestoreDuration's last answer.
+  /// Sorted by Later, least first (only with stamp_order_: a deque allocates when made).
+  std::optional<std::deque<Queued>> stamped_;
+  std::size_t queued_ = 0;  ///< Processes queued (entries with a current token).
   std::uint64_t next_token_ = 1;
   /// Dispatch's lists; pending_: the processes the next decision refreshes besides the kernel's
   /// new reports (an active process reported, the reports taken at a suspension).
