@@ -272,6 +272,17 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
       }
       condition_at_.push_back(condition_keys_.size());
       distinct_types_.push_back(DistinctTypes(ts[t].conditions) ? 1 : 0);
+      // No two of its conditions share a ref (so a slot binds one condition only).
+      {
+        const auto first =
+            condition_slots_.end() - static_cast<std::ptrdiff_t>(ts[t].conditions.size());
+        bool distinct = true;
+        for (auto a = first; a != condition_slots_.end() && distinct; ++a) {
+          if (*a == kNoSlot) continue;
+          distinct = std::find(a + 1, condition_slots_.end(), *a) == condition_slots_.end();
+        }
+        distinct_slots_.push_back(distinct ? 1 : 0);
+      }
       if (!start_transition_[b] && ts[t].from == beh.initial_state()) start_transition_[b] = t;
     }
   }
@@ -368,7 +379,12 @@ void Kernel::MarkDirty(std::size_t behavior) {
 
 void Kernel::WakeSpawners(ResourceIndex r) {
   for (PoolKey k : keys_of_resource_[r]) {
-    for (std::size_t b : spawners_of_key_[k]) MarkDirty(b);
+    const auto spawners = spawners_of_key_[k];
+    if (spawners.empty()) continue;
+    // Out of the pool (PruneDead): no condition of this key can use it again.
+    const CandidatePool& pool = pools_[k];
+    if (!std::binary_search(pool.begin(), pool.end(), r)) continue;
+    for (std::size_t b : spawners) MarkDirty(b);
   }
 }
 
@@ -460,7 +476,9 @@ void Kernel::Terminate(Process& p) {
   --live_[p.behavior];
   live_ids_.erase(std::lower_bound(live_ids_.begin(), live_ids_.end(), p.id));
   if (active_ == p.id) active_ = kNoProcess;
-  MarkDirty(p.behavior);  // below its instance limit again
+  // Below its instance limit again; without a limit the live count decides nothing (what the
+  // process frees wakes the behaviors that may use it).
+  if (behaviors_[p.behavior].instance_limit >= 0) MarkDirty(p.behavior);
 }
 
 ResourceIndex Kernel::AddResource(Resource r) {
@@ -606,6 +624,15 @@ ProcessStatus Kernel::EvaluateStatus(ProcessId id) const {
   // Next(id).check.ready: the transition Next picks is ready exactly when one of the
   // candidates is (it prefers one that can run, then one that is ready).
   if (p.current_transition) {
+    // Begun: BeginTransition gave each condition its own resource and bound it (one condition
+    // per ref: distinct slots, as BehaviorBuilder demands; the flag guards any other machine). The
+    // process keeps the non-preemptive ones until it ends (only its own completion counts as
+    // applied to them, and only it could free them); a preemptive one, withdrawn and unbound or
+    // not, is available to Eq. (2) whoever holds it, and its applied counts never change. So that
+    // assignment still satisfies Eq. (2).
+    if (distinct_slots_[transition_base_[p.behavior] + *p.current_transition] != 0) {
+      return ProcessStatus::kReady;
+    }
     return Holds(p, *p.current_transition, true) ? ProcessStatus::kReady : ProcessStatus::kBlocked;
   }
   const auto& outgoing = Outgoing(p.behavior, p.state);
@@ -653,6 +680,45 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
   };
   std::optional<std::size_t> chosen;
   if (p.current_transition) {
+    const std::size_t t = *p.current_transition;
+    const std::size_t row = transition_base_[p.behavior] + t;
+    if (distinct_types_[row] != 0 && distinct_slots_[row] != 0) {
+      // Resumed. Each condition stands alone (distinct types: the trivial structure) and one
+      // whose ref is still bound is bound to what the process holds (see EvaluateStatus: its
+      // non-preemptive resources stay; a preemptive one is unbound when withdrawn): it takes
+      // that resource again, as the full check would. Only the others (the withdrawn arm) look
+      // for their first candidate, each alone.
+      const auto& conditions = beh.transitions()[t].conditions;
+      const std::uint32_t* slots = SlotsOf(row);
+      const auto pools = PoolsAt(row);
+      const std::size_t n = conditions.size();
+      if (assign_.size() < n) assign_.resize(n);
+      for (std::size_t c = 0; c < n; ++c) {
+        const ResourceIndex bound = slots[c] == kNoSlot ? kUnassigned : p.bindings.slot(slots[c]);
+        if (bound != kUnassigned) {
+          assign_[c] = bound;
+          continue;
+        }
+        const ResourceIndex unbound = kUnassigned;
+        Demand(AssignConditions({&conditions[c], 1}, {&unbound, 1}, p.id, View(), ws_,
+                                pools.subspan(c, 1), true) == Verdict::kCanRun);
+        assign_[c] = ws_.assign[0];
+      }
+      for (std::size_t c = 0; c < n; ++c) {
+        const ResourceIndex r = assign_[c];
+        if (owners_[r] == id) continue;  // held, and bound where it has a ref
+        Demand(owners_[r] == kNoProcess);
+        if (preemptive_[r]) {
+          owners_[r] = id;
+          InsertHeld(held_[static_cast<std::size_t>(id)], r);
+        } else {
+          Acquire(r, id);
+        }
+        if (slots[c] != kNoSlot) p.bindings.Bind(slots[c], r);
+      }
+      MarkIn(changed_, changed_list_, id);  // its watches stay (see Rewatch)
+      return t;
+    }
     if (can_run(*p.current_transition)) chosen = p.current_transition;
   } else {
     for (std::size_t t : Outgoing(p.behavior, p.state)) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -228,6 +229,99 @@ TEST(Kernel, StatusFollowsWhoHoldsWhat) {
   EXPECT_TRUE(k.Next(1).check.can_run);
   // The interrupted transition of 0 is still the one it resumes.
   EXPECT_EQ(k.Next(0).transition, 0u);
+}
+
+// A begun transition keeps its assignment: it is ready (Eq. 2) through withdrawals and with
+// the arm taken by another process, as the full check (Next) finds; EvaluateStatus says so
+// without checking when each condition has its own ref.
+TEST(Kernel, BegunTransitionStaysReadyThroughWithdrawals) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, -1}}, Scene());
+  ASSERT_EQ(k.SpawnProcesses().size(), 2u);
+  k.SetStatus(0, ProcessStatus::kActive);
+  EXPECT_EQ(k.BeginTransition(0), 0u);
+  EXPECT_EQ(k.EvaluateStatus(0), ProcessStatus::kReady);
+  k.WithdrawPreemptive(0);
+  k.SetStatus(0, ProcessStatus::kReady);
+  EXPECT_EQ(k.EvaluateStatus(0), ProcessStatus::kReady);
+  EXPECT_TRUE(k.Next(0).check.ready);
+  // Process 1 takes the arm: 0 is still ready (the arm can be withdrawn), not runnable.
+  k.SetStatus(1, ProcessStatus::kActive);
+  EXPECT_EQ(k.BeginTransition(1), 0u);
+  EXPECT_EQ(k.owner(0), 1);
+  EXPECT_EQ(k.EvaluateStatus(0), ProcessStatus::kReady);
+  EXPECT_TRUE(k.Next(0).check.ready);
+  EXPECT_FALSE(k.CanRun(0));
+  k.WithdrawPreemptive(1);
+  k.SetStatus(1, ProcessStatus::kReady);
+  EXPECT_TRUE(k.CanRun(0));
+  k.SetStatus(0, ProcessStatus::kActive);
+  const ResourceIndex part = *k.Bound(0, "part");
+  EXPECT_FALSE(k.Bound(0, "arm").has_value());  // withdrawn: unbound
+  EXPECT_EQ(k.BeginTransition(0), 0u);          // resumes the interrupted transition
+  EXPECT_EQ(k.owner(0), 0);                     // the arm taken again and bound
+  EXPECT_EQ(k.Bound(0, "arm"), std::optional<ResourceIndex>(0));
+  EXPECT_EQ(k.Bound(0, "part"), std::optional<ResourceIndex>(part));
+  EXPECT_EQ(k.Held(0), (std::vector<ResourceIndex>{0, part}));
+  EXPECT_EQ(k.Held(1), std::vector<ResourceIndex>{*k.Bound(1, "part")});
+  EXPECT_FALSE(k.CompleteTransition(0));
+  EXPECT_EQ(k.BeginTransition(0), 1u);
+  EXPECT_EQ(k.EvaluateStatus(0), ProcessStatus::kReady);
+}
+
+// EvaluateStatus takes a begun transition as ready because each of its conditions has its own
+// ref (slot); a machine naming a ref twice in one transition is refused when built.
+TEST(Kernel, ATransitionNamesEachRefOnce) {
+  BehaviorBuilder b("pair");
+  const auto s0 = b.AddState("start");
+  const auto s1 = b.AddState("done", true);
+  b.SetInitial(s0);
+  Transition t;
+  t.from = s0;
+  t.to = s1;
+  t.conditions = {Cond("cube", "red", "part"), Cond("cube", "red", "part"), Cond("arm", "", "arm")};
+  t.action.fixed_duration_s = 1.0;
+  b.AddTransition(t);
+  EXPECT_THROW(std::move(b).Build(), std::invalid_argument);
+}
+
+// Without an instance limit, a process's end wakes its behavior only through what it frees:
+// a used-up object (pruned from its pool) starts nothing, one that may be used again does.
+TEST(Kernel, EndingProcessesRestartOnlyOnObjectsStillUsable) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, -1}},
+           {Robot("arm"), Object("red1", "cube", "red"), Object("bin", "bin", "grey")});
+  ASSERT_EQ(k.SpawnProcesses().size(), 1u);
+  k.SetStatus(0, ProcessStatus::kActive);
+  k.BeginTransition(0);
+  k.CompleteTransition(0);
+  k.BeginTransition(0);
+  EXPECT_TRUE(k.CompleteTransition(0));
+  EXPECT_TRUE(k.SpawnProcesses().empty());  // red1 is done, the bin is no start object
+  // A behavior that may apply twice to a cube starts again on it after its first end.
+  BehaviorBuilder b("twice");
+  const auto s0 = b.AddState("start");
+  const auto s1 = b.AddState("done", true);
+  b.SetInitial(s0);
+  Condition part = Cond("cube", "red", "part");
+  part.applied = {{"twice", 0, 1}};
+  Transition t;
+  t.from = s0;
+  t.to = s1;
+  t.conditions = {part, Cond("arm", "", "arm")};
+  t.action.fixed_duration_s = 1.0;
+  b.AddTransition(t);
+  const Behavior twice = std::move(b).Build();
+  Kernel k2({{&twice, 0, -1}}, {Robot("arm"), Object("red1", "cube", "red")});
+  for (int round = 1; round <= 2; ++round) {
+    const auto ids = k2.SpawnProcesses();
+    ASSERT_EQ(ids.size(), 1u) << round;
+    k2.SetStatus(ids[0], ProcessStatus::kActive);
+    k2.BeginTransition(ids[0]);
+    EXPECT_TRUE(k2.CompleteTransition(ids[0]));
+  }
+  EXPECT_EQ(k2.resources()[1].AppliedCount("twice"), 2);
+  EXPECT_TRUE(k2.SpawnProcesses().empty());
 }
 
 TEST(Kernel, BlockedOnMissingBinAndDescribeWait) {

@@ -319,6 +319,9 @@ class Kernel {
   std::vector<std::uint32_t> condition_slots_;  ///< The ref slot of each condition.
   /// Per transition row, DistinctTypes of its conditions (the checks skip the structure test).
   std::vector<char> distinct_types_;
+  /// Per transition row, whether no two of its conditions share a ref slot (EvaluateStatus
+  /// then knows a begun transition ready without a check).
+  std::vector<char> distinct_slots_;
   /// Per behavior, its refs (the slots of its processes' bindings) in increasing order:
   /// ref_names_[ref_at_[b]] up to ref_names_[ref_at_[b + 1]], pointing into its conditions.
   std::vector<std::size_t> ref_at_;
