@@ -158,6 +158,7 @@ RunResult RunEpisode(const Scenario& scenario, const SchedulingPolicy& policy, R
   // The observers this run asks for.
   ObserverList observers;
   MetricsRecorder metrics;
+  metrics.Reserve(kernel.behaviors().size());  // about one process per behavior
   observers.SetMetrics(metrics);
   std::optional<TraceRecorder> trace;
   if (options.record_trace) observers.Add(trace.emplace(options.on_trace));

@@ -91,7 +91,7 @@ std::int64_t Coordinator::RankValue(ProcessId p) {
   return 0;
 }
 
-void Coordinator::Enqueue(ProcessId p) {
+[[gnu::always_inline]] inline void Coordinator::Enqueue(ProcessId p) {
   ProcessContext& c = Ctx(p);
   c.queue_token = next_token_++;
   ++queued_;
@@ -115,7 +115,7 @@ void Coordinator::Enqueue(ProcessId p) {
   std::push_heap(queue_.begin(), queue_.end(), Later{});
 }
 
-void Coordinator::Dequeue(ProcessId p) {
+inline void Coordinator::Dequeue(ProcessId p) {
   Ctx(p).queue_token = 0;
   --queued_;
   const auto stale = [&](const Queued& q) { return !Current(q); };
@@ -129,7 +129,7 @@ void Coordinator::Dequeue(ProcessId p) {
   }
 }
 
-Coordinator::Queued Coordinator::BestQueued() {
+[[gnu::always_inline]] inline Coordinator::Queued Coordinator::BestQueued() {
   Queued best{0, 0, kNoProcess, 0};
   if (stamp_order_) {
     auto& stamped = *stamped_;
@@ -261,7 +261,8 @@ bool Coordinator::PreemptibleNow() {
   return !holds;
 }
 
-Candidate Coordinator::MakeCandidate(ProcessId p, const Queued* queued) {
+[[gnu::always_inline]] inline Candidate Coordinator::MakeCandidate(ProcessId p,
+                                                                   const Queued* queued) {
   Candidate c;
   c.id = p;
   c.priority = kernel.behaviors()[kernel.process(p).behavior].priority;
@@ -405,17 +406,6 @@ void Coordinator::Dispatch() {
   SwitchTo(chosen);
 }
 
-void Coordinator::NewSlice() {
-  slice_running_ = true;
-  loop.Schedule(now() + SimTime::Nanoseconds(*quantum_),
-                Timer{Timer::Kind::kSliceExpiry, 0, ++slice_gen_});
-}
-
-void Coordinator::EndSlice() {
-  slice_running_ = false;
-  ++slice_gen_;
-}
-
 void Coordinator::Suspend(ProcessId p, bool could_continue) {
   ProcessContext& c = Ctx(p);
   if (mode_ == Mode::kRunning) HaltRunning(p);
@@ -456,7 +446,15 @@ void Coordinator::PreparePath(ProcessId p, const SwitchRequest* req) {
     c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
   }
   const auto& tr = kernel.behavior_of(p).transitions()[t];
-  auto resolve = [&](const std::string& ref) { return RefPose(kernel, p, c, ref); };
+  // The resolver captures one reference: std::function keeps it in place, not on the heap.
+  const struct {
+    const Kernel& kernel;
+    ProcessId p;
+    ProcessContext& c;
+  } env{kernel, p, c};
+  const std::function<Pose(const std::string&)> resolve = [&env](const std::string& ref) {
+    return RefPose(env.kernel, env.p, env.c, ref);
+  };
   c.path = BuildTimedPath(tr, resolve, &kernel.process(p).bindings, motion, scenario.limits);
   c.progress = 0;
   c.next_tool = 0;
@@ -672,7 +670,7 @@ bool SamePose(const Pose& a, const Pose& b) {
 }
 }  // namespace
 
-SimTime Coordinator::RestoreDuration(const Pose& from, const Pose& to) {
+inline SimTime Coordinator::RestoreDuration(const Pose& from, const Pose& to) {
   if (restore_memo_ && SamePose(restore_memo_->from, from) && SamePose(restore_memo_->to, to))
     return restore_memo_->duration;
   const SimTime d = motion.MoveDuration(from, to);

@@ -284,13 +284,21 @@ std::vector<std::int64_t> NominalDurations(const Kernel& kernel, ProcessId p, Pr
   std::vector<std::int64_t> out;
   out.reserve(beh.transitions().size());
   for (const auto& t : beh.transitions()) {
-    auto resolve = [&](const std::string& ref) -> Pose {
-      if (kernel.Bound(p, ref) || ctx.frame_poses.Contains(ref))
-        return RefPose(kernel, p, ctx, ref);
-      for (const auto& c : t.conditions) {
+    // The resolver captures one reference: std::function keeps it in place, not on the heap.
+    const struct {
+      const Kernel& kernel;
+      ProcessId p;
+      ProcessContext& ctx;
+      const Pose& home;
+      const Transition& t;
+    } env{kernel, p, ctx, home, t};
+    const std::function<Pose(const std::string&)> resolve = [&env](const std::string& ref) -> Pose {
+      if (env.kernel.Bound(env.p, ref) || env.ctx.frame_poses.Contains(ref))
+        return RefPose(env.kernel, env.p, env.ctx, ref);
+      for (const auto& c : env.t.conditions) {
         if (c.ref != ref) continue;
-        if (c.type == "arm") return home;
-        for (const auto& r : kernel.resources()) {
+        if (c.type == "arm") return env.home;
+        for (const auto& r : env.kernel.resources()) {
           if (Match(c, r)) return r.pose;
         }
       }

@@ -104,6 +104,28 @@ TEST(TraceRecorder, TimeOrderAtTheEndKeepsWritingOrderOfEqualTimes) {
   EXPECT_EQ(events, (std::vector<std::string>{"grasp", "transition_done", "active", "stuck"}));
 }
 
+TEST(MetricsRecorder, ReserveIsOnlyAHint) {
+  // Room for one process; three are created (ids out of order), and each keeps its own times.
+  MetricsRecorder m;
+  m.Reserve(1);
+  m.OnCreated(1, "B#1", "B", S(2));
+  m.OnCreated(0, "A#1", "A", S(1));
+  m.OnCreated(2, "C#1", "C", S(3));
+  m.OnStatusSpent(2, ProcessStatus::kReady, S(0.5));
+  m.OnTerminated(1, S(4));
+  RunResult r;
+  m.Finish(S(10), r);
+  ASSERT_EQ(r.processes.size(), 3u);
+  EXPECT_EQ(r.processes[0].process, "A#1");
+  EXPECT_EQ(r.processes[1].process, "B#1");
+  EXPECT_EQ(r.processes[2].process, "C#1");
+  EXPECT_EQ(r.processes[2].behavior, "C");
+  EXPECT_EQ(r.processes[2].ready_total, S(0.5));
+  EXPECT_TRUE(r.processes[1].finished);
+  EXPECT_EQ(r.processes[1].terminated, S(4));
+  EXPECT_EQ(r.processes[0].terminated, S(10));  // unfinished: ends now
+}
+
 TEST(MetricsRecorder, PerProcessTimesAndRunTotals) {
   MetricsRecorder m;
   m.OnCreated(0, "A#1", "A", S(1));

@@ -104,6 +104,7 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
       return std::tie(a.key, a.stamp, a.id) > std::tie(b.key, b.stamp, b.id);
     }
   };
+  // (The members used in coordinator.cpp alone are defined inline there, so that they inline.)
   void Enqueue(ProcessId p);
   void Dequeue(ProcessId p);
   bool Current(const Queued& q) const {
@@ -152,8 +153,15 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
                       const SwitchPlan& plan);
   /// Begins the robot command of a plan's moves; `label` is for robots that want trajectories.
   void BeginPlan(const SwitchPlan& plan, std::string label, Notes notes);
-  void NewSlice();
-  void EndSlice();
+  void NewSlice() {
+    slice_running_ = true;
+    loop.Schedule(now() + SimTime::Nanoseconds(*quantum_),
+                  Timer{Timer::Kind::kSliceExpiry, 0, ++slice_gen_});
+  }
+  void EndSlice() {
+    slice_running_ = false;
+    ++slice_gen_;
+  }
   void Finish(RunResult& result);
 
   // ---- the robot's side (coordinator_actions.cpp) -----------------------------------------

@@ -93,6 +93,8 @@ class TraceRecorder final : public EngineObserver {
 /// The paper's metrics: per-process times, switches, robot time, placements. Always on.
 class MetricsRecorder final : public EngineObserver {
  public:
+  /// Room for the metrics of `processes` processes (a hint: more may be created).
+  void Reserve(std::size_t processes) { processes_.reserve(processes); }
   // The times of each process: created (ready from then), in each status, first active, end.
   void OnCreated(ProcessId p, const std::string& name, const std::string& behavior,
                  SimTime now) override;
