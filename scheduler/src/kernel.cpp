@@ -9,6 +9,7 @@
 #include <iterator>
 #include <limits>
 #include <stdexcept>
+#include <string_view>
 #include <variant>
 
 namespace robosched {
@@ -96,47 +97,50 @@ namespace {
 // the high bit set on all but the last) and a number is its 8 bytes: a job's key ("job", "id",
 // a short id) stays within std::string's inline buffer.
 //
-// AppendPart appends `prefix` (if not 0), the varint length of `part` and `part`: two appends, not
-// one per byte.
-void AppendPart(std::string& key, char prefix, const std::string& part) {
-  char head[1 + 10];
-  std::size_t k = 0;
-  if (prefix != 0) head[k++] = prefix;
+// The keys are written over `key`, so that a caller can reuse one buffer: it is sized
+// for the longest the key can be, written through a pointer, then cut to what was written.
+//
+// PutPart writes `prefix` (if not 0), the varint length of `part` and `part` at `o`; returns
+// the end. It needs 1 + 10 + part.size() bytes at most.
+char* PutPart(char* o, char prefix, const std::string& part) {
+  if (prefix != 0) *o++ = prefix;
   std::size_t n = part.size();
   while (n >= 0x80) {
-    head[k++] = static_cast<char>(0x80 | (n & 0x7f));
+    *o++ = static_cast<char>(0x80 | (n & 0x7f));
     n >>= 7;
   }
-  head[k++] = static_cast<char>(n);
-  key.append(head, k);
-  key.append(part);
+  *o++ = static_cast<char>(n);
+  std::copy(part.begin(), part.end(), o);
+  return o + part.size();
 }
 
-// The keys are written into `key` (cleared first), so that a caller can reuse one buffer.
+constexpr std::size_t kPartHead = 1 + 10;  // a prefix and a varint length at most
+
 void TypeKey(const std::string& type, std::string& key) {
-  key.clear();
-  AppendPart(key, 't', type);
+  key.resize(kPartHead + type.size());
+  char* const first = key.data();
+  key.resize(static_cast<std::size_t>(PutPart(first, 't', type) - first));
 }
 
 void FeatureKey(const std::string& type, const std::string& name, const FeatureValue& v,
                 std::string& key) {
-  key.clear();
-  AppendPart(key, 'f', type);
-  AppendPart(key, 0, name);
-  if (const std::string* text = std::get_if<std::string>(&v)) {
-    key += 's';
-    key += *text;
+  const std::string* text = std::get_if<std::string>(&v);
+  key.resize(2 * kPartHead + type.size() + name.size() + 1 + (text ? text->size() : 8));
+  char* const first = key.data();
+  char* o = PutPart(first, 'f', type);
+  o = PutPart(o, 0, name);
+  if (text != nullptr) {
+    *o++ = 's';
+    o = std::copy(text->begin(), text->end(), o);
   } else {
     // Exact: the bits of the number (-0 as +0, since they compare equal).
     const double d = std::get<double>(v);
     const double x = d == 0.0 ? 0.0 : d;
     const auto bits = std::bit_cast<std::uint64_t>(x);
-    char tail[1 + 8];
-    tail[0] = 'd';
-    for (int byte = 0; byte < 8; ++byte)
-      tail[1 + byte] = static_cast<char>((bits >> (8 * byte)) & 0xff);
-    key.append(tail, sizeof tail);
+    *o++ = 'd';
+    for (int byte = 0; byte < 8; ++byte) *o++ = static_cast<char>((bits >> (8 * byte)) & 0xff);
   }
+  key.resize(static_cast<std::size_t>(o - first));
 }
 
 }  // namespace
@@ -169,6 +173,70 @@ constexpr std::uint32_t kNoSlotHere = std::numeric_limits<std::uint32_t>::max();
   held[i] = r;
 }
 
+// The first candidate AssignConditions would give one condition alone whose exact pool
+// `pool` is its whole match (no applied-count requirement), for a process `self` that must be
+// able to run it: the first member `self` holds, else the first free one; kUnassigned when
+// there is neither (a member held by another is at best withdrawable).
+[[gnu::always_inline]] inline ResourceIndex FirstHeldOrFree(const CandidatePool& pool,
+                                                            const std::vector<ProcessId>& owners,
+                                                            ProcessId self) {
+  ResourceIndex first_free = kUnassigned;
+  for (ResourceIndex r : pool) {
+    const ProcessId o = owners[r];
+    if (o == self) return r;
+    if (o == kNoProcess && first_free == kUnassigned) first_free = r;
+  }
+  return first_free;
+}
+
+// Kernel::KeyTable: the slot where `key` (hash `h`) is, or the empty slot where it would go.
+template <class Table>
+[[gnu::always_inline]] inline std::size_t KeySlot(const Table& t, std::string_view key,
+                                                  std::size_t h) {
+  const std::size_t mask = t.slots.size() - 1;
+  for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+    const std::uint32_t e = t.slots[i];
+    if (e == 0) return i;
+    const std::size_t k = e - 1;
+    if (std::string_view(t.text).substr(t.at[k], t.at[k + 1] - t.at[k]) == key) return i;
+  }
+}
+
+// The number of `key`, or kNoKey when it was never interned.
+constexpr std::size_t kNoKey = std::numeric_limits<std::size_t>::max();
+template <class Table>
+[[gnu::always_inline]] inline std::size_t FindKey(const Table& t, std::string_view key) {
+  if (t.slots.empty()) return kNoKey;
+  const std::uint32_t e = t.slots[KeySlot(t, key, std::hash<std::string_view>{}(key))];
+  return e == 0 ? kNoKey : e - 1;
+}
+
+// The number of `key`, interned as the next number if it is new.
+template <class Table>
+std::size_t InternKey(Table& t, std::string_view key) {
+  const std::size_t h = std::hash<std::string_view>{}(key);
+  if (!t.slots.empty()) {
+    const std::uint32_t e = t.slots[KeySlot(t, key, h)];
+    if (e != 0) return e - 1;
+  }
+  const std::size_t k = t.size();
+  if (2 * (k + 1) > t.slots.size()) {
+    // At most half full: double (or start at 16) and enter every key again.
+    std::vector<std::uint32_t> old(std::max<std::size_t>(16, 2 * t.slots.size()), 0);
+    old.swap(t.slots);
+    for (std::size_t j = 0; j < k; ++j) {
+      const std::string_view kj = std::string_view(t.text).substr(t.at[j], t.at[j + 1] - t.at[j]);
+      t.slots[KeySlot(t, kj, std::hash<std::string_view>{}(kj))] =
+          static_cast<std::uint32_t>(j + 1);
+    }
+  }
+  const std::size_t slot = KeySlot(t, key, h);
+  t.text.append(key);
+  t.at.push_back(t.text.size());
+  t.slots[slot] = static_cast<std::uint32_t>(k + 1);
+  return k;
+}
+
 // Kernel::MarkChanged.
 [[gnu::always_inline]] inline void MarkIn(std::vector<char>& changed, std::vector<ProcessId>& list,
                                           ProcessId id) {
@@ -185,7 +253,7 @@ Kernel::PoolKey Kernel::KeyOf(const Condition& c, bool& exact) {
   // The narrowest index a condition can use: a required feature value, else its type. Its
   // members satisfy the whole feature part of the condition when that value is all it
   // requires (and the value equals itself: not NaN).
-  std::string key;
+  std::string& key = key_scratch_;
   exact = c.features.empty();
   const auto eq = std::find_if(c.features.begin(), c.features.end(), [](const auto& f) {
     return f.op == FeatureRequirement::Op::kEquals;
@@ -197,8 +265,7 @@ Kernel::PoolKey Kernel::KeyOf(const Condition& c, bool& exact) {
     const double* d = std::get_if<double>(&eq->value);
     exact = c.features.size() == 1 && (d == nullptr || *d == *d);
   }
-  // try_emplace: a key met before (the arm's, of every job) makes no node.
-  return key_ids_.try_emplace(std::move(key), key_ids_.size()).first->second;
+  return InternKey(keys_, key);
 }
 
 Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resources)
@@ -212,7 +279,10 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
   // Most workloads create about one process per behavior (an abstract job is one behavior):
   // the per-process tables then grow without moving.
   processes_.reserve(nb);
-  key_ids_.reserve(nb + 2);  // a key or more per behavior (its own object), the arm's
+  // A key or more per behavior (its own object), the arm's: the key table's slots for as many
+  // (at most half full) are made once.
+  keys_.slots.assign(std::bit_ceil(std::max<std::size_t>(16, 2 * (nb + 2))), 0);
+  keys_.at.reserve(nb + 3);
   held_.reserve(nb);
   generation_.reserve(nb);
   changed_.reserve(nb);
@@ -288,7 +358,7 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
   }
   state_base_.push_back(outgoing_at_.size() - 1);
   transition_base_.push_back(condition_at_.size() - 1);
-  const std::size_t nk = key_ids_.size();
+  const std::size_t nk = keys_.size();
   pools_.resize(nk);
   key_watchers_.resize(nk);
   condition_pools_.reserve(condition_keys_.size());
@@ -338,13 +408,13 @@ Kernel::Kernel(std::vector<BehaviorEntry> behaviors, std::vector<Resource> resou
 void Kernel::IndexResource(ResourceIndex r) {
   const Resource& res = resources_[r];
   auto enter = [&](const std::string& key) {
-    auto it = key_ids_.find(key);
-    if (it == key_ids_.end()) return;  // no condition asks for it
-    pools_[it->second].push_back(r);
-    keys_of_resource_.items.push_back(it->second);
+    const std::size_t k = FindKey(keys_, key);
+    if (k == kNoKey) return;  // no condition asks for it
+    pools_[k].push_back(r);
+    keys_of_resource_.items.push_back(k);
   };
   // One buffer for the keys of every resource (an arrival then allocates no key).
-  thread_local std::string key;
+  std::string& key = key_scratch_;
   TypeKey(res.type, key);
   enter(key);
   for (const auto& [name, value] : res.features) {
@@ -697,6 +767,13 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
         const ResourceIndex bound = slots[c] == kNoSlot ? kUnassigned : p.bindings.slot(slots[c]);
         if (bound != kUnassigned) {
           assign_[c] = bound;
+          continue;
+        }
+        const ConditionPool& pool = pools[c];
+        if (pool.pool != nullptr && pool.exact && conditions[c].applied.empty()) {
+          // Pool membership is the whole match: its first candidate, written out.
+          assign_[c] = FirstHeldOrFree(*pool.pool, owners_, id);
+          Demand(assign_[c] != kUnassigned);
           continue;
         }
         const ResourceIndex unbound = kUnassigned;

@@ -411,5 +411,108 @@ TEST(Kernel, RobotOnlyBehaviorSpawnsOnce) {
   EXPECT_TRUE(k.SpawnProcesses().empty());
 }
 
+// A resumed transition takes each withdrawn (unbound) condition's first candidate as the full
+// check would: a resource it holds before any free one, else the first free one, never one
+// another process holds.
+TEST(Kernel, ResumeTakesWhatItHoldsElseTheFirstFreeCandidate) {
+  // Two arms: the resumed process takes the free one when the other is held.
+  {
+    const Behavior pick = Pick("pick", "red");
+    Resource arm_b = Robot("arm");
+    arm_b.id = "arm_b";
+    Kernel k({{&pick, 0, -1}}, {Robot("arm"), arm_b, Object("red1", "cube", "red"),
+                                Object("red2", "cube", "red"), Object("bin", "bin", "grey")});
+    ASSERT_EQ(k.SpawnProcesses().size(), 2u);
+    k.SetStatus(0, ProcessStatus::kActive);
+    EXPECT_EQ(k.BeginTransition(0), 0u);
+    EXPECT_EQ(k.Bound(0, "arm"), std::optional<ResourceIndex>(0));
+    k.WithdrawPreemptive(0);
+    k.SetStatus(0, ProcessStatus::kReady);
+    k.SetStatus(1, ProcessStatus::kActive);
+    EXPECT_EQ(k.BeginTransition(1), 0u);
+    EXPECT_EQ(k.owner(0), 1);               // the first arm, free again
+    k.SetStatus(1, ProcessStatus::kReady);  // keeps it
+    k.SetStatus(0, ProcessStatus::kActive);
+    EXPECT_EQ(k.BeginTransition(0), 0u);  // resumed on the second arm
+    EXPECT_EQ(k.owner(1), 0);
+    EXPECT_EQ(k.Bound(0, "arm"), std::optional<ResourceIndex>(1));
+    EXPECT_EQ(k.Held(0), (std::vector<ResourceIndex>{1, *k.Bound(0, "part")}));
+    EXPECT_EQ(k.Held(1), (std::vector<ResourceIndex>{0, *k.Bound(1, "part")}));
+  }
+  // A condition without a ref keeps the object it holds although an earlier one is free.
+  {
+    BehaviorBuilder b("take");
+    const auto s0 = b.AddState("s0"), s1 = b.AddState("s1", true);
+    b.SetInitial(s0);
+    Transition t{s0, s1, {Cond("cube", "red"), Cond("arm", "", "arm")}, {}};
+    t.action.fixed_duration_s = 1;
+    b.AddTransition(t);
+    const Behavior take = std::move(b).Build();
+    Kernel k({{&take, 0, -1}},
+             {Robot("arm"), Object("red1", "cube", "red"), Object("red2", "cube", "red")});
+    ASSERT_EQ(k.SpawnProcesses(), (std::vector<ProcessId>{0, 1}));
+    EXPECT_EQ(k.Held(1), std::vector<ResourceIndex>{2});
+    k.FailProcess(0, {1});  // red1 free again, and not taken by a new process
+    EXPECT_EQ(k.owner(1), kNoProcess);
+    EXPECT_TRUE(k.SpawnProcesses().empty());
+    k.SetStatus(1, ProcessStatus::kActive);
+    EXPECT_EQ(k.BeginTransition(1), 0u);
+    k.WithdrawPreemptive(1);
+    EXPECT_EQ(k.Held(1), std::vector<ResourceIndex>{2});
+    EXPECT_EQ(k.BeginTransition(1), 0u);  // resumed: red2 again, not the free red1
+    EXPECT_EQ(k.Held(1), (std::vector<ResourceIndex>{0, 2}));
+    EXPECT_EQ(k.owner(1), kNoProcess);
+    EXPECT_TRUE(k.CompleteTransition(1));
+    EXPECT_EQ(k.resources()[2].AppliedCount("take"), 1);
+    EXPECT_EQ(k.resources()[1].AppliedCount("take"), 0);
+  }
+}
+
+// `prefix` followed by `i` in decimal.
+std::string Numbered(const std::string& prefix, int i) {
+  std::string s = prefix;
+  s += std::to_string(i);
+  return s;
+}
+
+// More condition keys than the key table first has room for (it grows, keeping every key):
+// each transition waits for the cube of its own colour, found through its pool as it arrives.
+TEST(Kernel, ManyConditionKeysEachFindTheirArrivals) {
+  constexpr int kColors = 40;
+  BehaviorBuilder b("chain");
+  std::vector<std::size_t> states;
+  for (int i = 0; i <= kColors; ++i) states.push_back(b.AddState(Numbered("s", i), i == kColors));
+  b.SetInitial(states[0]);
+  for (int i = 0; i < kColors; ++i) {
+    Transition t{states[static_cast<std::size_t>(i)],
+                 states[static_cast<std::size_t>(i + 1)],
+                 {Cond("cube", Numbered("c", i), Numbered("p", i)), Cond("arm", "", "arm")},
+                 {}};
+    t.action.fixed_duration_s = 1;
+    b.AddTransition(t);
+  }
+  const Behavior chain = std::move(b).Build();
+  Kernel k({{&chain, 0, -1}}, {Robot("arm")});
+  EXPECT_TRUE(k.SpawnProcesses().empty());
+  // The other colours first, in reverse: none starts the behavior.
+  for (int i = kColors - 1; i >= 1; --i)
+    k.AddResource(Object(Numbered("cube", i), "cube", Numbered("c", i)));
+  k.AddResource(Object("blue", "cube", "blue"));  // no condition asks for it
+  EXPECT_TRUE(k.SpawnProcesses().empty());
+  const ResourceIndex first = k.AddResource(Object("cube0", "cube", "c0"));
+  ASSERT_EQ(k.SpawnProcesses(), std::vector<ProcessId>{0});
+  EXPECT_EQ(k.Bound(0, "p0"), std::optional<ResourceIndex>(first));
+  for (int i = 0; i < kColors; ++i) {
+    ASSERT_TRUE(k.CanRun(0)) << i;
+    k.SetStatus(0, ProcessStatus::kActive);
+    EXPECT_EQ(k.BeginTransition(0), static_cast<std::size_t>(i));
+    // cube<i> arrived at index kColors - i (cube0 last, after blue).
+    const ResourceIndex want = i == 0 ? first : static_cast<ResourceIndex>(kColors - i);
+    EXPECT_EQ(k.Bound(0, Numbered("p", i)), std::optional<ResourceIndex>(want)) << i;
+    EXPECT_EQ(k.CompleteTransition(0), i == kColors - 1);
+  }
+  EXPECT_TRUE(k.AllTerminated());
+}
+
 }  // namespace
 }  // namespace robosched

@@ -288,7 +288,18 @@ class Kernel {
 
   // The candidate index. Keys are interned once at construction from the behaviors'
   // conditions; a resource is entered in the pools of every key it can satisfy.
-  std::unordered_map<std::string, PoolKey> key_ids_;
+  /// The interned keys, numbered in order of interning, without a node or a string per key
+  /// (a workload of many jobs has a key per job): key k is text[at[k]] up to text[at[k + 1]];
+  /// slots is an open-addressing table (a power of two long, at most half full) of key + 1,
+  /// 0 where empty.
+  struct KeyTable {
+    std::string text;
+    std::vector<std::size_t> at{0};
+    std::vector<std::uint32_t> slots;
+    std::size_t size() const { return at.size() - 1; }
+  };
+  KeyTable keys_;
+  std::string key_scratch_;  ///< The key being looked up (KeyOf, IndexResource).
   std::vector<CandidatePool> pools_;
   /// Rows of values in one array: row i is items[at[i]] up to items[at[i + 1]]; rows are
   /// appended (a new row is closed by pushing items.size() onto at).
