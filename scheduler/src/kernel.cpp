@@ -647,7 +647,14 @@ std::vector<ProcessId> Kernel::SpawnProcesses() {
       p.bindings = Bindings(RefsOf(b));
       // Room for one resource per start condition (an object and the arm, say): the first
       // transitions' acquisitions then do not grow the list step by step.
-      held_.emplace_back().reserve(start.size());
+      // A list an ended process left (cleared) serves first: no allocation per process.
+      if (!spare_held_.empty()) {
+        held_.push_back(std::move(spare_held_.back()));
+        spare_held_.pop_back();
+      } else {
+        held_.emplace_back();
+      }
+      held_.back().reserve(start.size());
       generation_.push_back(0);
       changed_.push_back(0);
       for (std::size_t c = 0; c < start.size(); ++c) {
@@ -847,6 +854,8 @@ bool Kernel::CompleteTransition(ProcessId id) {
     Free(r);
   }
   Terminate(p);
+  held.clear();
+  spare_held_.push_back(std::move(held));
   return true;
 }
 
@@ -871,6 +880,8 @@ void Kernel::FailProcess(ProcessId id, const std::vector<ResourceIndex>& not_aga
   for (ResourceIndex r : held) Free(r);
   Terminate(p);
   p.failed = true;
+  held.clear();
+  spare_held_.push_back(std::move(held));
 }
 
 void Kernel::WithdrawPreemptive(ProcessId id) {
@@ -878,7 +889,7 @@ void Kernel::WithdrawPreemptive(ProcessId id) {
   auto& held = held_[static_cast<std::size_t>(id)];
   std::erase_if(held, [&](ResourceIndex r) {
     if (!preemptive_[r]) return false;
-    Free(r);
+    owners_[r] = kNoProcess;  // Free: nothing to report for a preemptive resource
     return true;
   });
   // Preemptive refs are re-bound on the next acquisition (their slots stay, unbound).

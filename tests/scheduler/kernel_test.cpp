@@ -514,5 +514,23 @@ TEST(Kernel, ManyConditionKeysEachFindTheirArrivals) {
   EXPECT_TRUE(k.AllTerminated());
 }
 
+// A new process takes over the held list an ended one left: empty, then only its own.
+TEST(Kernel, ANewProcessHoldsOnlyWhatItTook) {
+  const Behavior pick = Pick("pick", "red");
+  Kernel k({{&pick, 0, 1}}, Scene());
+  ASSERT_EQ(k.SpawnProcesses(), std::vector<ProcessId>{0});
+  EXPECT_EQ(k.BeginTransition(0), 0u);
+  EXPECT_FALSE(k.CompleteTransition(0));
+  EXPECT_EQ(k.BeginTransition(0), 1u);
+  EXPECT_EQ(k.Held(0), (std::vector<ResourceIndex>{0, 1, 3}));
+  EXPECT_TRUE(k.CompleteTransition(0));
+  EXPECT_TRUE(k.Held(0).empty());
+  ASSERT_EQ(k.SpawnProcesses(), std::vector<ProcessId>{1});
+  EXPECT_EQ(k.Held(1), std::vector<ResourceIndex>{2});
+  EXPECT_TRUE(k.Held(0).empty());
+  k.FailProcess(1);
+  EXPECT_TRUE(k.Held(1).empty());
+}
+
 }  // namespace
 }  // namespace robosched

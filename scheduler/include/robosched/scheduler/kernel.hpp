@@ -283,6 +283,8 @@ class Kernel {
   ProcessId active_ = kNoProcess;
   /// Per process, the resources it holds in increasing index order.
   std::vector<std::vector<ResourceIndex>> held_;
+  /// The emptied held lists of ended processes, for new processes to take over.
+  std::vector<std::vector<ResourceIndex>> spare_held_;
   /// Per behavior, the objects a process of it failed on, increasing (never started again).
   std::vector<std::vector<ResourceIndex>> failed_on_;
 
