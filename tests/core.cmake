@@ -32,6 +32,7 @@ robosched_add_test(engine_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim/engine/coordinator_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/deploy_order_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/event_loop_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/sim/engine/head_queue_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/invariant_checker_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/motion_recorder_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/sim/engine/observer_test.cpp

@@ -28,7 +28,6 @@ Coordinator::Coordinator(const CoordinatorParts& parts)
       rank_(parts.policy.rank_key()),
       stamp_order_(rank_ == RankKey::kStamp),
       quantum_(parts.policy.quantum_ns()) {
-  if (stamp_order_) stamped_.emplace();
   ctx_.reserve(parts.kernel.behaviors().size());  // about one process per behavior
   if (scenario.rr_new_process == RrNewProcess::kHead && policy.quantum_ns()) {
     // Room below the tail's stamps for the newcomers queued at the head.
@@ -97,7 +96,7 @@ std::int64_t Coordinator::RankValue(ProcessId p) {
   ++queued_;
   if (stamp_order_) {
     // Stamps mostly grow: the entry goes at the back (rr_new_process head: the front).
-    auto& stamped = *stamped_;
+    auto& stamped = stamped_;
     const Queued e{0, c.stamp, p, c.queue_token};
     if (stamped.empty() || Later{}(e, stamped.back())) {
       stamped.push_back(e);
@@ -120,7 +119,7 @@ inline void Coordinator::Dequeue(ProcessId p) {
   --queued_;
   const auto stale = [&](const Queued& q) { return !Current(q); };
   if (stamp_order_) {
-    if (stamped_->size() > 2 * queued_ + 64) std::erase_if(*stamped_, stale);  // keeps the order
+    if (stamped_.size() > 2 * queued_ + 64) stamped_.erase_if(stale);  // keeps the order
     return;
   }
   if (queue_.size() > 2 * queued_ + 64) {  // mostly entries that left: rebuild
@@ -132,7 +131,7 @@ inline void Coordinator::Dequeue(ProcessId p) {
 [[gnu::always_inline]] inline Coordinator::Queued Coordinator::BestQueued() {
   Queued best{0, 0, kNoProcess, 0};
   if (stamp_order_) {
-    auto& stamped = *stamped_;
+    auto& stamped = stamped_;
     while (!stamped.empty() && !Current(stamped.front())) stamped.pop_front();
     for (const Queued& q : stamped) {
       if (Current(q) && !world.Buried(q.id)) return q;  // (buried: it stays queued)
@@ -205,12 +204,17 @@ void Coordinator::Spawn() {
     c.since = now();
     observer.OnCreated(p, kernel.process(p).name, kernel.behavior_of(p).name(), now());
     const auto& bindings = kernel.process(p).bindings;
+    if (!spare_live_.empty()) {  // the storage of a terminated process
+      c.frame_poses.Adopt(std::move(spare_live_.back().frame_poses));
+      c.nominal = std::move(spare_live_.back().nominal);
+      spare_live_.pop_back();
+    }
     c.frame_poses.Reserve(bindings.size());
     for (const auto& [ref, r] : bindings) c.frame_poses.Set(ref, kernel.resources()[r].pose);
     // Every bound ref is in frame_poses already: it records nothing here, so a policy that
     // never reads remaining_ns can do without it.
     if (needs_nominal_)
-      c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
+      NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home, c.nominal);
     if (head) {
       c.stamp = head_next++;
     } else {
@@ -443,7 +447,7 @@ void Coordinator::PreparePath(ProcessId p, const SwitchRequest* req) {
     // (a deposit) is done, not home; the nominal durations follow.
     AnchorArm(kernel, p, c, req != nullptr ? planner.Plan(*req).end : world.tcp());
     // (Also without needs_nominal_: it records the poses of the refs bound now, as it did.)
-    c.nominal = NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home);
+    NominalDurations(kernel, p, c, motion, scenario.limits, scenario.home, c.nominal);
   }
   const auto& tr = kernel.behavior_of(p).transitions()[t];
   // The resolver captures one reference: std::function keeps it in place, not on the heap.
@@ -455,6 +459,10 @@ void Coordinator::PreparePath(ProcessId p, const SwitchRequest* req) {
   const std::function<Pose(const std::string&)> resolve = [&env](const std::string& ref) {
     return RefPose(env.kernel, env.p, env.c, ref);
   };
+  if (!c.path && !spare_paths_.empty()) {  // a done action's path, set in place
+    c.path = std::move(spare_paths_.back());
+    spare_paths_.pop_back();
+  }
   c.path = BuildTimedPath(tr, resolve, &kernel.process(p).bindings, motion, scenario.limits);
   c.progress = 0;
   c.next_tool = 0;

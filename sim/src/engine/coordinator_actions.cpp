@@ -71,6 +71,7 @@ void Coordinator::FinishAction() {
   Observe([&](auto& o) { o.OnTaskEnd(p, *c.path, c.path->duration, world.tcp()); });
   if (!c.path->abstract) world.set_tcp(c.path->poses.back());
   Observe([&](auto& o) { o.OnTaskMotion(now() - action_start_); });
+  spare_paths_.push_back(std::move(c.path));  // its storage, for a next path
   c.ClearAction();
   mode_ = Mode::kIdle;
   const std::size_t t = *kernel.process(p).current_transition;
@@ -82,7 +83,7 @@ void Coordinator::FinishAction() {
   if (c.rollback) c.rollback->retries = 0;
   if (kernel.CompleteTransition(p)) {
     SetStatus(p, ProcessStatus::kTerminated);
-    c.ReleaseLive();
+    ReleaseLive(c);
     observer.OnTerminated(p, now());
     Trace(p, "terminated");
     active_ = kNoProcess;
@@ -309,7 +310,7 @@ void Coordinator::FailProcess(ProcessId p, const std::string& why,
   SetStatus(p, ProcessStatus::kTerminated);
   kernel.FailProcess(p, objects);
   c.ClearAction();
-  c.ReleaseLive();
+  ReleaseLive(c);
   if (c.rollback) c.rollback->grasp_back.reset();
   observer.OnFailed(p, now(), why);
   Trace(p, "failed", why);

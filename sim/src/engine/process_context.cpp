@@ -277,11 +277,11 @@ void AnchorArm(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const Pos
   ctx.arm_anchored = true;
 }
 
-std::vector<std::int64_t> NominalDurations(const Kernel& kernel, ProcessId p, ProcessContext& ctx,
-                                           const MotionModel& motion, const RobotLimits& limits,
-                                           const Pose& home) {
+void NominalDurations(const Kernel& kernel, ProcessId p, ProcessContext& ctx,
+                      const MotionModel& motion, const RobotLimits& limits, const Pose& home,
+                      std::vector<std::int64_t>& out) {
   const Behavior& beh = kernel.behavior_of(p);
-  std::vector<std::int64_t> out;
+  out.clear();
   out.reserve(beh.transitions().size());
   for (const auto& t : beh.transitions()) {
     // The resolver captures one reference: std::function keeps it in place, not on the heap.
@@ -306,7 +306,6 @@ std::vector<std::int64_t> NominalDurations(const Kernel& kernel, ProcessId p, Pr
     };
     out.push_back(BuildTimedPath(t, resolve, nullptr, motion, limits).duration);
   }
-  return out;
 }
 
 std::int64_t RemainingNominal(const Kernel& kernel, ProcessId p, const ProcessContext& ctx,

@@ -150,6 +150,19 @@ TEST(Coordinator, NominalDurationsOnlyForAPolicyThatReadsRemainingTime) {
   EXPECT_TRUE(rr[0].empty());
 }
 
+TEST(Coordinator, AProcessCreatedAfterATerminationStartsWithItsOwnNominalDurations) {
+  // A terminates at 1 s; B, created at 2 s, gets the storage A no longer needs: only its own
+  // durations in it (B is live when the time limit ends the run).
+  const std::string text =
+      "jobs:\n  - {id: A, burst_s: 1}\n  - {id: B, arrival_s: 2, burst_s: 3}\nmax_time_s: 2.5\n";
+  std::vector<std::vector<std::int64_t>> srtf;
+  const auto [r, log] = RunWired(text, *MakePolicy("srtf"), &srtf);
+  EXPECT_EQ(r.outcome, RunOutcome::kTimeLimit);
+  ASSERT_EQ(srtf.size(), 2u);
+  EXPECT_TRUE(srtf[0].empty());  // released at A's end
+  EXPECT_EQ(srtf[1], (std::vector<std::int64_t>{3'000'000'000}));
+}
+
 TEST(Coordinator, ARunPastItsTimeLimitEndsWithAReport) {
   const auto policy = MakePolicy("fcfs");
   const auto [r, log] = RunWired("jobs:\n  - {id: A, burst_s: 1}\nmax_time_s: 0.5\n", *policy);

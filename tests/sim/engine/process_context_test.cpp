@@ -103,6 +103,28 @@ TEST(ProcessContext, FramePosesAreFoundByExactRefInAnyInsertionOrder) {
   EXPECT_EQ(f.Find("obj"), nullptr);
 }
 
+TEST(ProcessContext, FramePoseStorageIsHandedOverWithItsRoom) {
+  FramePoses f;
+  f.Reserve(4);
+  f.Set("obj", At(1));
+  f.Set("arm", At(2));
+  FramePoses::Storage storage = f.TakeStorage();
+  EXPECT_EQ(f.size(), 0u);  // forgets every ref
+  EXPECT_EQ(f.Find("obj"), nullptr);
+  EXPECT_TRUE(storage.empty());
+  EXPECT_GE(storage.capacity(), 4u);
+  const auto* room = storage.data();
+  FramePoses g;
+  g.Set("old", At(9));
+  g.Adopt(std::move(storage));
+  EXPECT_EQ(g.size(), 0u);  // what it had is forgotten
+  EXPECT_EQ(g.Find("old"), nullptr);
+  g.Set("job", At(3));
+  ASSERT_NE(g.Find("job"), nullptr);
+  EXPECT_EQ(g.Find("job")->position.x(), 3.0);
+  EXPECT_EQ(g.Find("job"), &room->second);  // in the room handed over
+}
+
 TEST(ProcessContext, RollbackDataIsAllocatedOnlyWhenUsedAndCopiesDeeply) {
   ProcessContext c;
   EXPECT_FALSE(c.rollback);

@@ -10,7 +10,6 @@
 /// (docs/architecture.md).
 
 #include <cstdint>
-#include <deque>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,6 +20,7 @@
 #include "robosched/scheduler/kernel.hpp"
 #include "robosched/scheduler/policy.hpp"
 #include "robosched/sim/engine/event_loop.hpp"
+#include "robosched/sim/engine/head_queue.hpp"
 #include "robosched/sim/engine/observer.hpp"
 #include "robosched/sim/engine/placement_adapter.hpp"
 #include "robosched/sim/engine/process_context.hpp"
@@ -90,7 +90,7 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
   void Stamp(ProcessId p) { Ctx(p).stamp = next_stamp_++; }
 
   // ---- the ready queue: the processes whose status is ready, ordered by the policy's rank
-  // key, queue stamp and id (a binary heap; ranked by the stamp alone, a sorted deque, as
+  // key, queue stamp and id (a binary heap; ranked by the stamp alone, a sorted HeadQueue, as
   // stamps mostly grow; entries of processes that left it are skipped)
   struct Queued {
     std::int64_t key;
@@ -163,6 +163,12 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
     ++slice_gen_;
   }
   void Finish(RunResult& result);
+  /// ProcessContext::ReleaseLive for a terminated process, its storage kept in spare_live_.
+  void ReleaseLive(ProcessContext& c) {
+    c.nominal.clear();
+    spare_live_.push_back({c.frame_poses.TakeStorage(), std::move(c.nominal)});
+    c.ReleaseLive();
+  }
 
   // ---- the robot's side (coordinator_actions.cpp) -----------------------------------------
   /// Begins `cmd` on the robot; `notes` (moved from): what each of its gripper steps means if
@@ -227,8 +233,18 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
     SimTime duration;
   };
   std::optional<RestoreMemo> restore_memo_;  ///< RestoreDuration's last answer.
-  /// Sorted by Later, least first (only with stamp_order_: a deque allocates when made).
-  std::optional<std::deque<Queued>> stamped_;
+  /// The paths of the actions done, kept for the next paths PreparePath realises (their
+  /// storage is reused, not allocated and freed per action).
+  std::vector<Boxed<TimedPath>> spare_paths_;
+  /// The storage of what only a live process needs, kept when one terminates (ReleaseLive)
+  /// for the processes Spawn creates.
+  struct LiveStorage {
+    FramePoses::Storage frame_poses;
+    std::vector<std::int64_t> nominal;  ///< Empty.
+  };
+  std::vector<LiveStorage> spare_live_;
+  /// Sorted by Later, least first (only with stamp_order_).
+  HeadQueue<Queued> stamped_;
   std::size_t queued_ = 0;  ///< Processes queued (entries with a current token).
   std::uint64_t next_token_ = 1;
   /// Dispatch's lists; pending_: the processes the next decision refreshes besides the kernel's

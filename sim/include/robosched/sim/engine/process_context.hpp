@@ -77,10 +77,25 @@ class FramePoses {
   void Reserve(std::size_t n) { entries_.reserve(n); }
   std::size_t size() const { return entries_.size(); }
   /// Forgets every ref and frees the storage.
-  void Release() { std::vector<std::pair<std::string, Pose>>().swap(entries_); }
+  void Release() { Storage().swap(entries_); }
+
+  /// The storage of the refs (for reuse by another FramePoses).
+  using Storage = std::vector<std::pair<std::string, Pose>>;
+  /// Forgets every ref and hands over the storage, its room kept (this one has none after).
+  Storage TakeStorage() {
+    entries_.clear();
+    Storage out;
+    out.swap(entries_);
+    return out;
+  }
+  /// Forgets every ref and uses `storage` (emptied, its room kept) from now on.
+  void Adopt(Storage storage) {
+    storage.clear();
+    entries_.swap(storage);
+  }
 
  private:
-  std::vector<std::pair<std::string, Pose>> entries_;  ///< Sorted by ref.
+  Storage entries_;  ///< Sorted by ref.
 };
 
 /// A task action realised in world coordinates and timed by the motion model. Copyable value.
@@ -208,10 +223,11 @@ Pose RefPose(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const std::
 void AnchorArm(const Kernel& kernel, ProcessId p, ProcessContext& ctx, const Pose& tcp);
 
 /// Nominal durations of every transition of process `p` (SJF/SRTF job length), with unbound
-/// refs resolved to the first matching resource (the arm: `home`).
-std::vector<std::int64_t> NominalDurations(const Kernel& kernel, ProcessId p, ProcessContext& ctx,
-                                           const MotionModel& motion, const RobotLimits& limits,
-                                           const Pose& home);
+/// refs resolved to the first matching resource (the arm: `home`), into `out` (emptied first;
+/// its storage is reused).
+void NominalDurations(const Kernel& kernel, ProcessId p, ProcessContext& ctx,
+                      const MotionModel& motion, const RobotLimits& limits, const Pose& home,
+                      std::vector<std::int64_t>& out);
 
 /// Remaining nominal time of `p`: the rest of the current action (`running_ns` of it done
 /// since `ctx.progress` was saved) plus the first-outgoing chain to a final state.
