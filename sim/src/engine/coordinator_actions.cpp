@@ -71,7 +71,11 @@ void Coordinator::FinishAction() {
   Observe([&](auto& o) { o.OnTaskEnd(p, *c.path, c.path->duration, world.tcp()); });
   if (!c.path->abstract) world.set_tcp(c.path->poses.back());
   Observe([&](auto& o) { o.OnTaskMotion(now() - action_start_); });
-  spare_paths_.push_back(std::move(c.path));  // its storage, for a next path
+  if (spare_paths_.size() < kSpares) {
+    // Its box, for a next path; the samples are freed now (kept, they would add to the peak).
+    if (!c.path->abstract) *c.path = TimedPath();
+    spare_paths_.push_back(std::move(c.path));
+  }
   c.ClearAction();
   mode_ = Mode::kIdle;
   const std::size_t t = *kernel.process(p).current_transition;

@@ -163,10 +163,13 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
     ++slice_gen_;
   }
   void Finish(RunResult& result);
-  /// ProcessContext::ReleaseLive for a terminated process, its storage kept in spare_live_.
+  /// ProcessContext::ReleaseLive for a terminated process, its storage kept in spare_live_
+  /// (unless kSpares are kept already).
   void ReleaseLive(ProcessContext& c) {
-    c.nominal.clear();
-    spare_live_.push_back({c.frame_poses.TakeStorage(), std::move(c.nominal)});
+    if (spare_live_.size() < kSpares) {
+      c.nominal.clear();
+      spare_live_.push_back({c.frame_poses.TakeStorage(), std::move(c.nominal)});
+    }
     c.ReleaseLive();
   }
 
@@ -233,8 +236,12 @@ class Coordinator final : public InstantHandler, private CoordinatorParts {
     SimTime duration;
   };
   std::optional<RestoreMemo> restore_memo_;  ///< RestoreDuration's last answer.
-  /// The paths of the actions done, kept for the next paths PreparePath realises (their
-  /// storage is reused, not allocated and freed per action).
+  /// At most this many spare paths and live storages are kept (a run that ends with many
+  /// processes terminating and none created would otherwise keep them all, adding to its peak
+  /// heap; a steady run creates as many as terminate).
+  static constexpr std::size_t kSpares = 8;
+  /// The paths of the actions done (emptied), kept for the next paths PreparePath realises
+  /// (their boxes are reused, not allocated and freed per action).
   std::vector<Boxed<TimedPath>> spare_paths_;
   /// The storage of what only a live process needs, kept when one terminates (ReleaseLive)
   /// for the processes Spawn creates.
