@@ -237,16 +237,6 @@ std::size_t InternKey(Table& t, std::string_view key) {
   return k;
 }
 
-// Kernel::MarkChanged.
-[[gnu::always_inline]] inline void MarkIn(std::vector<char>& changed, std::vector<ProcessId>& list,
-                                          ProcessId id) {
-  char& c = changed[static_cast<std::size_t>(id)];
-  if (!c) {
-    c = 1;
-    list.push_back(id);
-  }
-}
-
 }  // namespace
 
 Kernel::PoolKey Kernel::KeyOf(const Condition& c, bool& exact) {
@@ -458,13 +448,24 @@ void Kernel::WakeSpawners(ResourceIndex r) {
   }
 }
 
-void Kernel::Acquire(ResourceIndex r, ProcessId id) {
+// Acquire, Free and MarkChanged are on the per-slice paths (the arm taken again at each resume,
+// withdrawn at each suspension): defined inline here, where all their callers are (the library
+// is position-independent, so GCC would not inline an external member into another).
+[[gnu::always_inline]] inline void Kernel::MarkChanged(ProcessId id) {
+  char& c = changed_[static_cast<std::size_t>(id)];
+  if (!c) {
+    c = 1;
+    changed_list_.push_back(id);
+  }
+}
+
+[[gnu::always_inline]] inline void Kernel::Acquire(ResourceIndex r, ProcessId id) {
   owners_[r] = id;
   InsertHeld(held_[static_cast<std::size_t>(id)], r);
   if (!preemptive_[r]) Notify(r);
 }
 
-void Kernel::Free(ResourceIndex r) {
+[[gnu::always_inline]] inline void Kernel::Free(ResourceIndex r) {
   owners_[r] = kNoProcess;
   // A freed object may let a behavior start; the arm and gripper count as available to a
   // new process whoever holds them (Eq. 2), so freeing them changes nothing there.
@@ -517,7 +518,7 @@ void Kernel::NotifyList(std::vector<Watch>& list) {
   std::size_t keep = 0;
   for (const Watch& w : list) {
     if (!Current(w)) continue;
-    MarkIn(changed_, changed_list_, w.process);
+    MarkChanged(w.process);
     list[keep++] = w;
   }
   list.resize(keep);
@@ -527,8 +528,6 @@ void Kernel::Notify(ResourceIndex r) {
   NotifyList(resource_watchers_[r]);
   for (PoolKey k : keys_of_resource_[r]) NotifyList(key_watchers_[k]);
 }
-
-void Kernel::MarkChanged(ProcessId id) { MarkIn(changed_, changed_list_, id); }
 
 void Kernel::TakeStatusChanges(std::vector<ProcessId>& out) {
   for (ProcessId id : changed_list_) {
@@ -792,15 +791,10 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
         const ResourceIndex r = assign_[c];
         if (owners_[r] == id) continue;  // held, and bound where it has a ref
         Demand(owners_[r] == kNoProcess);
-        if (preemptive_[r]) {
-          owners_[r] = id;
-          InsertHeld(held_[static_cast<std::size_t>(id)], r);
-        } else {
-          Acquire(r, id);
-        }
+        Acquire(r, id);
         if (slots[c] != kNoSlot) p.bindings.Bind(slots[c], r);
       }
-      MarkIn(changed_, changed_list_, id);  // its watches stay (see Rewatch)
+      MarkChanged(id);  // its watches stay (see Rewatch)
       return t;
     }
     if (can_run(*p.current_transition)) chosen = p.current_transition;
@@ -820,17 +814,11 @@ std::size_t Kernel::BeginTransition(ProcessId id) {
   for (std::size_t c = 0; c < conds.size(); ++c) {
     const ResourceIndex r = assignment[c];
     Demand(owners_[r] == kNoProcess || owners_[r] == id);
-    if (owners_[r] != id && preemptive_[r]) {
-      // Acquire, written out for the arm taken again at each resume (nothing to notify).
-      owners_[r] = id;
-      InsertHeld(held_[static_cast<std::size_t>(id)], r);
-    } else if (owners_[r] != id) {
-      Acquire(r, id);
-    }
+    if (owners_[r] != id) Acquire(r, id);
     if (slots[c] != kNoSlot) p.bindings.Bind(slots[c], r);
   }
   p.current_transition = chosen;
-  MarkIn(changed_, changed_list_, id);  // its watches stay (see Rewatch)
+  MarkChanged(id);  // its watches stay (see Rewatch)
   return *chosen;
 }
 
@@ -889,7 +877,7 @@ void Kernel::WithdrawPreemptive(ProcessId id) {
   auto& held = held_[static_cast<std::size_t>(id)];
   std::erase_if(held, [&](ResourceIndex r) {
     if (!preemptive_[r]) return false;
-    owners_[r] = kNoProcess;  // Free: nothing to report for a preemptive resource
+    Free(r);
     return true;
   });
   // Preemptive refs are re-bound on the next acquisition (their slots stay, unbound).
@@ -897,7 +885,7 @@ void Kernel::WithdrawPreemptive(ProcessId id) {
     const ResourceIndex r = p.bindings.slot(s);
     if (r != kUnassigned && preemptive_[r]) p.bindings.Unbind(s);
   }
-  MarkIn(changed_, changed_list_, id);  // its watches stay (see Rewatch)
+  MarkChanged(id);  // its watches stay (see Rewatch)
 }
 
 std::vector<ResourceIndex> Kernel::Held(ProcessId id) const {
